@@ -1,0 +1,86 @@
+//! What the systems need from an actuator: a generalised coordinate q (m for a cylinder, rad
+//! for a motor) driven by two oil chambers.
+//!
+//! Chamber 1 grows with q at rate `displacement_1` (A₁ or D_m), chamber 2 shrinks at
+//! `displacement_2` (A₂ or D_m). Mass balances (3.10–3.11, 3.25):
+//! (V₁/β) ṗ₁ = q₁ − C_im(p₁ − p₂) − C_em(p₁ − p_t) − A₁ q̇ and
+//! (V₂/β) ṗ₂ = q₂ + C_im(p₁ − p₂) − C_em(p₂ − p_t) + A₂ q̇.
+//! Force or torque: A₁(p₁ − p_t) − A₂(p₂ − p_t) (3.12, 3.26), the tank pressure acting on the
+//! outside of the rod.
+
+/// A hydraulic actuator with two chambers.
+pub trait Actuator: Send + Sync {
+    /// Chamber-1 volume per unit q (m² or m³/rad).
+    fn displacement_1(&self) -> f64;
+    /// Chamber-2 volume per unit q (m² or m³/rad).
+    fn displacement_2(&self) -> f64;
+    /// Chamber volumes (V₁, V₂) in m³ at position q.
+    fn volumes_m3(&self, q: f64) -> (f64, f64);
+    /// Internal (cross-port) leakage C_im in m³/(s·Pa).
+    fn internal_leakage(&self) -> f64;
+    /// External leakage C_em per chamber in m³/(s·Pa).
+    fn external_leakage(&self) -> f64;
+    /// Friction force/torque opposing motion at speed `qdot` (N or N·m).
+    fn friction(&self, qdot: f64) -> f64;
+    /// End-stop reaction (N) and its elastic energy (J) and damping power (W) at (q, q̇).
+    fn end_stop(&self, q: f64, qdot: f64) -> EndStop;
+    /// Moving inertia of the actuator itself (kg or kg·m²).
+    fn inertia(&self) -> f64;
+    /// Initial position (mid-stroke for a cylinder, 0 for a motor).
+    fn initial_position(&self) -> f64;
+    /// Usable stroke in m, when bounded.
+    fn stroke(&self) -> Option<f64>;
+}
+
+/// End-stop contact.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct EndStop {
+    /// Reaction on the actuator, N (positive pushes q up).
+    pub force: f64,
+    /// Elastic energy stored in the stop, J.
+    pub energy_j: f64,
+    /// Power dissipated by the stop's damping, W.
+    pub damping_power_w: f64,
+    /// True when in contact.
+    pub contact: bool,
+}
+
+/// Chamber pressure rates and the flows behind them.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct ChamberRates {
+    pub dp1_pa_s: f64,
+    pub dp2_pa_s: f64,
+    /// Leakage dissipation C_im Δp² + C_em Σ(p − p_t)², W.
+    pub leakage_power_w: f64,
+    /// Power stored in oil compression, Σ (p − p_t)·(V/β) ṗ, W.
+    pub compression_power_w: f64,
+}
+
+/// Mass balances of both chambers. `q1`, `q2` are the net inflows from valve and relief valves.
+#[inline]
+#[allow(clippy::too_many_arguments)]
+pub fn chamber_rates<A: Actuator + ?Sized>(a: &A, fluid: &super::Fluid, q: f64, qdot: f64, p1: f64, p2: f64, p_t: f64, q1: f64, q2: f64) -> ChamberRates {
+    let (v1, v2) = a.volumes_m3(q);
+    let (cim, cem) = (a.internal_leakage(), a.external_leakage());
+    let qi = cim * (p1 - p2);
+    let n1 = q1 - qi - cem * (p1 - p_t) - a.displacement_1() * qdot; // (3.10)
+    let n2 = q2 + qi - cem * (p2 - p_t) + a.displacement_2() * qdot; // (3.11)
+    ChamberRates {
+        dp1_pa_s: fluid.bulk_modulus_at(p1) / v1 * n1,
+        dp2_pa_s: fluid.bulk_modulus_at(p2) / v2 * n2,
+        leakage_power_w: qi * (p1 - p2) + cem * ((p1 - p_t).powi(2) + (p2 - p_t).powi(2)),
+        compression_power_w: (p1 - p_t) * n1 + (p2 - p_t) * n2,
+    }
+}
+
+/// Force (N) or torque (N·m) of the oil on the actuator (3.12, 3.26).
+#[inline]
+pub fn hydraulic_force<A: Actuator + ?Sized>(a: &A, p1: f64, p2: f64, p_t: f64) -> f64 {
+    a.displacement_1() * (p1 - p_t) - a.displacement_2() * (p2 - p_t)
+}
+
+/// Hydraulic stiffness β(A₁²/V₁ + A₂²/V₂) at position q and pressures p1, p2 (N/m or N·m/rad).
+pub fn hydraulic_stiffness<A: Actuator + ?Sized>(a: &A, fluid: &super::Fluid, q: f64, p1: f64, p2: f64) -> f64 {
+    let (v1, v2) = a.volumes_m3(q);
+    fluid.bulk_modulus_at(p1) * a.displacement_1().powi(2) / v1 + fluid.bulk_modulus_at(p2) * a.displacement_2().powi(2) / v2
+}

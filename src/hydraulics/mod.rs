@@ -1,0 +1,16 @@
+//! Hydraulic components (chapter 3): oil, orifice, valve, cylinder, motor, relief valve.
+
+pub mod actuator;
+pub mod cylinder;
+pub mod fluid;
+pub mod motor;
+pub mod orifice;
+pub mod relief;
+pub mod valve;
+
+pub use actuator::{Actuator, EndStop};
+pub use cylinder::Cylinder;
+pub use fluid::Fluid;
+pub use motor::Motor;
+pub use relief::Relief;
+pub use valve::{Valve, ValveFlows};

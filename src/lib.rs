@@ -1,0 +1,12 @@
+//! heavecomp: design, sizing and time-domain simulation of offshore hydraulic heave compensation.
+//!
+//! Layers, from the bottom: [`solver`] (integration, no physics), the components ([`sea`],
+//! [`crane`], [`mechanics`], [`hydraulics`], [`control`]), the assembled [`system`]s, and the
+//! [`study`] files with their [`output`]s.
+
+pub mod control;
+pub mod crane;
+pub mod hydraulics;
+pub mod mechanics;
+pub mod sea;
+pub mod solver;

@@ -1,0 +1,9 @@
+//! Payload and hoisting mechanism (chapter 2).
+
+pub mod cable;
+pub mod drum;
+pub mod load;
+
+pub use cable::{Cable, CableSpan};
+pub use drum::{Drum, DrumState};
+pub use load::{GRAVITY_M_S2, Load};

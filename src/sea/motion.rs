@@ -1,0 +1,31 @@
+//! Vessel motion at the motion reference unit (MRU): heave, roll and pitch with their first and
+//! second time derivatives.
+
+/// One MRU sample: heave z in m (up positive), roll φ and pitch θ in rad, and their rates.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct MruSample {
+    pub heave_m: f64,
+    pub heave_rate_m_s: f64,
+    pub heave_accel_m_s2: f64,
+    pub roll_rad: f64,
+    pub roll_rate_rad_s: f64,
+    pub roll_accel_rad_s2: f64,
+    pub pitch_rad: f64,
+    pub pitch_rate_rad_s: f64,
+    pub pitch_accel_rad_s2: f64,
+}
+
+/// A source of vessel motion.
+pub trait VesselMotion: Send + Sync {
+    /// The motion at time `t_s`.
+    fn sample(&self, t_s: f64) -> MruSample;
+}
+
+/// A vessel at rest.
+pub struct Calm;
+
+impl VesselMotion for Calm {
+    fn sample(&self, _t_s: f64) -> MruSample {
+        MruSample::default()
+    }
+}

@@ -1,0 +1,204 @@
+//! A measured motion-reference-unit record read from CSV.
+//!
+//! Columns (header names, any order): `time_s`, `heave_m`, and optionally `roll_deg`,
+//! `pitch_deg`, `heave_rate_m_s`, `roll_rate_deg_s`, `pitch_rate_deg_s`. Between samples each
+//! channel is a cubic Hermite curve; where the record has no rate column, the rate at a sample is
+//! the three-point (non-uniform) central difference of the samples (Fritsch–Carlson without
+//! limiting), so positions are reproduced exactly at the samples.
+
+use super::motion::{MruSample, VesselMotion};
+use std::path::Path;
+
+/// One channel on a time grid with values and slopes.
+#[derive(Debug, Clone)]
+struct Channel {
+    value: Vec<f64>,
+    slope: Vec<f64>,
+}
+
+/// An MRU record with cubic Hermite interpolation.
+#[derive(Debug, Clone)]
+pub struct MruRecord {
+    time_s: Vec<f64>,
+    heave: Channel,
+    roll: Channel,
+    pitch: Channel,
+}
+
+fn slopes(t: &[f64], x: &[f64]) -> Vec<f64> {
+    let n = t.len();
+    (0..n)
+        .map(|i| {
+            if n < 2 {
+                0.0
+            } else if i == 0 {
+                (x[1] - x[0]) / (t[1] - t[0])
+            } else if i == n - 1 {
+                (x[n - 1] - x[n - 2]) / (t[n - 1] - t[n - 2])
+            } else {
+                let (h0, h1) = (t[i] - t[i - 1], t[i + 1] - t[i]);
+                let (d0, d1) = ((x[i] - x[i - 1]) / h0, (x[i + 1] - x[i]) / h1);
+                (h1 * d0 + h0 * d1) / (h0 + h1)
+            }
+        })
+        .collect()
+}
+
+impl MruRecord {
+    /// Reads a record; errors name the file, the row and the column.
+    pub fn read(path: &Path) -> Result<Self, String> {
+        let mut rdr = csv::ReaderBuilder::new()
+            .trim(csv::Trim::All)
+            .from_path(path)
+            .map_err(|e| format!("{}: cannot read MRU record: {e}", path.display()))?;
+        let headers = rdr.headers().map_err(|e| format!("{}: {e}", path.display()))?.clone();
+        let col = |name: &str| headers.iter().position(|h| h == name);
+        let known = ["time_s", "heave_m", "roll_deg", "pitch_deg", "heave_rate_m_s", "roll_rate_deg_s", "pitch_rate_deg_s"];
+        for h in headers.iter() {
+            if !known.contains(&h) {
+                return Err(format!("{}: unknown column `{h}`; allowed: {}", path.display(), known.join(", ")));
+            }
+        }
+        let (Some(it), Some(iz)) = (col("time_s"), col("heave_m")) else {
+            return Err(format!("{}: needs columns `time_s` and `heave_m`", path.display()));
+        };
+        let opt = [col("roll_deg"), col("pitch_deg"), col("heave_rate_m_s"), col("roll_rate_deg_s"), col("pitch_rate_deg_s")];
+        let mut cols: Vec<Vec<f64>> = vec![vec![]; 7];
+        for (row, rec) in rdr.records().enumerate() {
+            let rec = rec.map_err(|e| format!("{}: row {}: {e}", path.display(), row + 2))?;
+            let get = |i: usize| -> Result<f64, String> {
+                let s = rec.get(i).unwrap_or("");
+                s.parse::<f64>()
+                    .ok()
+                    .filter(|v| v.is_finite())
+                    .ok_or_else(|| format!("{}: row {}, column `{}`: `{s}` is not a finite number", path.display(), row + 2, &headers[i]))
+            };
+            cols[0].push(get(it)?);
+            cols[1].push(get(iz)?);
+            for (k, c) in opt.iter().enumerate() {
+                if let Some(i) = c {
+                    cols[2 + k].push(get(*i)?);
+                }
+            }
+        }
+        let t = cols[0].clone();
+        if t.len() < 2 {
+            return Err(format!("{}: needs at least two samples", path.display()));
+        }
+        if let Some(i) = t.windows(2).position(|w| w[1] <= w[0]) {
+            return Err(format!("{}: time_s must increase strictly (row {})", path.display(), i + 3));
+        }
+        let deg = std::f64::consts::PI / 180.0;
+        let n = t.len();
+        let chan = |x: Vec<f64>, rate: Option<Vec<f64>>| {
+            let slope = rate.unwrap_or_else(|| slopes(&t, &x));
+            Channel { value: x, slope }
+        };
+        let scaled = |v: &Vec<f64>| -> Option<Vec<f64>> { if v.is_empty() { None } else { Some(v.iter().map(|x| x * deg).collect()) } };
+        let heave = chan(cols[1].clone(), if cols[4].is_empty() { None } else { Some(cols[4].clone()) });
+        let roll = chan(scaled(&cols[2]).unwrap_or(vec![0.0; n]), scaled(&cols[5]));
+        let pitch = chan(scaled(&cols[3]).unwrap_or(vec![0.0; n]), scaled(&cols[6]));
+        Ok(MruRecord { time_s: t, heave, roll, pitch })
+    }
+
+    /// Duration covered by the record, in s.
+    pub fn end_time_s(&self) -> f64 {
+        *self.time_s.last().unwrap()
+    }
+
+    fn interp(&self, c: &Channel, t: f64) -> (f64, f64, f64) {
+        let ts = &self.time_s;
+        let t = t.clamp(ts[0], *ts.last().unwrap());
+        let i = match ts.binary_search_by(|x| x.partial_cmp(&t).unwrap()) {
+            Ok(i) => i.min(ts.len() - 2),
+            Err(i) => i.saturating_sub(1).min(ts.len() - 2),
+        };
+        hermite(ts[i], ts[i + 1], c.value[i], c.value[i + 1], c.slope[i], c.slope[i + 1], t)
+    }
+}
+
+/// Cubic Hermite value, first and second derivative on [t0, t1].
+pub fn hermite(t0: f64, t1: f64, x0: f64, x1: f64, m0: f64, m1: f64, t: f64) -> (f64, f64, f64) {
+    let h = t1 - t0;
+    let s = (t - t0) / h;
+    let (s2, s3) = (s * s, s * s * s);
+    let h00 = 2.0 * s3 - 3.0 * s2 + 1.0;
+    let h10 = s3 - 2.0 * s2 + s;
+    let h01 = -2.0 * s3 + 3.0 * s2;
+    let h11 = s3 - s2;
+    let x = h00 * x0 + h10 * h * m0 + h01 * x1 + h11 * h * m1;
+    let d00 = 6.0 * s2 - 6.0 * s;
+    let d10 = 3.0 * s2 - 4.0 * s + 1.0;
+    let d11 = 3.0 * s2 - 2.0 * s;
+    let v = (d00 * x0 - d00 * x1) / h + d10 * m0 + d11 * m1;
+    let e00 = 12.0 * s - 6.0;
+    let e10 = 6.0 * s - 4.0;
+    let e11 = 6.0 * s - 2.0;
+    let a = (e00 * x0 - e00 * x1) / (h * h) + (e10 * m0 + e11 * m1) / h;
+    (x, v, a)
+}
+
+impl VesselMotion for MruRecord {
+    fn sample(&self, t: f64) -> MruSample {
+        let (z, zd, zdd) = self.interp(&self.heave, t);
+        let (r, rd, rdd) = self.interp(&self.roll, t);
+        let (p, pd, pdd) = self.interp(&self.pitch, t);
+        MruSample {
+            heave_m: z,
+            heave_rate_m_s: zd,
+            heave_accel_m_s2: zdd,
+            roll_rad: r,
+            roll_rate_rad_s: rd,
+            roll_accel_rad_s2: rdd,
+            pitch_rad: p,
+            pitch_rate_rad_s: pd,
+            pitch_accel_rad_s2: pdd,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::io::Write;
+
+    #[test]
+    fn hermite_reproduces_a_cubic() {
+        let f = |t: f64| 1.0 + 2.0 * t - t * t + 0.5 * t * t * t;
+        let df = |t: f64| 2.0 - 2.0 * t + 1.5 * t * t;
+        let (x, v, a) = hermite(0.5, 1.5, f(0.5), f(1.5), df(0.5), df(1.5), 1.1);
+        assert!((x - f(1.1)).abs() < 1e-12);
+        assert!((v - df(1.1)).abs() < 1e-12);
+        assert!((a - (-2.0 + 3.0 * 1.1)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn reads_a_record_and_interpolates_a_sine() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("mru.csv");
+        let mut f = std::fs::File::create(&p).unwrap();
+        writeln!(f, "time_s,heave_m,roll_deg").unwrap();
+        for i in 0..=400 {
+            let t = i as f64 * 0.1;
+            writeln!(f, "{t},{},{}", (0.5 * t).sin(), 2.0 * (0.3 * t).cos()).unwrap();
+        }
+        drop(f);
+        let rec = MruRecord::read(&p).unwrap();
+        let s = rec.sample(12.34);
+        assert!((s.heave_m - (0.5f64 * 12.34).sin()).abs() < 1e-5);
+        assert!((s.heave_rate_m_s - 0.5 * (0.5f64 * 12.34).cos()).abs() < 1e-3);
+        assert!((s.roll_rad - 2.0f64.to_radians() * (0.3f64 * 12.34).cos()).abs() < 1e-6);
+    }
+
+    #[test]
+    fn rejects_unknown_columns_and_bad_numbers() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("bad.csv");
+        std::fs::write(&p, "time_s,heave_ft\n0,1\n1,2\n").unwrap();
+        assert!(MruRecord::read(&p).unwrap_err().contains("heave_ft"));
+        std::fs::write(&p, "time_s,heave_m\n0,1\n1,x\n").unwrap();
+        assert!(MruRecord::read(&p).unwrap_err().contains("row 3"));
+        std::fs::write(&p, "time_s,heave_m\n0,1\n0,2\n").unwrap();
+        assert!(MruRecord::read(&p).unwrap_err().contains("increase"));
+    }
+}

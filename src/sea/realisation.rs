@@ -1,0 +1,150 @@
+//! Seeded sea-state realisation ζ(t) = Σ aᵢ cos(ωᵢ t + φᵢ), aᵢ = √(2 S(ωᵢ) Δωᵢ) (eq. 1.31 at
+//! x = y = 0).
+
+use super::motion::{MruSample, VesselMotion};
+use super::spectrum::Spectrum;
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+/// A sum of harmonic components.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Harmonics {
+    /// Amplitudes aᵢ in the signal's unit (m or rad).
+    pub amplitude: Vec<f64>,
+    /// Frequencies ωᵢ in rad/s.
+    pub omega_rad_s: Vec<f64>,
+    /// Phases φᵢ in rad.
+    pub phase_rad: Vec<f64>,
+}
+
+impl Harmonics {
+    /// Draws `n` components from `spectrum` on [`lo`, `hi`] rad/s. The band is cut into `n`
+    /// equal bins; each frequency is drawn uniformly inside its bin (so the sum has no common
+    /// period and does not repeat), each phase uniformly on [0, 2π). `scale` multiplies every
+    /// amplitude (used for roll and pitch driven by a wave-shaped spectrum).
+    pub fn from_spectrum(spectrum: &Spectrum, n: usize, lo: f64, hi: f64, scale: f64, seed: u64) -> Self {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let dw = (hi - lo) / n as f64;
+        let mut out = Harmonics { amplitude: Vec::with_capacity(n), omega_rad_s: Vec::with_capacity(n), phase_rad: Vec::with_capacity(n) };
+        for i in 0..n {
+            let u: f64 = rng.random();
+            let phi: f64 = rng.random::<f64>() * std::f64::consts::TAU;
+            let w = lo + (i as f64 + u) * dw;
+            out.amplitude.push(scale * (2.0 * spectrum.density(w) * dw).sqrt());
+            out.omega_rad_s.push(w);
+            out.phase_rad.push(phi);
+        }
+        out
+    }
+
+    /// No motion.
+    pub fn none() -> Self {
+        Harmonics { amplitude: vec![], omega_rad_s: vec![], phase_rad: vec![] }
+    }
+
+    /// Value, first and second derivative at `t`.
+    pub fn eval(&self, t: f64) -> (f64, f64, f64) {
+        let (mut x, mut v, mut a) = (0.0, 0.0, 0.0);
+        for i in 0..self.amplitude.len() {
+            let (s, c) = (self.omega_rad_s[i] * t + self.phase_rad[i]).sin_cos();
+            let (amp, w) = (self.amplitude[i], self.omega_rad_s[i]);
+            x += amp * c;
+            v -= amp * w * s;
+            a -= amp * w * w * c;
+        }
+        (x, v, a)
+    }
+
+    /// Variance of the signal, Σ aᵢ²/2.
+    pub fn variance(&self) -> f64 {
+        self.amplitude.iter().map(|a| 0.5 * a * a).sum()
+    }
+}
+
+/// Vessel motion from independent realisations of heave, roll and pitch.
+#[derive(Debug, Clone)]
+pub struct SpectralSea {
+    pub heave: Harmonics,
+    pub roll: Harmonics,
+    pub pitch: Harmonics,
+}
+
+impl VesselMotion for SpectralSea {
+    fn sample(&self, t: f64) -> MruSample {
+        let (z, zd, zdd) = self.heave.eval(t);
+        let (r, rd, rdd) = self.roll.eval(t);
+        let (p, pd, pdd) = self.pitch.eval(t);
+        MruSample {
+            heave_m: z,
+            heave_rate_m_s: zd,
+            heave_accel_m_s2: zdd,
+            roll_rad: r,
+            roll_rate_rad_s: rd,
+            roll_accel_rad_s2: rdd,
+            pitch_rad: p,
+            pitch_rate_rad_s: pd,
+            pitch_accel_rad_s2: pdd,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sea(seed: u64) -> Harmonics {
+        let s = Spectrum::Jonswap { hs_m: 2.5, tp_s: 8.0, gamma: 3.3 };
+        let (lo, hi) = s.default_band_rad_s();
+        Harmonics::from_spectrum(&s, 38, lo, hi, 1.0, seed)
+    }
+
+    #[test]
+    fn same_seed_same_sea_bit_for_bit() {
+        let (a, b) = (sea(7), sea(7));
+        assert_eq!(a, b);
+        for t in [0.0, 1.234, 599.9] {
+            assert_eq!(a.eval(t).0.to_bits(), b.eval(t).0.to_bits());
+        }
+        assert_ne!(sea(7), sea(8));
+    }
+
+    #[test]
+    fn realised_variance_matches_spectrum() {
+        let s = Spectrum::Jonswap { hs_m: 2.5, tp_s: 8.0, gamma: 3.3 };
+        let (lo, hi) = s.default_band_rad_s();
+        let h = Harmonics::from_spectrum(&s, 400, lo, hi, 1.0, 1);
+        let hs = 4.0 * h.variance().sqrt();
+        assert!((hs - 2.5).abs() / 2.5 < 0.02, "Hs of realisation {hs}");
+    }
+
+    #[test]
+    fn derivatives_are_consistent() {
+        let h = sea(3);
+        let (t, d) = (12.3, 1e-5);
+        let (x0, v0, a0) = h.eval(t);
+        let (x1, v1, _) = h.eval(t + d);
+        let (xm, vm, _) = h.eval(t - d);
+        assert!(((x1 - xm) / (2.0 * d) - v0).abs() < 1e-6);
+        assert!(((v1 - vm) / (2.0 * d) - a0).abs() < 1e-6);
+        let _ = x0;
+    }
+
+    #[test]
+    fn does_not_repeat_with_the_bin_period() {
+        // An equally spaced comb would repeat after 2π/Δω; jittered frequencies must not.
+        let h = sea(11);
+        let s = Spectrum::Jonswap { hs_m: 2.5, tp_s: 8.0, gamma: 3.3 };
+        let (lo, hi) = s.default_band_rad_s();
+        let period = std::f64::consts::TAU / ((hi - lo) / 38.0);
+        let (mut num, mut den) = (0.0, 0.0);
+        for i in 0..20000 {
+            let t = i as f64 * 0.05;
+            let a = h.eval(t).0;
+            let b = h.eval(t + period).0;
+            num += (a - b) * (a - b);
+            den += a * a;
+        }
+        // relative difference of the shifted record: a repeating record gives 0
+        assert!(num / den > 0.3, "record repeats: {}", num / den);
+    }
+}
