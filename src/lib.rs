@@ -10,3 +10,7 @@ pub mod hydraulics;
 pub mod mechanics;
 pub mod sea;
 pub mod solver;
+pub mod system;
+pub mod study;
+pub mod output;
+pub mod tasks;

@@ -1,1 +1,131 @@
-fn main(){}
+//! `heavecomp`: the command line to the library. Study files in, outputs out.
+
+use clap::{Parser, Subcommand, ValueEnum};
+use heavecomp::sea::Spectrum;
+use heavecomp::tasks::{self, inspect, simulate};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(name = "heavecomp", version, about = "Design, sizing and simulation of hydraulic heave compensation")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run every task of a study (default output: reports/<study file stem>/).
+    Run {
+        study: PathBuf,
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Simulate design × load case (and rigs): timeseries.csv and summary.json per run.
+    Simulate {
+        study: PathBuf,
+        #[arg(long)]
+        design: Option<String>,
+        #[arg(long)]
+        case: Option<String>,
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Static figures of every design × load case.
+    Inspect {
+        study: PathBuf,
+        /// Print JSON (the only format so far).
+        #[arg(long)]
+        json: bool,
+    },
+    /// Print a wave spectrum as CSV: omega_rad_s,s_m2s_per_rad.
+    Spectrum {
+        #[arg(long, value_enum)]
+        kind: SpectrumKind,
+        #[arg(long = "hs-m")]
+        hs_m: f64,
+        #[arg(long = "tp-s")]
+        tp_s: f64,
+        #[arg(long, default_value_t = 3.3)]
+        gamma: f64,
+        /// Frequencies in rad/s, comma separated (default 0.1 … 3.0 step 0.01).
+        #[arg(long = "omega-rad-s", value_delimiter = ',')]
+        omega_rad_s: Vec<f64>,
+    },
+    /// Print the study-file reference (Markdown) generated from the parameter declarations.
+    Reference,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum SpectrumKind {
+    Jonswap,
+    Pm,
+}
+
+fn default_out(study: &Path, stem: &str) -> PathBuf {
+    let _ = study;
+    PathBuf::from("reports").join(stem)
+}
+
+fn main() -> ExitCode {
+    match real_main() {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn real_main() -> Result<(), String> {
+    let cli = Cli::parse();
+    match cli.command {
+        Command::Run { study, out } => {
+            let s = heavecomp::study::load(&study).map_err(|e| e.to_string())?;
+            let out = out.unwrap_or_else(|| default_out(&study, &s.stem));
+            let t0 = std::time::Instant::now();
+            for line in tasks::run_all(&s, &out, true)? {
+                println!("{line}");
+            }
+            eprintln!("done in {:.1} s; outputs in {}", t0.elapsed().as_secs_f64(), out.display());
+        }
+        Command::Simulate { study, design, case, out } => {
+            let s = heavecomp::study::load(&study).map_err(|e| e.to_string())?;
+            let out = out.unwrap_or_else(|| default_out(&study, &s.stem));
+            let runs = simulate::simulate(&s, &simulate::Selection { design, case }, true)?;
+            simulate::write(&out, &runs).map_err(|e| format!("{}: {e}", out.display()))?;
+            for f in &runs {
+                println!("{}", tasks::describe(f));
+            }
+        }
+        Command::Inspect { study, json: _ } => {
+            let s = heavecomp::study::load(&study).map_err(|e| e.to_string())?;
+            let v = inspect::inspect(&s)?;
+            println!("{}", serde_json::to_string_pretty(&v).map_err(|e| e.to_string())?);
+        }
+        Command::Spectrum { kind, hs_m, tp_s, gamma, omega_rad_s } => {
+            if !(hs_m > 0.0 && tp_s > 0.0 && hs_m.is_finite() && tp_s.is_finite()) {
+                return Err("--hs-m and --tp-s must be positive".into());
+            }
+            if !(1.0..=10.0).contains(&gamma) {
+                return Err(format!("--gamma {gamma} is outside 1 … 10"));
+            }
+            if let Some(w) = omega_rad_s.iter().find(|w| !(w.is_finite() && **w > 0.0)) {
+                return Err(format!("--omega-rad-s: {w} is not a positive frequency"));
+            }
+            let s = match kind {
+                SpectrumKind::Jonswap => Spectrum::Jonswap { hs_m, tp_s, gamma },
+                SpectrumKind::Pm => Spectrum::PiersonMoskowitz { hs_m, tp_s },
+            };
+            let grid: Vec<f64> = if omega_rad_s.is_empty() { (10..=300).map(|i| i as f64 * 0.01).collect() } else { omega_rad_s };
+            println!("omega_rad_s,s_m2s_per_rad");
+            for w in grid {
+                println!("{w},{:e}", s.density(w));
+            }
+        }
+        Command::Reference => {
+            print!("{}", heavecomp::study::params::reference_markdown(&heavecomp::study::schema::all_tables()));
+        }
+    }
+    Ok(())
+}

@@ -20,6 +20,8 @@ pub struct Valve {
     pub spool_damping: f64,
     /// Pressure drop in Pa below which the orifice law is blended to laminar.
     pub transition_pa: f64,
+    /// A check valve in the supply line stops back-flow from the actuator into the pump.
+    pub supply_check_valve: bool,
 }
 
 /// Flows at the valve ports, all in m³/s, and the power throttled in W.
@@ -62,9 +64,11 @@ impl Valve {
             q + cl * dp
         };
         let (dp_pa, dp_at, dp_pb, dp_bt) = (p_s - p_a, p_a - p_t, p_s - p_b, p_b - p_t);
-        let q_pa = edge(open_pos, dp_pa);
-        let q_bt = edge(open_pos, dp_bt);
-        let q_pb = edge(open_neg, dp_pb);
+        let (mut q_pa, q_bt, mut q_pb) = (edge(open_pos, dp_pa), edge(open_pos, dp_bt), edge(open_neg, dp_pb));
+        if self.supply_check_valve {
+            q_pa = q_pa.max(0.0);
+            q_pb = q_pb.max(0.0);
+        }
         let q_at = edge(open_neg, dp_at);
         ValveFlows {
             q_a: q_pa - q_at,
@@ -87,7 +91,7 @@ mod tests {
     use super::*;
 
     fn valve() -> Valve {
-        Valve { flow_coefficient: 1e-5, overlap_fraction: 0.0, leakage_m3_s_per_pa: 0.0, spool_omega_rad_s: 300.0, spool_damping: 0.7, transition_pa: 1e4 }
+        Valve { flow_coefficient: 1e-5, overlap_fraction: 0.0, leakage_m3_s_per_pa: 0.0, spool_omega_rad_s: 300.0, spool_damping: 0.7, transition_pa: 1e4, supply_check_valve: true }
     }
 
     #[test]

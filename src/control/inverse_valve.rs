@@ -1,0 +1,81 @@
+//! Inverse valve model (5.6–5.7): the command that makes the actuator move at a wanted speed.
+//!
+//! (5.7) divides the flow by C_d b √(2Δp/ρ) with a fixed Δp. Here Δp follows from the steady
+//! state of the real (asymmetric) actuator under its static load F₀: with q₁ = A₁v through one
+//! edge, q₂ = A₂v through the other, both at opening K·x, and A₁p̃₁ − A₂p̃₂ = F₀ (p̃ = p − p_t),
+//! (v/(Kx))² = (A₁p̃_s − F₀)/(A₁³ + A₂³) when extending and (F₀ + A₂p̃_s)/(A₁³ + A₂³) when
+//! retracting. For a motor (A₁ = A₂ = D) this is (5.7) with Δp = (p_s − p_t − T/D)/2.
+
+use crate::hydraulics::valve::FULL_COMMAND_V;
+
+/// Precomputed inverse of the valve at one operating point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct InverseValve {
+    /// Normalised opening per unit positive velocity.
+    pub opening_per_velocity_pos: f64,
+    /// Normalised opening per unit negative velocity.
+    pub opening_per_velocity_neg: f64,
+}
+
+impl InverseValve {
+    /// For edge coefficient `k` (m³/(s·√Pa)), areas `a1`, `a2`, supply and tank pressure (Pa),
+    /// static load `f0` (N or N·m) and volumetric efficiency η_v (5.6).
+    pub fn new(k: f64, a1: f64, a2: f64, p_s: f64, p_t: f64, f0: f64, eta_v: f64) -> Self {
+        let ps = p_s - p_t;
+        let den = a1.powi(3) + a2.powi(3);
+        let c_pos = ((a1 * ps - f0) / den).max(1e-30);
+        let c_neg = ((f0 + a2 * ps) / den).max(1e-30);
+        InverseValve { opening_per_velocity_pos: 1.0 / (k * c_pos.sqrt() * eta_v), opening_per_velocity_neg: 1.0 / (k * c_neg.sqrt() * eta_v) }
+    }
+
+    /// Steady chamber pressures (p₁, p₂) of a critically centred valve holding `f0` at rest,
+    /// the limit v → 0⁺ of the same balance (used as the initial state).
+    pub fn centred_pressures(a1: f64, a2: f64, p_s: f64, p_t: f64, f0: f64) -> (f64, f64) {
+        let c = (a1 * (p_s - p_t) - f0) / (a1.powi(3) + a2.powi(3));
+        (p_s - a1 * a1 * c, p_t + a2 * a2 * c)
+    }
+
+    /// Valve command in V for velocity `v` (actuator units/s).
+    #[inline]
+    pub fn command_v(&self, v: f64) -> f64 {
+        let x = if v >= 0.0 { v * self.opening_per_velocity_pos } else { v * self.opening_per_velocity_neg };
+        x * FULL_COMMAND_V
+    }
+
+    /// Actuator velocity per unit normalised opening at the operating point (extending).
+    pub fn velocity_per_opening(&self) -> f64 {
+        0.5 / self.opening_per_velocity_pos + 0.5 / self.opening_per_velocity_neg
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::hydraulics::Valve;
+
+    #[test]
+    fn inverse_gives_the_steady_flow_of_the_forward_valve() {
+        let v = Valve { flow_coefficient: 2e-5, overlap_fraction: 0.0, leakage_m3_s_per_pa: 0.0, spool_omega_rad_s: 300.0, spool_damping: 0.7, transition_pa: 1e4, supply_check_valve: true };
+        let (a1, a2, ps, pt, f0) = (0.02835, 0.015, 3.5e7, 1e5, 4.0e5);
+        let inv = InverseValve::new(v.flow_coefficient, a1, a2, ps, pt, f0, 1.0);
+        for vel in [0.3, -0.4] {
+            let x = inv.command_v(vel) / 10.0;
+            // pressures of the steady state
+            let c = vel * vel / (v.flow_coefficient * x).powi(2);
+            let (p1, p2) = if vel > 0.0 { (ps - a1 * a1 * c, pt + a2 * a2 * c) } else { (pt + a1 * a1 * c, ps - a2 * a2 * c) };
+            assert!((a1 * (p1 - pt) - a2 * (p2 - pt) - f0).abs() < 1e-3 * f0);
+            let f = v.flows(x, ps, pt, p1, p2);
+            assert!((f.q_a - a1 * vel).abs() < 1e-9, "q_a {} vs {}", f.q_a, a1 * vel);
+            assert!((f.q_b + a2 * vel).abs() < 1e-9);
+        }
+        // symmetric motor: (5.7) with Δp = (p_s − p_t − T/D)/2
+        let d = 0.023;
+        let t = 3.9e5;
+        let inv = InverseValve::new(1e-5, d, d, 3.2e7, 1e5, t, 1.0);
+        let dp = (3.2e7 - 1e5 - t / d) / 2.0;
+        let expect = 0.5 * d / (1e-5 * dp.sqrt()) * 10.0;
+        assert!((inv.command_v(0.5) - expect).abs() < 1e-9);
+        let (p1, p2) = InverseValve::centred_pressures(d, d, 2e7, 1e5, 0.0);
+        assert!((p1 - 1.005e7).abs() < 1e-3 && (p2 - 1.005e7).abs() < 1e-3);
+    }
+}

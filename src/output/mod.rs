@@ -1,0 +1,70 @@
+//! Output files, written under a temporary name and renamed when complete, so a reader never
+//! sees half a file.
+
+use std::io::Write;
+use std::path::Path;
+
+/// Writes `bytes` to `path` atomically (temporary file in the same folder, then rename).
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    let dir = path.parent().unwrap_or(Path::new("."));
+    std::fs::create_dir_all(dir)?;
+    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let tmp = dir.join(format!(".{name}.partial"));
+    {
+        let mut f = std::fs::File::create(&tmp)?;
+        f.write_all(bytes)?;
+        f.sync_all()?;
+    }
+    std::fs::rename(&tmp, path)
+}
+
+/// CSV text of `columns` and flattened `rows`. Numbers use Rust's shortest round-trip form,
+/// so the same values give the same bytes.
+pub fn csv_bytes(columns: &[&str], rows: &[f64]) -> Vec<u8> {
+    let mut w = csv::Writer::from_writer(Vec::with_capacity(rows.len() * 12));
+    w.write_record(columns).expect("in-memory write");
+    let mut rec = Vec::with_capacity(columns.len());
+    for row in rows.chunks(columns.len()) {
+        rec.clear();
+        rec.extend(row.iter().map(|v| format_number(*v)));
+        w.write_record(&rec).expect("in-memory write");
+    }
+    w.into_inner().expect("in-memory write")
+}
+
+/// A number for CSV: 10 significant digits, shortest form.
+pub fn format_number(v: f64) -> String {
+    if v == 0.0 {
+        return "0".into();
+    }
+    if !v.is_finite() {
+        return v.to_string();
+    }
+    let s = format!("{v:.9e}");
+    let parsed: f64 = s.parse().unwrap_or(v);
+    parsed.to_string()
+}
+
+/// Pretty JSON with a trailing newline.
+pub fn json_bytes(v: &serde_json::Value) -> Vec<u8> {
+    let mut s = serde_json::to_vec_pretty(v).expect("JSON of plain values");
+    s.push(b'\n');
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn atomic_write_leaves_no_partial_file() {
+        let d = tempfile::tempdir().unwrap();
+        let p = d.path().join("a/b.csv");
+        write_atomic(&p, b"x,y\n").unwrap();
+        assert_eq!(std::fs::read(&p).unwrap(), b"x,y\n");
+        let names: Vec<_> = std::fs::read_dir(d.path().join("a")).unwrap().map(|e| e.unwrap().file_name()).collect();
+        assert_eq!(names.len(), 1);
+        assert_eq!(format_number(0.1 + 0.2), "0.3");
+        assert_eq!(format_number(-1234567.891234), "-1234567.891");
+    }
+}

@@ -1,0 +1,339 @@
+//! From resolved study tables (study units) to components and systems (SI).
+
+use super::load::{Case, Design, RigDef, Study};
+use super::schema::*;
+use crate::control::{Controller, InverseValve, TensionFeedback};
+use crate::crane::{Crane, tip_table::TipTable};
+use crate::hydraulics::{Cylinder, Fluid, Motor, Relief, Valve};
+use crate::mechanics::{Cable, CableSpan, Drum, DrumState, GRAVITY_M_S2, Load};
+use crate::sea::{Calm, Harmonics, SpectralSea, Spectrum, VesselMotion};
+use crate::system::rig::{Rig, RigControl, Signal};
+use crate::system::{HeaveSystem, RunSettings, StepCheck, SystemKind};
+use std::f64::consts::PI;
+use std::sync::Arc;
+
+const LPM_PER_BAR: f64 = 1e-3 / 60.0 / 1e5; // (L/min)/bar in m³/(s·Pa)
+
+/// Oil.
+pub fn fluid(f: &FluidSpec) -> Fluid {
+    Fluid { bulk_modulus_pa: f.bulk_modulus_mpa * 1e6, density_kg_m3: f.density_kg_m3, air_release_pressure_pa: f.air_release_pressure_bar * 1e5 }
+}
+
+/// Valve; the edge coefficient comes from the rating or from the geometry (3.2, 3.9).
+pub fn valve(v: &ValveSpec, fluid: &Fluid) -> Valve {
+    let k = match (v.rated_flow_lpm, v.rated_pressure_drop_bar) {
+        (Some(q), Some(dp)) => q / 6e4 / (dp * 1e5).sqrt(),
+        _ => v.discharge_coefficient.unwrap_or(0.0) * v.area_gradient_mm.unwrap_or(0.0) * 1e-3 * v.spool_stroke_mm.unwrap_or(0.0) * 1e-3 * (2.0 / fluid.density_kg_m3).sqrt(),
+    };
+    Valve {
+        flow_coefficient: k,
+        overlap_fraction: v.overlap_percent / 100.0,
+        leakage_m3_s_per_pa: v.leakage_lpm_per_bar * LPM_PER_BAR,
+        spool_omega_rad_s: 2.0 * PI * v.spool_natural_frequency_hz,
+        spool_damping: v.spool_damping_ratio,
+        transition_pa: v.laminar_transition_bar * 1e5,
+        supply_check_valve: v.supply_check_valve,
+    }
+}
+
+/// Cylinder (3.10–3.12).
+pub fn cylinder(c: &CylinderSpec, extra_mass_kg: f64) -> Cylinder {
+    let area = |d_mm: f64| PI / 4.0 * (d_mm * 1e-3).powi(2);
+    let mass = c.moving_mass_kg + extra_mass_kg;
+    let k = c.end_stop_stiffness_mn_per_m * 1e6;
+    Cylinder {
+        area_piston_m2: area(c.bore_mm) - c.second_rod_mm.map_or(0.0, area),
+        area_rod_side_m2: area(c.bore_mm) - area(c.rod_mm),
+        stroke_m: c.stroke_m,
+        dead_volume_1_m3: c.dead_volume_piston_l * 1e-3,
+        dead_volume_2_m3: c.dead_volume_rod_l * 1e-3,
+        internal_leakage: c.internal_leakage_lpm_per_bar * LPM_PER_BAR,
+        external_leakage: c.external_leakage_lpm_per_bar * LPM_PER_BAR,
+        viscous_friction_n_s_per_m: c.viscous_friction_kn_s_per_m * 1e3,
+        coulomb_friction_n: c.coulomb_friction_kn * 1e3,
+        coulomb_speed_m_s: 0.005,
+        moving_mass_kg: mass,
+        end_stop_stiffness_n_per_m: k,
+        end_stop_damping_n_s_per_m: 2.0 * c.end_stop_damping_ratio * (k * mass).sqrt(),
+    }
+}
+
+/// Motor (3.25–3.27).
+pub fn motor(m: &MotorSpec, extra_inertia: f64) -> Motor {
+    Motor {
+        displacement_m3_per_rad: m.displacement_l_per_rad * 1e-3,
+        volume_a_m3: m.volume_a_l * 1e-3,
+        volume_b_m3: m.volume_b_l * 1e-3,
+        internal_leakage: m.internal_leakage_lpm_per_bar * LPM_PER_BAR,
+        external_leakage: m.external_leakage_lpm_per_bar * LPM_PER_BAR,
+        viscous_friction_n_m_s: m.viscous_friction_knm_s_per_rad * 1e3,
+        coulomb_friction_n_m: m.coulomb_friction_knm * 1e3,
+        coulomb_speed_rad_s: 0.005,
+        inertia_kg_m2: m.inertia_kg_m2 + extra_inertia,
+    }
+}
+
+/// Relief valves: cracking at the set pressure (default 1.15 p_s), rated flow at 10 % override.
+pub fn relief(s: &SupplySpec) -> Relief {
+    let set = s.relief_pressure_bar.unwrap_or(1.15 * s.supply_pressure_bar) * 1e5;
+    Relief { set_pressure_pa: set, gradient_m3_s_per_pa: s.relief_rated_flow_lpm / 6e4 / (0.1 * set) }
+}
+
+/// Cable.
+pub fn cable(c: &CableSpec) -> Cable {
+    Cable { diameter_m: c.diameter_mm * 1e-3, axial_stiffness_n: c.axial_stiffness_mn * 1e6, linear_mass_kg_per_m: c.linear_mass_kg_per_m, material_density_kg_m3: c.material_density_kg_m3, damping_ratio: c.damping_ratio }
+}
+
+/// Drum.
+pub fn drum(d: &DrumSpec) -> Drum {
+    Drum { core_diameter_m: d.core_diameter_m, width_m: d.width_m, empty_inertia_kg_m2: d.empty_inertia_kg_m2, cable_capacity_m: d.cable_capacity_m }
+}
+
+/// Crane geometry.
+pub fn crane(c: &CraneSpec) -> Crane {
+    Crane { d1_m: c.pedestal_height_m, a2_m: c.boom_length_m, a3_m: c.jib_length_m, q1_rad: c.slew_deg.to_radians(), q2_rad: c.boom_angle_deg.to_radians(), q3_rad: c.jib_angle_deg.to_radians() }
+}
+
+/// Static quantities of one design on one load case.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OperatingPoint {
+    /// Cable metres per actuator unit i (5.5): the sheave ratio, or D_dr/2.
+    pub ratio: f64,
+    pub span: CableSpan,
+    pub drum: Option<DrumState>,
+    pub load: Load,
+    /// M_tot of (2.7), kg.
+    pub load_end_mass_kg: f64,
+    /// Submerged weight of load plus lower half cable, N.
+    pub load_weight_n: f64,
+    pub top_mass_kg: f64,
+    pub cable_gravity_m_s2: f64,
+    /// Static tension at the tip, N.
+    pub static_tension_n: f64,
+    pub static_stretch_m: f64,
+    /// Static actuator force (N) or torque (N·m).
+    pub static_force: f64,
+    /// Static force over the chamber-1 displacement, Pa.
+    pub static_load_pressure_pa: f64,
+}
+
+/// The operating point; Err when the case does not fit the design (depth beyond the cable on
+/// the drum, too many layers).
+pub fn operating_point(d: &Design, c: &Case) -> Result<OperatingPoint, String> {
+    let cab = cable(&c.cable);
+    let depth = c.spec.depth_m;
+    let span = cab.span(depth);
+    let water = 1025.0;
+    let l = &c.load;
+    let load = Load {
+        mass_kg: l.mass_t * 1e3,
+        displaced_volume_m3: l.mass_t * 1e3 / l.density_kg_m3,
+        added_mass_kg: l.added_mass_t * 1e3,
+        drag_coefficient: l.drag_coefficient,
+        projected_area_m2: l.projected_area_m2,
+        water_density_kg_m3: water,
+    };
+    let cable_gravity = GRAVITY_M_S2 * (1.0 - water / cab.material_density_kg_m3);
+    let half = 0.5 * span.mass_kg; // (2.7), n = 2
+    let load_weight = load.submerged_weight_n() + half * cable_gravity;
+    let static_tension = load_weight;
+    let (ratio, drum_state, displacement) = match d.head.kind {
+        DesignKind::Translational => {
+            let cy = d.cylinder.as_ref().ok_or("no cylinder")?;
+            (cy.sheave_ratio, None, cylinder(cy, 0.0).area_piston_m2)
+        }
+        DesignKind::Rotational => {
+            let ds = d.drum.as_ref().ok_or("no drum")?;
+            let dr = drum(ds);
+            if depth > ds.cable_capacity_m {
+                return Err(format!("depth {depth} m is longer than the {} m of cable on the drum", ds.cable_capacity_m));
+            }
+            let full = dr.state(&cab, ds.cable_capacity_m);
+            if full.layers as u64 > ds.max_layers {
+                return Err(format!("{} m of {} mm cable needs {} layers, more than max_layers = {}", ds.cable_capacity_m, c.cable.diameter_mm, full.layers, ds.max_layers));
+            }
+            let st = dr.state(&cab, ds.cable_capacity_m - depth);
+            (0.5 * st.effective_diameter_m, Some(st), motor(d.motor.as_ref().ok_or("no motor")?, 0.0).displacement_m3_per_rad)
+        }
+    };
+    let static_force = ratio * (static_tension + half * cable_gravity);
+    Ok(OperatingPoint {
+        ratio,
+        span,
+        drum: drum_state,
+        load,
+        load_end_mass_kg: load.mass_kg + load.added_mass_kg + half,
+        load_weight_n: load_weight,
+        top_mass_kg: half,
+        cable_gravity_m_s2: cable_gravity,
+        static_tension_n: static_tension,
+        static_stretch_m: static_tension / span.stiffness_n_per_m,
+        static_force,
+        static_load_pressure_pa: static_force / displacement,
+    })
+}
+
+/// Controller.
+pub fn controller(c: &ControllerSpec) -> Controller {
+    Controller {
+        kp_v_per_m: c.kp_v_per_m,
+        kd_v_s_per_m: c.kd_v_s_per_m,
+        feedforward: c.feedforward,
+        tension: if c.tension_feedback { Some(TensionFeedback { gain: c.tension_gain, leak_time_s: c.tension_leak_time_s }) } else { None },
+    }
+}
+
+/// Vessel motion of the study.
+pub fn vessel_motion(study: &Study) -> Box<dyn VesselMotion> {
+    let Some(sea) = &study.sea else { return Box::new(Calm) };
+    let seed = study.simulation.seed;
+    let spectral = |kind: SeaKind, hs: f64, tp: f64| match kind {
+        SeaKind::PiersonMoskowitz => Spectrum::PiersonMoskowitz { hs_m: hs, tp_s: tp },
+        _ => Spectrum::Jonswap { hs_m: hs, tp_s: tp, gamma: sea.gamma },
+    };
+    match sea.kind {
+        SeaKind::Calm => Box::new(Calm),
+        SeaKind::MruFile => Box::new(study.mru.clone().expect("checked at load")),
+        SeaKind::Regular => {
+            let w = 2.0 * PI / sea.period_s.unwrap_or(1.0);
+            let h = Harmonics { amplitude: vec![sea.amplitude_m.unwrap_or(0.0)], omega_rad_s: vec![w], phase_rad: vec![-0.5 * PI] };
+            Box::new(SpectralSea { heave: h, roll: Harmonics::none(), pitch: Harmonics::none() })
+        }
+        SeaKind::Jonswap | SeaKind::PiersonMoskowitz => {
+            let (hs, tp) = (sea.hs_m.unwrap_or(1.0), sea.tp_s.unwrap_or(8.0));
+            let n = sea.components as usize;
+            let s = spectral(sea.kind, hs, tp);
+            let (lo0, hi0) = s.default_band_rad_s();
+            let (lo, hi) = (sea.omega_min_rad_s.unwrap_or(lo0), sea.omega_max_rad_s.unwrap_or(hi0));
+            let heave = Harmonics::from_spectrum(&s, n, lo, hi, 1.0, seed);
+            // roll and pitch: the wave spectrum shape at their own T_p, scaled so that twice the
+            // standard deviation is the significant amplitude, independent phases
+            let angular = |amp_deg: f64, tp_own: Option<f64>, salt: u64| {
+                if amp_deg <= 0.0 {
+                    return Harmonics::none();
+                }
+                let sp = spectral(sea.kind, hs, tp_own.unwrap_or(tp));
+                let (lo, hi) = sp.default_band_rad_s();
+                let unit = Harmonics::from_spectrum(&sp, n, lo, hi, 1.0, seed.wrapping_add(salt));
+                let scale = amp_deg.to_radians() / (2.0 * unit.variance().sqrt());
+                Harmonics::from_spectrum(&sp, n, lo, hi, scale, seed.wrapping_add(salt))
+            };
+            let roll = angular(sea.roll_significant_amplitude_deg, sea.roll_tp_s, 0x5EED_0001);
+            let pitch = angular(sea.pitch_significant_amplitude_deg, sea.pitch_tp_s, 0x5EED_0002);
+            Box::new(SpectralSea { heave, roll, pitch })
+        }
+    }
+}
+
+/// Crane-tip motion table of the study.
+pub fn tip_table(study: &Study, duration_s: f64) -> Arc<TipTable> {
+    let motion = vessel_motion(study);
+    Arc::new(TipTable::new(&crane(&study.crane), motion.as_ref(), duration_s, study.simulation.tip_table_step_s))
+}
+
+/// Run settings of the study.
+pub fn run_settings(study: &Study, duration_s: f64) -> RunSettings {
+    let s = &study.simulation;
+    RunSettings {
+        duration_s,
+        step_s: s.step_s,
+        output_interval_s: s.output_interval_s,
+        checks: StepCheck { max_pressure_pa: s.max_pressure_bar * 1e5, max_load_error_m: s.max_load_error_m, max_cable_speed_m_s: s.max_cable_speed_m_s },
+    }
+}
+
+/// An assembled heave system of either kind.
+#[derive(Clone)]
+pub enum AnySystem {
+    Translational(HeaveSystem<Cylinder>),
+    Rotational(HeaveSystem<Motor>),
+}
+
+fn assemble<A: crate::hydraulics::Actuator>(kind: SystemKind, actuator: A, d: &Design, op: &OperatingPoint, tip: Arc<TipTable>, extra_inertia: f64) -> HeaveSystem<A> {
+    let fl = fluid(&d.fluid);
+    let va = valve(&d.valve, &fl);
+    let (ps, pt) = (d.supply.supply_pressure_bar * 1e5, d.supply.tank_pressure_bar * 1e5);
+    let (a1, a2) = (actuator.displacement_1(), actuator.displacement_2());
+    let inverse = InverseValve::new(va.flow_coefficient, a1, a2, ps, pt, op.static_force, d.controller.volumetric_efficiency);
+    let q0 = actuator.initial_position();
+    HeaveSystem {
+        kind,
+        actuator,
+        valve: va,
+        fluid: fl,
+        supply_pa: ps,
+        tank_pa: pt,
+        pump_efficiency: d.supply.pump_efficiency,
+        relief: relief(&d.supply),
+        controller: controller(&d.controller),
+        inverse,
+        ratio: op.ratio,
+        extra_inertia,
+        span: op.span,
+        load: op.load,
+        load_end_mass_kg: op.load_end_mass_kg,
+        load_weight_n: op.load_weight_n,
+        top_mass_kg: op.top_mass_kg,
+        cable_gravity_m_s2: op.cable_gravity_m_s2,
+        static_tension_n: op.static_tension_n,
+        static_stretch_m: op.static_stretch_m,
+        q0,
+        tip,
+    }
+}
+
+/// The system of design `d` on case `c`.
+pub fn system(d: &Design, c: &Case, tip: Arc<TipTable>) -> Result<AnySystem, String> {
+    let op = operating_point(d, c)?;
+    Ok(match d.head.kind {
+        DesignKind::Translational => AnySystem::Translational(assemble(SystemKind::Translational, cylinder(d.cylinder.as_ref().unwrap(), 0.0), d, &op, tip, 0.0)),
+        DesignKind::Rotational => {
+            let drum_inertia = op.drum.map_or(0.0, |s| s.inertia_kg_m2);
+            AnySystem::Rotational(assemble(SystemKind::Rotational, motor(d.motor.as_ref().unwrap(), 0.0), d, &op, tip, drum_inertia))
+        }
+    })
+}
+
+/// An assembled rig of either kind.
+#[derive(Clone)]
+pub enum AnyRig {
+    Cylinder(Rig<Cylinder>),
+    Motor(Rig<Motor>),
+}
+
+fn signal(c: &RigControlSpec) -> Signal {
+    match c.signal {
+        SignalKind::Constant => Signal::Constant(c.initial),
+        SignalKind::Step => Signal::Step { time_s: c.start_s, initial: c.initial, final_value: c.final_value },
+        SignalKind::Sine => Signal::Sine { offset: c.initial, amplitude: c.amplitude, frequency_hz: c.frequency_hz, start_s: c.start_s },
+        SignalKind::Chirp => Signal::Chirp { offset: c.initial, amplitude: c.amplitude, f0_hz: c.frequency_hz, f1_hz: c.end_frequency_hz, duration_s: c.sweep_s },
+    }
+}
+
+/// The rig `r`.
+pub fn rig(r: &RigDef) -> AnyRig {
+    let fl = fluid(&r.fluid);
+    let va = valve(&r.valve, &fl);
+    let (ps, pt) = (r.supply.supply_pressure_bar * 1e5, r.supply.tank_pressure_bar * 1e5);
+    let s = signal(&r.control);
+    let control = match r.control.mode {
+        RigMode::OpenLoop => RigControl::OpenLoop(s),
+        RigMode::Position => RigControl::Position { kp: r.control.kp, kd: r.control.kd, reference: s },
+        RigMode::Speed => RigControl::Speed { kp: r.control.kp, reference: s },
+    };
+    let l = &r.load;
+    macro_rules! make {
+        ($act:expr, $inertia:expr, $damp:expr, $stiff:expr, $force:expr, $names:expr) => {{
+            let act = $act;
+            let p0 = match &r.head.initial_pressure_bar {
+                Some(v) => (v[0] * 1e5, v[1] * 1e5),
+                None => Rig::centred_pressures(&act, ps, pt, $force),
+            };
+            Rig { actuator: act, valve: va, fluid: fl, supply_pa: ps, tank_pa: pt, pump_efficiency: r.supply.pump_efficiency, relief: relief(&r.supply), load_inertia: $inertia, load_damping: $damp, load_stiffness: $stiff, load_force: $force, control, initial_pressures_pa: p0, position_names: $names }
+        }};
+    }
+    match r.head.kind {
+        RigKind::Cylinder => AnyRig::Cylinder(make!(cylinder(r.cylinder.as_ref().unwrap(), 0.0), l.mass_kg, l.damping_n_s_per_m, l.stiffness_n_per_m, l.force_n, ("piston_position_m", "piston_velocity_m_s"))),
+        RigKind::Motor => AnyRig::Motor(make!(motor(r.motor.as_ref().unwrap(), 0.0), l.inertia_kg_m2, l.damping_n_m_s_per_rad, l.stiffness_n_m_per_rad, l.torque_n_m, ("shaft_angle_rad", "shaft_speed_rad_s"))),
+    }
+}

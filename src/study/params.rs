@@ -1,0 +1,218 @@
+//! Study-file parameters declared once: key, unit, description, default and allowed range.
+//!
+//! [`params!`] turns one declaration into (1) a serde table that rejects unknown keys, with every
+//! key optional at parse time, (2) a resolved struct with plain values, built by `resolve`, which
+//! fills defaults and reports a missing or impossible value with its key path, and (3) a
+//! documentation table from which the study-file reference is generated.
+
+use std::fmt;
+
+/// An allowed range for a value.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Check {
+    /// > 0.
+    Positive,
+    /// ≥ 0.
+    NonNegative,
+    /// In [lo, hi].
+    Range(f64, f64),
+    /// In (lo, hi].
+    AboveUpTo(f64, f64),
+}
+
+impl fmt::Display for Check {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Check::Positive => write!(f, "> 0"),
+            Check::NonNegative => write!(f, "≥ 0"),
+            Check::Range(a, b) => write!(f, "{a} … {b}"),
+            Check::AboveUpTo(a, b) => write!(f, "> {a} and ≤ {b}"),
+        }
+    }
+}
+
+impl Check {
+    fn admits(&self, v: f64) -> bool {
+        v.is_finite()
+            && match *self {
+                Check::Positive => v > 0.0,
+                Check::NonNegative => v >= 0.0,
+                Check::Range(a, b) => v >= a && v <= b,
+                Check::AboveUpTo(a, b) => v > a && v <= b,
+            }
+    }
+}
+
+/// Values a [`Check`] can be applied to.
+pub trait Checkable {
+    /// Err with a message when `self` is outside `c`.
+    fn check(&self, c: Check) -> Result<(), String>;
+}
+
+impl Checkable for f64 {
+    fn check(&self, c: Check) -> Result<(), String> {
+        if c.admits(*self) { Ok(()) } else { Err(format!("{self} is not allowed; allowed: {c}")) }
+    }
+}
+impl Checkable for Option<f64> {
+    fn check(&self, c: Check) -> Result<(), String> {
+        self.map_or(Ok(()), |v| v.check(c))
+    }
+}
+impl Checkable for u64 {
+    fn check(&self, c: Check) -> Result<(), String> {
+        (*self as f64).check(c)
+    }
+}
+impl Checkable for Vec<f64> {
+    fn check(&self, c: Check) -> Result<(), String> {
+        self.iter().try_for_each(|v| v.check(c))
+    }
+}
+
+/// Documentation of one key.
+#[derive(Debug, Clone, Copy)]
+pub struct ParamDoc {
+    pub key: &'static str,
+    pub unit: &'static str,
+    pub doc: &'static str,
+    /// Default as written in the declaration; `None` when the key is required.
+    pub default: Option<&'static str>,
+    pub check: Option<Check>,
+}
+
+/// Documentation of one table.
+#[derive(Debug, Clone, Copy)]
+pub struct TableDoc {
+    /// Where the table sits in a study file, e.g. `design.valve`.
+    pub table: &'static str,
+    pub doc: &'static str,
+    pub params: &'static [ParamDoc],
+}
+
+/// A study-file error: the key path and what is wrong.
+#[derive(Debug, Clone, PartialEq)]
+pub struct KeyError {
+    pub key: String,
+    pub message: String,
+}
+
+impl KeyError {
+    pub fn new(key: impl Into<String>, message: impl Into<String>) -> Self {
+        KeyError { key: key.into(), message: message.into() }
+    }
+}
+
+/// Declares a parameter table; see the module documentation.
+#[macro_export]
+macro_rules! params {
+    (
+        $(#[doc = $sdoc:literal])*
+        pub struct $name:ident / $raw:ident ($table:literal) {
+            $( $(#[doc = $fdoc:literal])* $field:ident : $ty:ty [$unit:literal] $( = $default:expr )? $( , check $check:expr )? ; )*
+        }
+    ) => {
+        /// Raw study-file table (every key optional at parse time).
+        #[derive(Debug, Clone, Default, PartialEq, serde::Deserialize, serde::Serialize)]
+        #[serde(deny_unknown_fields)]
+        pub struct $raw {
+            $( #[serde(default, skip_serializing_if = "Option::is_none")] pub $field: Option<$ty>, )*
+        }
+
+        $(#[doc = $sdoc])*
+        #[derive(Debug, Clone, PartialEq)]
+        pub struct $name {
+            $( $(#[doc = $fdoc])* #[doc = concat!("Unit: ", $unit, ".")] pub $field: $ty, )*
+        }
+
+        impl $raw {
+            /// Fills defaults and checks ranges; `path` is this table's key path.
+            #[allow(unused_variables)]
+            pub fn resolve(&self, path: &str) -> Result<$name, $crate::study::params::KeyError> {
+                #[allow(unused_imports)]
+                use $crate::study::params::Checkable as _;
+                Ok($name { $( $field: {
+                    let key = if path.is_empty() { stringify!($field).to_string() } else { format!("{}.{}", path, stringify!($field)) };
+                    let v: Option<$ty> = self.$field.clone().or_else(|| $crate::params!(@default $ty $(, $default)?));
+                    let v = v.ok_or_else(|| $crate::study::params::KeyError::new(key.clone(), format!("missing value ({})", $unit)))?;
+                    $( v.check($check).map_err(|m| $crate::study::params::KeyError::new(key.clone(), m))?; )?
+                    v
+                }, )* })
+            }
+        }
+
+        impl $name {
+            /// Reference documentation of this table.
+            pub const DOC: $crate::study::params::TableDoc = $crate::study::params::TableDoc {
+                table: $table,
+                doc: concat!($($sdoc),*),
+                params: &[ $( $crate::study::params::ParamDoc {
+                    key: stringify!($field),
+                    unit: $unit,
+                    doc: concat!($($fdoc),*),
+                    default: $crate::params!(@defstr $($default)?),
+                    check: $crate::params!(@check $($check)?),
+                } ),* ],
+            };
+        }
+    };
+    (@default $ty:ty) => { None };
+    (@default $ty:ty, $d:expr) => { Some(<$ty>::from($d)) };
+    (@defstr) => { None };
+    (@defstr $d:expr) => { Some(stringify!($d)) };
+    (@check) => { None };
+    (@check $c:expr) => { Some($c) };
+}
+
+/// Markdown reference of the given tables.
+pub fn reference_markdown(tables: &[TableDoc]) -> String {
+    let mut s = String::new();
+    for t in tables {
+        s.push_str(&format!("### `[{}]`\n\n{}\n\n", t.table, t.doc.trim()));
+        s.push_str("| key | unit | default | allowed | meaning |\n| --- | --- | --- | --- | --- |\n");
+        for p in t.params {
+            let def = match p.default {
+                None => "required".to_string(),
+                Some("None") => "unset".to_string(),
+                Some(d) => format!("`{}`", d.trim_matches('"')),
+            };
+            let chk = p.check.map(|c| c.to_string()).unwrap_or_default();
+            s.push_str(&format!("| `{}` | {} | {} | {} | {} |\n", p.key, p.unit, def, chk, p.doc.trim().replace('\n', " ")));
+        }
+        s.push('\n');
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::params;
+
+    params! {
+        /// A test table.
+        pub struct Demo / RawDemo ("demo") {
+            /// Needed.
+            length_m: f64 ["m"], check super::Check::Positive;
+            /// Has a default.
+            count: u64 ["-"] = 3u64;
+            /// Optional.
+            extra_bar: Option<f64> ["bar"] = None, check super::Check::NonNegative;
+        }
+    }
+
+    #[test]
+    fn missing_unknown_and_out_of_range_keys_are_reported() {
+        let r: RawDemo = toml::from_str("length_m = 2.0").unwrap();
+        let d = r.resolve("x").unwrap();
+        assert_eq!((d.length_m, d.count, d.extra_bar), (2.0, 3, None));
+        let e = RawDemo::default().resolve("x").unwrap_err();
+        assert_eq!(e.key, "x.length_m");
+        let r: RawDemo = toml::from_str("length_m = -1.0").unwrap();
+        assert!(r.resolve("x").unwrap_err().message.contains("> 0"));
+        assert!(toml::from_str::<RawDemo>("length_ft = 1.0").is_err());
+        let r: RawDemo = toml::from_str("length_m = 1.0\nextra_bar = -2.0").unwrap();
+        assert_eq!(r.resolve("x").unwrap_err().key, "x.extra_bar");
+        assert_eq!(Demo::DOC.params.len(), 3);
+        assert!(super::reference_markdown(&[Demo::DOC]).contains("| `length_m` | m | required | > 0 | Needed. |"));
+    }
+}

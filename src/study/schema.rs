@@ -1,0 +1,514 @@
+//! The study-file tables. Units are in the key names; `resolve` fills defaults and checks
+//! ranges. Cross-table rules live in `validate`.
+
+use super::params::Check::*;
+use crate::params;
+use serde::{Deserialize, Serialize};
+
+/// Actuation of a design.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum DesignKind {
+    /// Cylinder with sheaves (section 3.1).
+    Translational,
+    /// Motor on the drum (section 3.4).
+    Rotational,
+}
+
+/// Source of vessel motion.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SeaKind {
+    Jonswap,
+    PiersonMoskowitz,
+    /// One sine of `amplitude_m` and `period_s` (for checks).
+    Regular,
+    /// Measured MRU record (`file`).
+    MruFile,
+    /// No motion.
+    Calm,
+}
+
+/// Rig actuator.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum RigKind {
+    Cylinder,
+    Motor,
+}
+
+/// Rig drive.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum RigMode {
+    OpenLoop,
+    Position,
+    Speed,
+}
+
+/// Test-signal shape.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SignalKind {
+    Constant,
+    Step,
+    Sine,
+    Chirp,
+}
+
+/// A study task.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Task {
+    Simulate,
+    Inspect,
+}
+
+params! {
+    /// Study identity and the tasks `heavecomp run` performs.
+    pub struct StudyMeta / RawStudyMeta ("study") {
+        /// Human-readable name.
+        name: String ["-"];
+        /// What the study is for, and where its numbers come from.
+        description: String ["-"] = "";
+        /// Tasks run by `heavecomp run`: `simulate`, `inspect`.
+        tasks: Vec<Task> ["-"] = vec![Task::Simulate, Task::Inspect];
+    }
+}
+
+params! {
+    /// Time span, integration and output settings.
+    pub struct Simulation / RawSimulation ("simulation") {
+        /// Simulated time.
+        duration_s: f64 ["s"], check Positive;
+        /// Fixed RK4 integration step.
+        step_s: f64 ["s"] = 1e-4, check AboveUpTo(0.0, 1e-2);
+        /// Interval between rows of `timeseries.csv` (a multiple of the step).
+        output_interval_s: f64 ["s"] = 0.05, check Positive;
+        /// Seed of the sea-state realisation.
+        seed: u64 ["-"] = 1u64;
+        /// Grid on which the crane-tip motion is tabulated for the inner loop.
+        tip_table_step_s: f64 ["s"] = 0.01, check AboveUpTo(0.0, 0.05);
+        /// A load excursion beyond this ends the run as unstable.
+        max_load_error_m: f64 ["m"] = 20.0, check Positive;
+        /// A chamber pressure beyond this ends the run as unstable (absolute).
+        max_pressure_bar: f64 ["bar"] = 2000.0, check Positive;
+        /// A cable speed at the actuator beyond this ends the run as unstable.
+        max_cable_speed_m_s: f64 ["m/s"] = 20.0, check Positive;
+    }
+}
+
+params! {
+    /// Sea state or measured vessel motion (section 1.5). The MRU sits at the crane base and its
+    /// heave is the wave elevation (the report neglects the vessel's response).
+    pub struct Sea / RawSea ("sea") {
+        /// `jonswap`, `pierson-moskowitz`, `regular`, `mru-file` or `calm`.
+        kind: SeaKind ["-"];
+        /// Significant wave height H_s (spectral kinds).
+        hs_m: Option<f64> ["m"] = None, check Positive;
+        /// Peak period T_p (spectral kinds).
+        tp_s: Option<f64> ["s"] = None, check Positive;
+        /// JONSWAP peak enhancement γ.
+        gamma: f64 ["-"] = 3.3, check Range(1.0, 10.0);
+        /// Number of harmonic components (figure 2 uses 38).
+        components: u64 ["-"] = 38u64, check Range(1.0, 10000.0);
+        /// Lower edge of the frequency band (default 0.4 ω_p).
+        omega_min_rad_s: Option<f64> ["rad/s"] = None, check Positive;
+        /// Upper edge of the frequency band (default 4 ω_p).
+        omega_max_rad_s: Option<f64> ["rad/s"] = None, check Positive;
+        /// Significant roll amplitude (twice the standard deviation); 0 for none.
+        roll_significant_amplitude_deg: f64 ["deg"] = 0.0, check Range(0.0, 30.0);
+        /// Peak period of the roll spectrum (default: the wave T_p).
+        roll_tp_s: Option<f64> ["s"] = None, check Positive;
+        /// Significant pitch amplitude; 0 for none.
+        pitch_significant_amplitude_deg: f64 ["deg"] = 0.0, check Range(0.0, 30.0);
+        /// Peak period of the pitch spectrum (default: the wave T_p).
+        pitch_tp_s: Option<f64> ["s"] = None, check Positive;
+        /// Amplitude of a `regular` wave.
+        amplitude_m: Option<f64> ["m"] = None, check Positive;
+        /// Period of a `regular` wave.
+        period_s: Option<f64> ["s"] = None, check Positive;
+        /// MRU record for `mru-file`, relative to the study file (columns in the README).
+        file: Option<String> ["path"] = None;
+        /// Sea-water density.
+        water_density_kg_m3: f64 ["kg/m³"] = 1025.0, check Range(900.0, 1100.0);
+    }
+}
+
+params! {
+    /// Rigid knuckle-boom crane, Denavit–Hartenberg parameters of table 1. The MRU is at its base.
+    pub struct CraneSpec / RawCrane ("crane") {
+        /// d₁: pedestal height.
+        pedestal_height_m: f64 ["m"] = 3.0, check NonNegative;
+        /// a₂: boom length.
+        boom_length_m: f64 ["m"] = 15.0, check NonNegative;
+        /// a₃: jib length.
+        jib_length_m: f64 ["m"] = 12.0, check NonNegative;
+        /// q₁: slew angle from the vessel's x axis (90: over the side).
+        slew_deg: f64 ["deg"] = 90.0, check Range(-360.0, 360.0);
+        /// q₂: boom angle above horizontal.
+        boom_angle_deg: f64 ["deg"] = 45.0, check Range(-90.0, 90.0);
+        /// q₃: jib angle relative to the boom.
+        jib_angle_deg: f64 ["deg"] = -60.0, check Range(-180.0, 180.0);
+    }
+}
+
+params! {
+    /// Hoisting cable (section 2.1).
+    pub struct CableSpec / RawCable ("cable") {
+        /// Nominal diameter d_c.
+        diameter_mm: f64 ["mm"], check Positive;
+        /// Axial stiffness E·A_c.
+        axial_stiffness_mn: f64 ["MN"], check Positive;
+        /// Mass per metre ρ·A_c.
+        linear_mass_kg_per_m: f64 ["kg/m"], check Positive;
+        /// Density of the cable material (buoyancy).
+        material_density_kg_m3: f64 ["kg/m³"] = 7850.0, check Range(1000.0, 20000.0);
+        /// Damping ratio ζ of (2.2).
+        damping_ratio: f64 ["-"] = 0.1, check Range(0.0, 2.0);
+    }
+}
+
+params! {
+    /// Load at the end of the cable (section 2.2).
+    pub struct LoadSpec / RawLoad ("case.load") {
+        /// Dry mass M_l.
+        mass_t: f64 ["t"], check Positive;
+        /// Mean density of the load (sets its displaced volume and buoyancy).
+        density_kg_m3: f64 ["kg/m³"] = 7850.0, check Range(1030.0, 20000.0);
+        /// Hydrodynamic added mass m_a (2.7).
+        added_mass_t: f64 ["t"] = 0.0, check NonNegative;
+        /// Drag coefficient C_d (2.8).
+        drag_coefficient: f64 ["-"] = 1.0, check NonNegative;
+        /// Projected area A_f (2.8).
+        projected_area_m2: f64 ["m²"] = 4.0, check NonNegative;
+    }
+}
+
+params! {
+    /// A load case: operating depth and the load on the cable.
+    pub struct CaseSpec / RawCaseHead ("case") {
+        /// Name used for output folders.
+        name: String ["-"];
+        /// Operating depth: unstretched cable length below the crane tip L_c.
+        depth_m: f64 ["m"], check Positive;
+    }
+}
+
+params! {
+    /// Constant-pressure supply, tank and relief valves.
+    pub struct SupplySpec / RawSupply ("design.supply") {
+        /// Supply pressure p_s (absolute).
+        supply_pressure_bar: f64 ["bar"], check AboveUpTo(1.0, 1000.0);
+        /// Tank pressure p_t (absolute).
+        tank_pressure_bar: f64 ["bar"] = 1.0, check Range(0.0, 50.0);
+        /// Overall pump efficiency η in p_s q_P/η.
+        pump_efficiency: f64 ["-"] = 0.9, check AboveUpTo(0.0, 1.0);
+        /// Relief-valve cracking pressure on each actuator line (absolute; default 1.15 p_s).
+        relief_pressure_bar: Option<f64> ["bar"] = None, check Positive;
+        /// Relief flow at 10 % over the cracking pressure.
+        relief_rated_flow_lpm: f64 ["L/min"] = 1000.0, check Positive;
+    }
+}
+
+params! {
+    /// Hydraulic oil.
+    pub struct FluidSpec / RawFluid ("design.fluid") {
+        /// Effective bulk modulus β.
+        bulk_modulus_mpa: f64 ["MPa"] = 1400.0, check Positive;
+        /// Density ρ.
+        density_kg_m3: f64 ["kg/m³"] = 870.0, check Range(500.0, 1500.0);
+        /// Below this absolute pressure released air softens the oil (β → 0 at 0 bar).
+        air_release_pressure_bar: f64 ["bar"] = 3.0, check Positive;
+    }
+}
+
+params! {
+    /// Four-way proportional valve (sections 3.1–3.2). Give either the catalogue rating
+    /// (`rated_flow_lpm` at `rated_pressure_drop_bar` per metering edge) or the geometry
+    /// (`discharge_coefficient`, `area_gradient_mm`, `spool_stroke_mm`).
+    pub struct ValveSpec / RawValve ("design.valve") {
+        /// Flow through one metering edge at full opening and the rated pressure drop.
+        rated_flow_lpm: Option<f64> ["L/min"] = None, check Positive;
+        /// Pressure drop per metering edge at which `rated_flow_lpm` is rated.
+        rated_pressure_drop_bar: Option<f64> ["bar"] = None, check Positive;
+        /// Discharge coefficient C_d (3.2).
+        discharge_coefficient: Option<f64> ["-"] = None, check AboveUpTo(0.0, 1.0);
+        /// Flow-area gradient b = A_v/x_v (3.9).
+        area_gradient_mm: Option<f64> ["mm"] = None, check Positive;
+        /// Spool stroke x_v,max at ±10 V.
+        spool_stroke_mm: Option<f64> ["mm"] = None, check Positive;
+        /// Overlap in percent of the stroke (negative: underlap).
+        overlap_percent: f64 ["%"] = 0.0, check Range(-20.0, 20.0);
+        /// Laminar leakage of each metering edge (K_c of 3.14 at centre).
+        leakage_lpm_per_bar: f64 ["L/min/bar"] = 0.0, check NonNegative;
+        /// Spool natural frequency (bandwidth).
+        spool_natural_frequency_hz: f64 ["Hz"] = 30.0, check Positive;
+        /// Spool damping ratio.
+        spool_damping_ratio: f64 ["-"] = 0.8, check Positive;
+        /// Pressure drop below which the orifice law is blended to laminar.
+        laminar_transition_bar: f64 ["bar"] = 0.1, check Positive;
+        /// Check valve in the supply line (no back-flow into the pump).
+        supply_check_valve: bool ["-"] = true;
+    }
+}
+
+params! {
+    /// Asymmetric double-acting cylinder with sheaves (sections 3.1–3.2).
+    pub struct CylinderSpec / RawCylinder ("design.cylinder") {
+        /// Piston diameter D.
+        bore_mm: f64 ["mm"], check Positive;
+        /// Rod diameter (rod side, chamber 2).
+        rod_mm: f64 ["mm"], check NonNegative;
+        /// Second rod through chamber 1, for a double-rod cylinder; unset: single rod.
+        second_rod_mm: Option<f64> ["mm"] = None, check NonNegative;
+        /// Stroke.
+        stroke_m: f64 ["m"], check Positive;
+        /// Dead volume of the piston-side chamber at full retraction, lines included.
+        dead_volume_piston_l: f64 ["L"] = 10.0, check Positive;
+        /// Dead volume of the rod-side chamber at full extension, lines included.
+        dead_volume_rod_l: f64 ["L"] = 10.0, check Positive;
+        /// Internal leakage C_im.
+        internal_leakage_lpm_per_bar: f64 ["L/min/bar"] = 0.0, check NonNegative;
+        /// External leakage C_em per chamber.
+        external_leakage_lpm_per_bar: f64 ["L/min/bar"] = 0.0, check NonNegative;
+        /// Viscous friction B_p.
+        viscous_friction_kn_s_per_m: f64 ["kN·s/m"] = 10.0, check NonNegative;
+        /// Coulomb friction.
+        coulomb_friction_kn: f64 ["kN"] = 0.0, check NonNegative;
+        /// Mass of piston, rod and sheave block m_t.
+        moving_mass_kg: f64 ["kg"] = 1000.0, check Positive;
+        /// Cable length change per unit piston stroke (2 for the sheave arrangement of figure 6).
+        sheave_ratio: f64 ["-"] = 2.0, check Positive;
+        /// End-stop contact stiffness.
+        end_stop_stiffness_mn_per_m: f64 ["MN/m"] = 100.0, check Positive;
+        /// End-stop damping ratio (with the moving mass).
+        end_stop_damping_ratio: f64 ["-"] = 0.7, check NonNegative;
+    }
+}
+
+params! {
+    /// Hydraulic motor on the drum (section 3.4).
+    pub struct MotorSpec / RawMotor ("design.motor") {
+        /// Displacement D_m.
+        displacement_l_per_rad: f64 ["L/rad"], check Positive;
+        /// Oil volume on side A (motor half plus lines).
+        volume_a_l: f64 ["L"] = 10.0, check Positive;
+        /// Oil volume on side B.
+        volume_b_l: f64 ["L"] = 10.0, check Positive;
+        /// Internal (cross-port) leakage.
+        internal_leakage_lpm_per_bar: f64 ["L/min/bar"] = 0.0, check NonNegative;
+        /// External (drain) leakage per side.
+        external_leakage_lpm_per_bar: f64 ["L/min/bar"] = 0.0, check NonNegative;
+        /// Viscous friction B_m.
+        viscous_friction_knm_s_per_rad: f64 ["kN·m·s/rad"] = 0.0, check NonNegative;
+        /// Coulomb friction torque.
+        coulomb_friction_knm: f64 ["kN·m"] = 0.0, check NonNegative;
+        /// Motor rotors and gearing, referred to the drum shaft.
+        inertia_kg_m2: f64 ["kg·m²"] = 0.0, check NonNegative;
+    }
+}
+
+params! {
+    /// Winch drum (section 2.3).
+    pub struct DrumSpec / RawDrum ("design.drum") {
+        /// Core (empty) diameter d_D.
+        core_diameter_m: f64 ["m"], check Positive;
+        /// Width between flanges w_D.
+        width_m: f64 ["m"], check Positive;
+        /// Inertia of the empty drum J_d0.
+        empty_inertia_kg_m2: f64 ["kg·m²"], check Positive;
+        /// Cable spooled on the drum with nothing paid out.
+        cable_capacity_m: f64 ["m"], check Positive;
+        /// Largest number of layers the flanges allow.
+        max_layers: u64 ["-"] = 12u64, check Range(1.0, 100.0);
+    }
+}
+
+params! {
+    /// Controller (chapter 5): PD on the crane-tip error, feedforward, tension feedback.
+    pub struct ControllerSpec / RawController ("design.controller") {
+        /// Proportional gain on the crane-tip position error (5.1).
+        kp_v_per_m: f64 ["V/m"], check NonNegative;
+        /// Derivative gain on the crane-tip error rate (5.1).
+        kd_v_s_per_m: f64 ["V·s/m"] = 0.0, check NonNegative;
+        /// Velocity feedforward from the MRU through the inverse valve model (5.5–5.7).
+        feedforward: bool ["-"] = false;
+        /// Cable-tension feedback (5.8–5.9).
+        tension_feedback: bool ["-"] = false;
+        /// Multiplier on the actuator acceleration of (5.9).
+        tension_gain: f64 ["-"] = 1.0, check NonNegative;
+        /// Leak time constant of the tension loop's velocity integrator.
+        tension_leak_time_s: f64 ["s"] = 20.0, check Positive;
+        /// Volumetric efficiency η_v of (5.6).
+        volumetric_efficiency: f64 ["-"] = 1.0, check AboveUpTo(0.0, 1.0);
+    }
+}
+
+params! {
+    /// A design: its name and kind; hardware in the sub-tables.
+    pub struct DesignHead / RawDesignHead ("design") {
+        /// Name used for output folders.
+        name: String ["-"];
+        /// `translational` or `rotational`.
+        kind: DesignKind ["-"];
+    }
+}
+
+params! {
+    /// A component test rig; hardware in `[rig.supply]`, `[rig.fluid]`, `[rig.valve]` and
+    /// `[rig.cylinder]` or `[rig.motor]`.
+    pub struct RigHead / RawRigHead ("rig") {
+        /// Name used for the output folder.
+        name: String ["-"];
+        /// `cylinder` or `motor`.
+        kind: RigKind ["-"];
+        /// Simulated time (overrides `[simulation]`).
+        duration_s: Option<f64> ["s"] = None, check Positive;
+        /// Initial chamber pressures [p1, p2] (absolute; default: valve centred holding the load).
+        initial_pressure_bar: Option<Vec<f64>> ["bar"] = None;
+    }
+}
+
+params! {
+    /// What the rig actuator drives. Use the translational keys with a cylinder and the
+    /// rotational keys with a motor.
+    pub struct RigLoadSpec / RawRigLoad ("rig.load") {
+        /// Mass added to the cylinder's moving mass.
+        mass_kg: f64 ["kg"] = 0.0, check NonNegative;
+        /// Viscous damping on a cylinder.
+        damping_n_s_per_m: f64 ["N·s/m"] = 0.0, check NonNegative;
+        /// Spring to the start position, cylinder.
+        stiffness_n_per_m: f64 ["N/m"] = 0.0, check NonNegative;
+        /// Constant force opposing extension, F_L of (3.12).
+        force_n: f64 ["N"] = 0.0;
+        /// Inertia added to the motor's.
+        inertia_kg_m2: f64 ["kg·m²"] = 0.0, check NonNegative;
+        /// Viscous damping on a motor.
+        damping_n_m_s_per_rad: f64 ["N·m·s/rad"] = 0.0, check NonNegative;
+        /// Torsion spring to the start angle, motor.
+        stiffness_n_m_per_rad: f64 ["N·m/rad"] = 0.0, check NonNegative;
+        /// Constant torque opposing positive rotation, T_L of (3.26).
+        torque_n_m: f64 ["N·m"] = 0.0;
+    }
+}
+
+params! {
+    /// Rig drive: open-loop valve command or a P/PD position or speed loop, and its test signal.
+    /// Signal values are in V (open loop), m or rad (position), m/s or rad/s (speed).
+    pub struct RigControlSpec / RawRigControl ("rig.control") {
+        /// `open-loop`, `position` or `speed`.
+        mode: RigMode ["-"];
+        /// Loop gain (V per m or rad; V per m/s or rad/s).
+        kp: f64 ["V/unit"] = 0.0, check NonNegative;
+        /// Derivative gain of the position loop.
+        kd: f64 ["V·s/unit"] = 0.0, check NonNegative;
+        /// `constant`, `step`, `sine` or `chirp`.
+        signal: SignalKind ["-"];
+        /// Constant value, value before a step, or offset of a sine/chirp.
+        initial: f64 ["V or unit"] = 0.0;
+        /// Value after a step.
+        final_value: f64 ["V or unit"] = 0.0;
+        /// Time of a step; start of a sine.
+        start_s: f64 ["s"] = 0.0, check NonNegative;
+        /// Amplitude of a sine or chirp.
+        amplitude: f64 ["V or unit"] = 0.0;
+        /// Sine frequency; chirp start frequency.
+        frequency_hz: f64 ["Hz"] = 1.0, check Positive;
+        /// Chirp end frequency.
+        end_frequency_hz: f64 ["Hz"] = 10.0, check Positive;
+        /// Chirp sweep time.
+        sweep_s: f64 ["s"] = 10.0, check Positive;
+    }
+}
+
+/// A design entry with its sub-tables.
+#[derive(Debug, Clone, Default, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawDesign {
+    pub name: Option<String>,
+    pub kind: Option<DesignKind>,
+    /// Name of a design whose keys this one starts from (resolved before parsing).
+    #[serde(default, skip_serializing)]
+    pub based_on: Option<String>,
+    pub supply: Option<RawSupply>,
+    pub fluid: Option<RawFluid>,
+    pub valve: Option<RawValve>,
+    pub cylinder: Option<RawCylinder>,
+    pub motor: Option<RawMotor>,
+    pub drum: Option<RawDrum>,
+    pub controller: Option<RawController>,
+}
+
+/// A load-case entry.
+#[derive(Debug, Clone, Default, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawCase {
+    pub name: Option<String>,
+    pub depth_m: Option<f64>,
+    #[serde(default, skip_serializing)]
+    pub based_on: Option<String>,
+    pub load: Option<RawLoad>,
+    /// Overrides the study's `[cable]`.
+    pub cable: Option<RawCable>,
+}
+
+/// A rig entry.
+#[derive(Debug, Clone, Default, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawRig {
+    pub name: Option<String>,
+    pub kind: Option<RigKind>,
+    pub duration_s: Option<f64>,
+    pub initial_pressure_bar: Option<Vec<f64>>,
+    #[serde(default, skip_serializing)]
+    pub based_on: Option<String>,
+    pub supply: Option<RawSupply>,
+    pub fluid: Option<RawFluid>,
+    pub valve: Option<RawValve>,
+    pub cylinder: Option<RawCylinder>,
+    pub motor: Option<RawMotor>,
+    pub load: Option<RawRigLoad>,
+    pub control: Option<RawRigControl>,
+}
+
+/// A whole study file.
+#[derive(Debug, Clone, Default, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawStudy {
+    pub study: Option<RawStudyMeta>,
+    pub simulation: Option<RawSimulation>,
+    pub sea: Option<RawSea>,
+    pub crane: Option<RawCrane>,
+    pub cable: Option<RawCable>,
+    #[serde(default)]
+    pub design: Vec<RawDesign>,
+    #[serde(default)]
+    pub case: Vec<RawCase>,
+    #[serde(default)]
+    pub rig: Vec<RawRig>,
+}
+
+/// Every table, in the order of the reference.
+pub fn all_tables() -> Vec<super::params::TableDoc> {
+    vec![
+        StudyMeta::DOC,
+        Simulation::DOC,
+        Sea::DOC,
+        CraneSpec::DOC,
+        CableSpec::DOC,
+        CaseSpec::DOC,
+        LoadSpec::DOC,
+        DesignHead::DOC,
+        SupplySpec::DOC,
+        FluidSpec::DOC,
+        ValveSpec::DOC,
+        CylinderSpec::DOC,
+        MotorSpec::DOC,
+        DrumSpec::DOC,
+        ControllerSpec::DOC,
+        RigHead::DOC,
+        RigLoadSpec::DOC,
+        RigControlSpec::DOC,
+    ]
+}

@@ -1,0 +1,70 @@
+//! Energy bookkeeping: where the pump's energy went.
+//!
+//! Every dissipation is integrated as an extra state by the same integrator; stored energies
+//! are evaluated as functions of the state. The balance
+//! pump + vessel work = losses + oil compression + Δ(kinetic + elastic + potential)
+//! then closes to the integrator's accuracy, which checks that the equations of motion conserve
+//! energy (a missing or wrong-signed force shows up as a residual).
+
+use serde::Serialize;
+
+/// Stored mechanical energy, J.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Stored {
+    pub kinetic_j: f64,
+    pub elastic_j: f64,
+    pub potential_j: f64,
+}
+
+/// Energy over a run, J.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+pub struct EnergyBreakdown {
+    /// Hydraulic energy (p_s − p_t)∫q_P dt delivered by the pump.
+    pub pump_hydraulic_j: f64,
+    /// Pump shaft energy, hydraulic energy over the pump efficiency.
+    pub pump_shaft_j: f64,
+    /// Work done on the system by the moving crane tip.
+    pub vessel_work_j: f64,
+    pub valve_throttling_j: f64,
+    pub leakage_j: f64,
+    pub relief_j: f64,
+    pub friction_j: f64,
+    pub end_stop_j: f64,
+    pub cable_damping_j: f64,
+    pub load_drag_j: f64,
+    /// Energy put into oil compression, ∫(p − p_t)(V/β)ṗ dt over the chambers.
+    pub oil_compression_j: f64,
+    pub kinetic_change_j: f64,
+    pub elastic_change_j: f64,
+    pub potential_change_j: f64,
+}
+
+impl EnergyBreakdown {
+    /// Inputs minus everything accounted for, J.
+    pub fn residual_j(&self) -> f64 {
+        self.pump_hydraulic_j + self.vessel_work_j
+            - (self.valve_throttling_j
+                + self.leakage_j
+                + self.relief_j
+                + self.friction_j
+                + self.end_stop_j
+                + self.cable_damping_j
+                + self.load_drag_j
+                + self.oil_compression_j
+                + self.kinetic_change_j
+                + self.elastic_change_j
+                + self.potential_change_j)
+    }
+
+    /// Residual relative to the gross energy flow (pump energy plus the magnitude of the vessel
+    /// work and all losses), dimensionless.
+    pub fn closure_error_fraction(&self) -> f64 {
+        let gross = self.pump_hydraulic_j.abs()
+            + self.vessel_work_j.abs()
+            + self.valve_throttling_j.abs()
+            + self.leakage_j.abs()
+            + self.friction_j.abs()
+            + self.cable_damping_j.abs();
+        if gross > 0.0 { self.residual_j().abs() / gross } else { 0.0 }
+    }
+}

@@ -1,0 +1,388 @@
+//! Active heave compensation: a valve-controlled actuator paying cable out and in, the cable
+//! and the submerged load (chapters 2, 3 and 5). The translational system (cylinder, sheave
+//! ratio i = 2) and the rotational system (motor on the drum, i = D_dr/2) are this one model
+//! with a different [`Actuator`] and ratio.
+//!
+//! Vertical coordinates, up positive, earth frame. With q the actuator coordinate (hauling in
+//! for q̇ > 0) the cable paid out changes by −i·(q − q₀). The cable stretch is
+//! δ = δ₀ + z_tip − z_l + i(q − q₀), the tension F_c = k_c δ + b_c δ̇ (2.1–2.4). Half the cable
+//! mass hangs at the load (2.7); the other half, m_top, moves with the cable at the tip at
+//! velocity v_tip + i q̇ (earth frame), so the actuator feels its inertia i²·m_top and the tip's
+//! acceleration:
+//! (J + i² m_top) q̈ = F_hyd − F_fric + F_stop − i[F_c + m_top(g' + a_tip)]  (3.12/3.26 with
+//! the cable as load force) and M_tot ẍ_l = F_c − (F_g − F_b) − b_l(ẋ_l)ẋ_l  (2.6).
+
+use super::energy::{EnergyBreakdown, Stored};
+use super::stats::{Extremes, MinMaxRms};
+use super::{Plant, StepCheck};
+use serde_json::{Map, Value, json};
+use crate::control::{Controller, InverseValve, Measurements};
+use crate::crane::tip_table::TipTable;
+use crate::hydraulics::actuator::{chamber_rates, hydraulic_force};
+use crate::hydraulics::{Actuator, Fluid, Relief, Valve};
+use crate::mechanics::{CableSpan, Load};
+use crate::solver::OdeSystem;
+use std::sync::Arc;
+
+/// State layout.
+pub mod idx {
+    pub const Q: usize = 0;
+    pub const QD: usize = 1;
+    pub const P1: usize = 2;
+    pub const P2: usize = 3;
+    pub const ZL: usize = 4;
+    pub const VL: usize = 5;
+    pub const XS: usize = 6;
+    pub const XSD: usize = 7;
+    pub const W: usize = 8;
+    pub const E_PUMP: usize = 9;
+    pub const E_THROTTLE: usize = 10;
+    pub const E_LEAK: usize = 11;
+    pub const E_RELIEF: usize = 12;
+    pub const E_COMPRESS: usize = 13;
+    pub const E_FRICTION: usize = 14;
+    pub const E_STOP: usize = 15;
+    pub const E_CABLE: usize = 16;
+    pub const E_DRAG: usize = 17;
+    pub const E_VESSEL: usize = 18;
+    pub const N: usize = 19;
+}
+
+/// Which physical system this is (names the outputs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SystemKind {
+    Translational,
+    Rotational,
+}
+
+/// An assembled heave-compensation system.
+#[derive(Clone)]
+pub struct HeaveSystem<A: Actuator> {
+    pub kind: SystemKind,
+    pub actuator: A,
+    pub valve: Valve,
+    pub fluid: Fluid,
+    /// Supply pressure (absolute) in Pa.
+    pub supply_pa: f64,
+    /// Tank pressure (absolute) in Pa.
+    pub tank_pa: f64,
+    /// Pump overall efficiency η (shaft power = (p_s − p_t) q_P / η).
+    pub pump_efficiency: f64,
+    pub relief: Relief,
+    pub controller: Controller,
+    pub inverse: InverseValve,
+    /// Cable metres per actuator unit, i (5.5).
+    pub ratio: f64,
+    /// Extra inertia turning with the actuator (drum and wound cable), kg·m² (0 for a cylinder).
+    pub extra_inertia: f64,
+    pub span: CableSpan,
+    pub load: Load,
+    /// Mass at the load end M_tot (2.7), kg.
+    pub load_end_mass_kg: f64,
+    /// Submerged weight of load and lower half cable, N.
+    pub load_weight_n: f64,
+    /// Upper half of the cable mass, kg.
+    pub top_mass_kg: f64,
+    /// Submerged gravity of cable material g(1 − ρ_w/ρ_c), m/s².
+    pub cable_gravity_m_s2: f64,
+    /// Static tension at the tip, N.
+    pub static_tension_n: f64,
+    /// Static cable stretch δ₀, m.
+    pub static_stretch_m: f64,
+    /// Initial actuator position q₀.
+    pub q0: f64,
+    pub tip: Arc<TipTable>,
+}
+
+/// Signals at one evaluation point.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct HeaveProbe {
+    pub heave_m: f64,
+    pub tip_z_m: f64,
+    pub tip_error_m: f64,
+    pub load_error_m: f64,
+    pub tension_n: f64,
+    pub q1_m3_s: f64,
+    pub q2_m3_s: f64,
+    pub pump_flow_m3_s: f64,
+    pub valve_v: f64,
+    pub end_stop_contact: bool,
+    pub slack: bool,
+}
+
+impl<A: Actuator> HeaveSystem<A> {
+    /// Actuator inertia J (without the reflected cable), used by the tension loop (5.9).
+    pub fn actuator_inertia(&self) -> f64 {
+        self.actuator.inertia() + self.extra_inertia
+    }
+
+    /// Inertia on the actuator coordinate including the reflected top cable mass.
+    pub fn effective_inertia(&self) -> f64 {
+        self.actuator_inertia() + self.ratio * self.ratio * self.top_mass_kg
+    }
+
+    /// Static force (N or N·m) the actuator holds.
+    pub fn static_actuator_force(&self) -> f64 {
+        self.ratio * (self.static_tension_n + self.top_mass_kg * self.cable_gravity_m_s2)
+    }
+
+    /// Stored energies at (t, y).
+    pub fn stored(&self, t: f64, y: &[f64; idx::N]) -> Stored {
+        let tip = self.tip.at(t);
+        let i = self.ratio;
+        let dq = y[idx::Q] - self.q0;
+        let v_top = tip.v_m_s + i * y[idx::QD];
+        let stretch = self.static_stretch_m + tip.z_m - y[idx::ZL] + i * dq;
+        Stored {
+            kinetic_j: 0.5 * self.actuator_inertia() * y[idx::QD].powi(2) + 0.5 * self.top_mass_kg * v_top * v_top + 0.5 * self.load_end_mass_kg * y[idx::VL].powi(2),
+            elastic_j: self.span.elastic_energy_j(stretch) + self.actuator.end_stop(y[idx::Q], 0.0).energy_j,
+            potential_j: self.top_mass_kg * self.cable_gravity_m_s2 * (tip.z_m + i * dq) + self.load_weight_n * y[idx::ZL],
+        }
+    }
+}
+
+impl<A: Actuator> OdeSystem for HeaveSystem<A> {
+    type State = [f64; idx::N];
+    type Probe = HeaveProbe;
+
+    #[inline]
+    fn derivatives(&self, t: f64, y: &[f64; idx::N], dy: &mut [f64; idx::N], probe: Option<&mut HeaveProbe>) {
+        use idx::*;
+        let tip = self.tip.at(t);
+        let (q, qd, p1, p2) = (y[Q], y[QD], y[P1], y[P2]);
+        let (zl, vl) = (y[ZL], y[VL]);
+        let i = self.ratio;
+        let (ps, pt) = (self.supply_pa, self.tank_pa);
+        let dq = q - self.q0;
+
+        // cable and load (2.1–2.8)
+        let stretch = self.static_stretch_m + tip.z_m - zl + i * dq;
+        let stretch_rate = tip.v_m_s - vl + i * qd;
+        let tension = self.span.tension_n(stretch, stretch_rate);
+        let drag = self.load.drag_n(vl);
+        let al = (tension - self.load_weight_n - drag) / self.load_end_mass_kg;
+
+        // controller (5.1–5.9)
+        let meas = Measurements { tip_error_m: tip.z_m + i * dq, tip_error_rate_m_s: tip.v_m_s + i * qd, tip_velocity_m_s: tip.v_m_s, tension_velocity: y[W] };
+        let cmd = self.controller.command(&meas, i, &self.inverse);
+        let dw = self.controller.tension_rate(y[W], tension - self.static_tension_n, i, self.actuator_inertia());
+
+        // valve (3.2) and chambers (3.10–3.11, 3.25)
+        let xsdd = self.valve.spool_acceleration(cmd.valve_v, y[XS], y[XSD]);
+        let f = self.valve.flows(y[XS], ps, pt, p1, p2);
+        let (r1, r2) = (self.relief.flow(p1), self.relief.flow(p2));
+        let ch = chamber_rates(&self.actuator, &self.fluid, q, qd, p1, p2, pt, f.q_a - r1, f.q_b - r2);
+
+        // actuator (3.12, 3.26)
+        let fh = hydraulic_force(&self.actuator, p1, p2, pt);
+        let fric = self.actuator.friction(qd);
+        let stop = self.actuator.end_stop(q, qd);
+        let top_force = tension + self.top_mass_kg * (self.cable_gravity_m_s2 + tip.a_m_s2);
+        let qdd = (fh - fric + stop.force - i * top_force) / self.effective_inertia();
+
+        dy[Q] = qd;
+        dy[QD] = qdd;
+        dy[P1] = ch.dp1_pa_s;
+        dy[P2] = ch.dp2_pa_s;
+        dy[ZL] = vl;
+        dy[VL] = al;
+        dy[XS] = y[XSD];
+        dy[XSD] = xsdd;
+        dy[W] = dw;
+        dy[E_PUMP] = (ps - pt) * f.q_p;
+        dy[E_THROTTLE] = f.throttle_power_w;
+        dy[E_LEAK] = ch.leakage_power_w;
+        dy[E_RELIEF] = r1 * (p1 - pt) + r2 * (p2 - pt);
+        dy[E_COMPRESS] = ch.compression_power_w;
+        dy[E_FRICTION] = fric * qd;
+        dy[E_STOP] = stop.damping_power_w;
+        dy[E_CABLE] = self.span.damping_power_w(stretch, stretch_rate);
+        dy[E_DRAG] = drag * vl;
+        dy[E_VESSEL] = tip.v_m_s * top_force;
+
+        if let Some(p) = probe {
+            *p = HeaveProbe {
+                heave_m: tip.heave_m,
+                tip_z_m: tip.z_m,
+                tip_error_m: meas.tip_error_m,
+                load_error_m: zl,
+                tension_n: tension,
+                q1_m3_s: f.q_a,
+                q2_m3_s: f.q_b,
+                pump_flow_m3_s: f.q_p,
+                valve_v: cmd.valve_v,
+                end_stop_contact: stop.contact,
+                slack: stretch <= 0.0,
+            };
+        }
+    }
+}
+
+/// Step statistics of a heave-compensation run.
+#[derive(Debug, Clone, Default)]
+pub struct HeaveStats {
+    tip: MinMaxRms,
+    load: MinMaxRms,
+    tension: MinMaxRms,
+    pressure: MinMaxRms,
+    position: MinMaxRms,
+    pump_flow_max: f64,
+    pump_power_max: f64,
+    q1_max: f64,
+    q2_max: f64,
+    saturated_s: f64,
+    end_stop_s: f64,
+    end_stop_hits: u64,
+    in_contact: bool,
+    slack_s: f64,
+}
+
+impl<A: Actuator> Plant for HeaveSystem<A> {
+    type Stats = HeaveStats;
+
+    #[inline]
+    fn observe(&self, st: &mut HeaveStats, _t: f64, dt: f64, y: &[f64; idx::N], p: &HeaveProbe) {
+        st.tip.add(p.tip_error_m, dt);
+        st.load.add(p.load_error_m, dt);
+        st.tension.add(p.tension_n, dt);
+        st.pressure.add(y[idx::P1].max(y[idx::P2]), dt);
+        st.pressure.add(y[idx::P1].min(y[idx::P2]), 0.0);
+        st.position.add(y[idx::Q], dt);
+        st.pump_flow_max = st.pump_flow_max.max(p.pump_flow_m3_s);
+        st.pump_power_max = st.pump_power_max.max((self.supply_pa - self.tank_pa) * p.pump_flow_m3_s / self.pump_efficiency);
+        st.q1_max = st.q1_max.max(p.q1_m3_s.abs());
+        st.q2_max = st.q2_max.max(p.q2_m3_s.abs());
+        if p.valve_v.abs() >= 10.0 {
+            st.saturated_s += dt;
+        }
+        if p.end_stop_contact {
+            st.end_stop_s += dt;
+            if !st.in_contact {
+                st.end_stop_hits += 1;
+            }
+        }
+        st.in_contact = p.end_stop_contact;
+        if p.slack {
+            st.slack_s += dt;
+        }
+    }
+
+    fn summarize(&self, st: &HeaveStats) -> Map<String, Value> {
+        let mut m = Map::new();
+        let kn = |e: Extremes| Extremes { min: e.min * 1e-3, max: e.max * 1e-3, rms: e.rms * 1e-3 };
+        let p = st.pressure.finish();
+        m.insert("system".into(), json!(match self.kind { SystemKind::Translational => "translational", SystemKind::Rotational => "rotational" }));
+        m.insert("tip_error_m".into(), json!(st.tip.finish()));
+        m.insert("load_error_m".into(), json!(st.load.finish()));
+        m.insert("cable_tension_kn".into(), json!(kn(st.tension.finish())));
+        m.insert("peak_pressure_bar".into(), json!(p.max * 1e-5));
+        m.insert("min_pressure_bar".into(), json!(p.min * 1e-5));
+        m.insert("peak_flow_lpm".into(), json!(st.pump_flow_max * 6e4));
+        m.insert("peak_q1_lpm".into(), json!(st.q1_max * 6e4));
+        m.insert("peak_q2_lpm".into(), json!(st.q2_max * 6e4));
+        m.insert("peak_pump_power_kw".into(), json!(st.pump_power_max * 1e-3));
+        let pos = st.position.finish();
+        match self.kind {
+            SystemKind::Translational => {
+                m.insert("stroke_used_m".into(), json!(pos.max - pos.min));
+                m.insert("piston_position_m".into(), json!({"min": pos.min, "max": pos.max}));
+            }
+            SystemKind::Rotational => {
+                m.insert("drum_angle_range_rad".into(), json!(pos.max - pos.min));
+            }
+        }
+        m.insert("valve_saturated_s".into(), json!(st.saturated_s));
+        m.insert("end_stop".into(), json!({"hits": st.end_stop_hits, "contact_s": st.end_stop_s}));
+        m.insert("slack_cable_s".into(), json!(st.slack_s));
+        m
+    }
+
+    fn initial_state(&self) -> [f64; idx::N] {
+        let mut y = [0.0; idx::N];
+        let (a1, a2) = (self.actuator.displacement_1(), self.actuator.displacement_2());
+        let (p1, p2) = InverseValve::centred_pressures(a1, a2, self.supply_pa, self.tank_pa, self.static_actuator_force());
+        y[idx::Q] = self.q0;
+        y[idx::P1] = p1;
+        y[idx::P2] = p2;
+        y
+    }
+
+    fn columns(&self) -> Vec<&'static str> {
+        let (pos, vel) = match self.kind {
+            SystemKind::Translational => ("piston_position_m", "piston_velocity_m_s"),
+            SystemKind::Rotational => ("drum_angle_rad", "drum_speed_rad_s"),
+        };
+        vec![
+            "time_s", "heave_m", "tip_position_m", "tip_error_m", "load_position_m", "load_error_m", "cable_tension_kn", pos, vel, "p1_bar", "p2_bar", "q1_lpm", "q2_lpm", "valve_command_v", "pump_power_kw",
+        ]
+    }
+
+    fn row(&self, t: f64, y: &[f64; idx::N], p: &HeaveProbe, out: &mut Vec<f64>) {
+        let load_z = self.tip.z0_m - self.span.length_m - self.static_stretch_m + y[idx::ZL];
+        out.extend_from_slice(&[
+            t,
+            p.heave_m,
+            self.tip.z0_m + p.tip_z_m,
+            p.tip_error_m,
+            load_z,
+            p.load_error_m,
+            p.tension_n * 1e-3,
+            y[idx::Q],
+            y[idx::QD],
+            y[idx::P1] * 1e-5,
+            y[idx::P2] * 1e-5,
+            p.q1_m3_s * 6e4,
+            p.q2_m3_s * 6e4,
+            p.valve_v,
+            (self.supply_pa - self.tank_pa) * p.pump_flow_m3_s / self.pump_efficiency * 1e-3,
+        ]);
+    }
+
+    fn check(&self, t: f64, y: &[f64; idx::N], limits: &StepCheck) -> Result<(), String> {
+        if let Some(k) = y.iter().position(|v| !v.is_finite()) {
+            return Err(format!("state {k} became non-finite at t = {t:.4} s (numerical divergence)"));
+        }
+        for (name, p) in [("p1", y[idx::P1]), ("p2", y[idx::P2])] {
+            if p > limits.max_pressure_pa {
+                return Err(format!("runaway pressure: {name} = {:.1} bar at t = {t:.4} s exceeds {:.0} bar", p * 1e-5, limits.max_pressure_pa * 1e-5));
+            }
+            if p < 0.0 {
+                return Err(format!("negative absolute pressure: {name} = {:.3} bar at t = {t:.4} s", p * 1e-5));
+            }
+        }
+        if y[idx::ZL].abs() > limits.max_load_error_m {
+            return Err(format!("load excursion {:.2} m at t = {t:.4} s exceeds {} m (growing oscillation)", y[idx::ZL], limits.max_load_error_m));
+        }
+        let v_top = self.ratio * y[idx::QD];
+        if v_top.abs() > limits.max_cable_speed_m_s {
+            return Err(format!("cable speed {v_top:.1} m/s at t = {t:.4} s exceeds {} m/s (runaway actuator)", limits.max_cable_speed_m_s));
+        }
+        Ok(())
+    }
+
+    fn energy(&self, t0: f64, y0: &[f64; idx::N], t1: f64, y1: &[f64; idx::N]) -> EnergyBreakdown {
+        use idx::*;
+        let d = |k: usize| y1[k] - y0[k];
+        let (s0, s1) = (self.stored(t0, y0), self.stored(t1, y1));
+        EnergyBreakdown {
+            pump_hydraulic_j: d(E_PUMP),
+            pump_shaft_j: d(E_PUMP) / self.pump_efficiency,
+            vessel_work_j: d(E_VESSEL),
+            valve_throttling_j: d(E_THROTTLE),
+            leakage_j: d(E_LEAK),
+            relief_j: d(E_RELIEF),
+            friction_j: d(E_FRICTION),
+            end_stop_j: d(E_STOP),
+            cable_damping_j: d(E_CABLE),
+            load_drag_j: d(E_DRAG),
+            oil_compression_j: d(E_COMPRESS),
+            kinetic_change_j: s1.kinetic_j - s0.kinetic_j,
+            elastic_change_j: s1.elastic_j - s0.elastic_j,
+            potential_change_j: s1.potential_j - s0.potential_j,
+        }
+    }
+
+    fn actuator_position(&self, y: &[f64; idx::N]) -> f64 {
+        y[idx::Q]
+    }
+}

@@ -1,0 +1,47 @@
+//! Systems assembled from components, and the loop that runs them.
+
+pub mod energy;
+pub mod heave;
+pub mod rig;
+pub mod run;
+pub mod stats;
+
+pub use energy::EnergyBreakdown;
+pub use heave::{HeaveSystem, SystemKind};
+pub use run::{RunResult, RunSettings, run};
+
+use crate::solver::OdeSystem;
+
+/// Limits beyond which a run is declared unstable.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepCheck {
+    /// Chamber pressure limit (absolute), Pa.
+    pub max_pressure_pa: f64,
+    /// Largest load excursion from its target, m.
+    pub max_load_error_m: f64,
+    /// Largest cable speed at the actuator, m/s.
+    pub max_cable_speed_m_s: f64,
+}
+
+/// A simulated plant: a model with an initial state, outputs, divergence checks and an energy
+/// account.
+pub trait Plant: OdeSystem + Sync {
+    /// Statistics gathered over every step.
+    type Stats: Default;
+    /// Adds the step starting at (t, y), of length `dt`, with signals `p`.
+    fn observe(&self, stats: &mut Self::Stats, t: f64, dt: f64, y: &Self::State, p: &Self::Probe);
+    /// The plant's part of `summary.json`.
+    fn summarize(&self, stats: &Self::Stats) -> serde_json::Map<String, serde_json::Value>;
+    /// The state at t = 0.
+    fn initial_state(&self) -> Self::State;
+    /// Output column names (units in the names).
+    fn columns(&self) -> Vec<&'static str>;
+    /// Appends one output row at (t, y) with the signals `p` evaluated there.
+    fn row(&self, t: f64, y: &Self::State, p: &Self::Probe, out: &mut Vec<f64>);
+    /// Err with the reason when the state is diverging or unphysical.
+    fn check(&self, t: f64, y: &Self::State, limits: &StepCheck) -> Result<(), String>;
+    /// Energy account between two states.
+    fn energy(&self, t0: f64, y0: &Self::State, t1: f64, y1: &Self::State) -> EnergyBreakdown;
+    /// The actuator coordinate (m or rad).
+    fn actuator_position(&self, y: &Self::State) -> f64;
+}

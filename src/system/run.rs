@@ -1,0 +1,126 @@
+//! The simulation loop: integrate, check, record, summarise.
+
+use super::{EnergyBreakdown, Plant, StepCheck};
+use crate::solver::Rk4;
+use serde_json::{Map, Value, json};
+
+/// How to run a plant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunSettings {
+    /// Simulated time, s.
+    pub duration_s: f64,
+    /// Integration step, s.
+    pub step_s: f64,
+    /// Interval between output rows, s (a multiple of the step).
+    pub output_interval_s: f64,
+    pub checks: StepCheck,
+}
+
+/// A finished run.
+#[derive(Debug, Clone)]
+pub struct RunResult {
+    pub columns: Vec<&'static str>,
+    /// Output rows, flattened (`columns.len()` values per row).
+    pub rows: Vec<f64>,
+    /// `summary.json` contents.
+    pub summary: Map<String, Value>,
+    pub stable: bool,
+    pub reason: Option<String>,
+    pub energy: EnergyBreakdown,
+    /// Integration steps taken.
+    pub steps: u64,
+}
+
+impl RunResult {
+    /// Values of one output column.
+    pub fn column(&self, name: &str) -> Vec<f64> {
+        let n = self.columns.len();
+        let k = self.columns.iter().position(|c| *c == name).unwrap_or_else(|| panic!("no column {name}"));
+        self.rows.chunks(n).map(|r| r[k]).collect()
+    }
+
+    /// A summary number by key path, e.g. `["load_error_m", "rms"]`.
+    pub fn summary_f64(&self, path: &[&str]) -> f64 {
+        let mut v = self.summary.get(path[0]).unwrap_or_else(|| panic!("no summary key {}", path[0]));
+        for k in &path[1..] {
+            v = &v[*k];
+        }
+        v.as_f64().unwrap_or(f64::NAN)
+    }
+}
+
+/// Runs `plant` from its initial state. The stats see every step; rows are written every
+/// `output_interval_s`. A diverging state stops the run and is reported, not panicked on.
+pub fn run<P: Plant>(plant: &P, s: &RunSettings) -> RunResult {
+    let rk = Rk4 { step_s: s.step_s };
+    let n_steps = (s.duration_s / s.step_s).round() as u64;
+    let every = ((s.output_interval_s / s.step_s).round() as u64).max(1);
+    let columns = plant.columns();
+    let mut rows = Vec::with_capacity(columns.len() * (n_steps / every + 2) as usize);
+    let y0 = plant.initial_state();
+    let mut y = y0;
+    let mut probe = P::Probe::default();
+    let mut stats = P::Stats::default();
+    let mut reason = plant.check(0.0, &y, &s.checks).err();
+    let mut t = 0.0;
+    let mut steps = 0;
+    if reason.is_none() {
+        for k in 0..n_steps {
+            t = k as f64 * s.step_s;
+            let y_start = y;
+            rk.step(plant, t, &mut y, &mut probe);
+            plant.observe(&mut stats, t, s.step_s, &y_start, &probe);
+            if k % every == 0 {
+                plant.row(t, &y_start, &probe, &mut rows);
+            }
+            steps = k + 1;
+            t = (k + 1) as f64 * s.step_s;
+            if let Err(r) = plant.check(t, &y, &s.checks) {
+                reason = Some(r);
+                break;
+            }
+        }
+    }
+    if reason.is_none() {
+        // final row at the end time
+        let mut dy = y;
+        plant.derivatives(t, &y, &mut dy, Some(&mut probe));
+        if steps % every == 0 {
+            plant.row(t, &y, &probe, &mut rows);
+        }
+    }
+    let energy = plant.energy(0.0, &y0, t, &y);
+    let stable = reason.is_none();
+    let mut summary = plant.summarize(&stats);
+    summary.insert("stable".into(), json!(stable));
+    summary.insert("reason".into(), json!(reason));
+    summary.insert("simulated_s".into(), json!(t));
+    summary.insert("step_s".into(), json!(s.step_s));
+    summary.insert("steps".into(), json!(steps));
+    let kwh = |j: f64| j / 3.6e6;
+    summary.insert("pump_energy_kwh".into(), json!(kwh(energy.pump_shaft_j)));
+    summary.insert("pump_hydraulic_energy_kwh".into(), json!(kwh(energy.pump_hydraulic_j)));
+    summary.insert("mean_pump_power_kw".into(), json!(if t > 0.0 { energy.pump_shaft_j / t * 1e-3 } else { 0.0 }));
+    let e = &energy;
+    summary.insert(
+        "energy_kwh".into(),
+        json!({
+            "pump_hydraulic": kwh(e.pump_hydraulic_j),
+            "vessel_work": kwh(e.vessel_work_j),
+            "valve_throttling": kwh(e.valve_throttling_j),
+            "leakage": kwh(e.leakage_j),
+            "relief": kwh(e.relief_j),
+            "friction": kwh(e.friction_j),
+            "end_stop": kwh(e.end_stop_j),
+            "cable_damping": kwh(e.cable_damping_j),
+            "load_drag": kwh(e.load_drag_j),
+            "oil_compression": kwh(e.oil_compression_j),
+            "kinetic_change": kwh(e.kinetic_change_j),
+            "elastic_change": kwh(e.elastic_change_j),
+            "potential_change": kwh(e.potential_change_j),
+            "residual": kwh(e.residual_j()),
+        }),
+    );
+    summary.insert("energy_closure_error".into(), json!(e.closure_error_fraction()));
+    RunResult { columns, rows, summary, stable, reason, energy, steps }
+}
