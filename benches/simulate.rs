@@ -1,1 +1,65 @@
-fn main(){}
+//! Speed of the simulator: one 600 s TMS run on one thread (real-time factor = 600 s / time per
+//! run), and the cost of one derivative evaluation.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use heavecomp::solver::OdeSystem;
+use heavecomp::study::build::{self, AnySystem};
+use heavecomp::system::{Integrator, Plant, RunSettings, run};
+use std::hint::black_box;
+use std::path::Path;
+
+fn tms(duration: f64) -> (heavecomp::study::Study, AnySystem) {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/tms_rotational.toml");
+    let text = std::fs::read_to_string(&path)
+        .unwrap()
+        .replace("duration_s = 300.0", &format!("duration_s = {duration:.1}"));
+    let s = heavecomp::study::parse(&path, &text).unwrap();
+    let tip = build::tip_table(&s, duration);
+    let d = s
+        .designs
+        .iter()
+        .find(|d| d.head.name == "pd-ff-tension")
+        .unwrap();
+    let sys = build::system(d, &s.cases[0], tip).unwrap();
+    (s, sys)
+}
+
+fn bench(c: &mut Criterion) {
+    let (s, sys) = tms(600.0);
+    let adaptive = build::run_settings(&s, 600.0);
+    assert!(matches!(
+        adaptive.integrator,
+        Integrator::DormandPrince { .. }
+    ));
+    let fixed = RunSettings {
+        integrator: Integrator::Rk4,
+        ..adaptive
+    };
+    let AnySystem::Rotational(p) = sys else {
+        panic!("rotational")
+    };
+    let mut g = c.benchmark_group("tms_rotational");
+    g.sample_size(10);
+    g.bench_function("run_600s_dormand_prince_1e-6", |b| {
+        b.iter(|| black_box(run(&p, &adaptive).steps))
+    });
+    g.bench_function("run_600s_rk4_1e-4", |b| {
+        b.iter(|| black_box(run(&p, &fixed).steps))
+    });
+    g.finish();
+
+    let y = p.initial_state();
+    let mut dy = y;
+    c.bench_function("heave_derivatives", |b| {
+        b.iter(|| {
+            p.derivatives(black_box(12.345), black_box(&y), &mut dy, None);
+            black_box(dy[1])
+        })
+    });
+    c.bench_function("tip_table_build_600s", |b| {
+        b.iter(|| black_box(build::tip_table(&s, 600.0).z0_m))
+    });
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

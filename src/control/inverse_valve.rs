@@ -25,7 +25,10 @@ impl InverseValve {
         let den = a1.powi(3) + a2.powi(3);
         let c_pos = ((a1 * ps - f0) / den).max(1e-30);
         let c_neg = ((f0 + a2 * ps) / den).max(1e-30);
-        InverseValve { opening_per_velocity_pos: 1.0 / (k * c_pos.sqrt() * eta_v), opening_per_velocity_neg: 1.0 / (k * c_neg.sqrt() * eta_v) }
+        InverseValve {
+            opening_per_velocity_pos: 1.0 / (k * c_pos.sqrt() * eta_v),
+            opening_per_velocity_neg: 1.0 / (k * c_neg.sqrt() * eta_v),
+        }
     }
 
     /// Steady chamber pressures (p₁, p₂) of a critically centred valve holding `f0` at rest,
@@ -38,7 +41,11 @@ impl InverseValve {
     /// Valve command in V for velocity `v` (actuator units/s).
     #[inline]
     pub fn command_v(&self, v: f64) -> f64 {
-        let x = if v >= 0.0 { v * self.opening_per_velocity_pos } else { v * self.opening_per_velocity_neg };
+        let x = if v >= 0.0 {
+            v * self.opening_per_velocity_pos
+        } else {
+            v * self.opening_per_velocity_neg
+        };
         x * FULL_COMMAND_V
     }
 
@@ -55,17 +62,34 @@ mod tests {
 
     #[test]
     fn inverse_gives_the_steady_flow_of_the_forward_valve() {
-        let v = Valve { flow_coefficient: 2e-5, overlap_fraction: 0.0, leakage_m3_s_per_pa: 0.0, spool_omega_rad_s: 300.0, spool_damping: 0.7, transition_pa: 1e4, supply_check_valve: true };
+        let v = Valve {
+            flow_coefficient: 2e-5,
+            overlap_fraction: 0.0,
+            leakage_m3_s_per_pa: 0.0,
+            spool_omega_rad_s: 300.0,
+            spool_damping: 0.7,
+            transition_pa: 1e4,
+            supply_check_valve: true,
+        };
         let (a1, a2, ps, pt, f0) = (0.02835, 0.015, 3.5e7, 1e5, 4.0e5);
         let inv = InverseValve::new(v.flow_coefficient, a1, a2, ps, pt, f0, 1.0);
         for vel in [0.3, -0.4] {
             let x = inv.command_v(vel) / 10.0;
             // pressures of the steady state
             let c = vel * vel / (v.flow_coefficient * x).powi(2);
-            let (p1, p2) = if vel > 0.0 { (ps - a1 * a1 * c, pt + a2 * a2 * c) } else { (pt + a1 * a1 * c, ps - a2 * a2 * c) };
+            let (p1, p2) = if vel > 0.0 {
+                (ps - a1 * a1 * c, pt + a2 * a2 * c)
+            } else {
+                (pt + a1 * a1 * c, ps - a2 * a2 * c)
+            };
             assert!((a1 * (p1 - pt) - a2 * (p2 - pt) - f0).abs() < 1e-3 * f0);
             let f = v.flows(x, ps, pt, p1, p2);
-            assert!((f.q_a - a1 * vel).abs() < 1e-9, "q_a {} vs {}", f.q_a, a1 * vel);
+            assert!(
+                (f.q_a - a1 * vel).abs() < 1e-9,
+                "q_a {} vs {}",
+                f.q_a,
+                a1 * vel
+            );
             assert!((f.q_b + a2 * vel).abs() < 1e-9);
         }
         // symmetric motor: (5.7) with Δp = (p_s − p_t − T/D)/2

@@ -35,10 +35,22 @@ pub fn dh(a: f64, d: f64, alpha: f64, q: f64) -> Matrix4<f64> {
     let (sq, cq) = q.sin_cos();
     let (sa, ca) = alpha.sin_cos();
     Matrix4::new(
-        cq, -sq * ca, sq * sa, a * cq, //
-        sq, cq * ca, -cq * sa, a * sq, //
-        0.0, sa, ca, d, //
-        0.0, 0.0, 0.0, 1.0,
+        cq,
+        -sq * ca,
+        sq * sa,
+        a * cq, //
+        sq,
+        cq * ca,
+        -cq * sa,
+        a * sq, //
+        0.0,
+        sa,
+        ca,
+        d, //
+        0.0,
+        0.0,
+        0.0,
+        1.0,
     )
 }
 
@@ -128,7 +140,14 @@ mod tests {
     use super::*;
 
     fn crane() -> Crane {
-        Crane { d1_m: 3.0, a2_m: 15.0, a3_m: 12.0, q1_rad: 1.2, q2_rad: 0.8, q3_rad: -1.0 }
+        Crane {
+            d1_m: 3.0,
+            a2_m: 15.0,
+            a3_m: 12.0,
+            q1_rad: 1.2,
+            q2_rad: 0.8,
+            q3_rad: -1.0,
+        }
     }
 
     #[test]
@@ -139,7 +158,11 @@ mod tests {
         let (c2, s2) = (c.q2_rad.cos(), c.q2_rad.sin());
         let (c3, s3) = (c.q3_rad.cos(), c.q3_rad.sin());
         let reach = c.a3_m * (c2 * c3 - s2 * s3) + c.a2_m * c2;
-        let expect = Vector3::new(c1 * reach, s1 * reach, c.a3_m * (s2 * c3 + c2 * s3) + c.a2_m * s2 + c.d1_m);
+        let expect = Vector3::new(
+            c1 * reach,
+            s1 * reach,
+            c.a3_m * (s2 * c3 + c2 * s3) + c.a2_m * s2 + c.d1_m,
+        );
         assert!((p - expect).norm() < 1e-12);
     }
 
@@ -194,8 +217,19 @@ mod tests {
         assert!((a_fd - s.acceleration_m_s2).norm() < 1e-7);
         // (1.30) with S from (1.27) agrees at small angles to first order
         let m = motion(t);
-        let sk = Matrix3::new(0.0, 0.0, m.pitch_rate_rad_s, 0.0, 0.0, -m.roll_rate_rad_s, -m.pitch_rate_rad_s, m.roll_rate_rad_s, 0.0);
-        let v_report = Vector3::z() * m.heave_rate_m_s + sk * base_rotation(m.roll_rad, m.pitch_rad) * c.tip_in_base_m();
+        let sk = Matrix3::new(
+            0.0,
+            0.0,
+            m.pitch_rate_rad_s,
+            0.0,
+            0.0,
+            -m.roll_rate_rad_s,
+            -m.pitch_rate_rad_s,
+            m.roll_rate_rad_s,
+            0.0,
+        );
+        let v_report = Vector3::z() * m.heave_rate_m_s
+            + sk * base_rotation(m.roll_rad, m.pitch_rad) * c.tip_in_base_m();
         assert!((v_report - s.velocity_m_s).norm() < 0.05 * s.velocity_m_s.norm());
     }
 }

@@ -59,7 +59,17 @@ pub struct ChamberRates {
 /// Mass balances of both chambers. `q1`, `q2` are the net inflows from valve and relief valves.
 #[inline]
 #[allow(clippy::too_many_arguments)]
-pub fn chamber_rates<A: Actuator + ?Sized>(a: &A, fluid: &super::Fluid, q: f64, qdot: f64, p1: f64, p2: f64, p_t: f64, q1: f64, q2: f64) -> ChamberRates {
+pub fn chamber_rates<A: Actuator + ?Sized>(
+    a: &A,
+    fluid: &super::Fluid,
+    q: f64,
+    qdot: f64,
+    p1: f64,
+    p2: f64,
+    p_t: f64,
+    q1: f64,
+    q2: f64,
+) -> ChamberRates {
     let (v1, v2) = a.volumes_m3(q);
     let (cim, cem) = (a.internal_leakage(), a.external_leakage());
     let qi = cim * (p1 - p2);
@@ -80,7 +90,14 @@ pub fn hydraulic_force<A: Actuator + ?Sized>(a: &A, p1: f64, p2: f64, p_t: f64) 
 }
 
 /// Hydraulic stiffness β(A₁²/V₁ + A₂²/V₂) at position q and pressures p1, p2 (N/m or N·m/rad).
-pub fn hydraulic_stiffness<A: Actuator + ?Sized>(a: &A, fluid: &super::Fluid, q: f64, p1: f64, p2: f64) -> f64 {
+pub fn hydraulic_stiffness<A: Actuator + ?Sized>(
+    a: &A,
+    fluid: &super::Fluid,
+    q: f64,
+    p1: f64,
+    p2: f64,
+) -> f64 {
     let (v1, v2) = a.volumes_m3(q);
-    fluid.bulk_modulus_at(p1) * a.displacement_1().powi(2) / v1 + fluid.bulk_modulus_at(p2) * a.displacement_2().powi(2) / v2
+    fluid.bulk_modulus_at(p1) * a.displacement_1().powi(2) / v1
+        + fluid.bulk_modulus_at(p2) * a.displacement_2().powi(2) / v2
 }

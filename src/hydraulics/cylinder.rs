@@ -45,7 +45,8 @@ impl Actuator for Cylinder {
     fn volumes_m3(&self, q: f64) -> (f64, f64) {
         // (3.10)–(3.11); never below a tenth of the dead volume, even deep in an end stop
         let v1 = (self.dead_volume_1_m3 + self.area_piston_m2 * q).max(0.1 * self.dead_volume_1_m3);
-        let v2 = (self.dead_volume_2_m3 + self.area_rod_side_m2 * (self.stroke_m - q)).max(0.1 * self.dead_volume_2_m3);
+        let v2 = (self.dead_volume_2_m3 + self.area_rod_side_m2 * (self.stroke_m - q))
+            .max(0.1 * self.dead_volume_2_m3);
         (v1, v2)
     }
     fn internal_leakage(&self) -> f64 {
@@ -56,14 +57,32 @@ impl Actuator for Cylinder {
     }
     #[inline]
     fn friction(&self, qdot: f64) -> f64 {
-        let c = if self.coulomb_friction_n > 0.0 { self.coulomb_friction_n * (qdot / self.coulomb_speed_m_s).tanh() } else { 0.0 };
+        let c = if self.coulomb_friction_n > 0.0 {
+            self.coulomb_friction_n * (qdot / self.coulomb_speed_m_s).tanh()
+        } else {
+            0.0
+        };
         self.viscous_friction_n_s_per_m * qdot + c
     }
     #[inline]
     fn end_stop(&self, q: f64, qdot: f64) -> EndStop {
-        let pen = if q < 0.0 { q } else if q > self.stroke_m { q - self.stroke_m } else { return EndStop::default() };
-        let (k, c) = (self.end_stop_stiffness_n_per_m, self.end_stop_damping_n_s_per_m);
-        EndStop { force: -k * pen - c * qdot, energy_j: 0.5 * k * pen * pen, damping_power_w: c * qdot * qdot, contact: true }
+        let pen = if q < 0.0 {
+            q
+        } else if q > self.stroke_m {
+            q - self.stroke_m
+        } else {
+            return EndStop::default();
+        };
+        let (k, c) = (
+            self.end_stop_stiffness_n_per_m,
+            self.end_stop_damping_n_s_per_m,
+        );
+        EndStop {
+            force: -k * pen - c * qdot,
+            energy_j: 0.5 * k * pen * pen,
+            damping_power_w: c * qdot * qdot,
+            contact: true,
+        }
     }
     fn inertia(&self) -> f64 {
         self.moving_mass_kg
@@ -104,14 +123,20 @@ mod tests {
         // Blocked ports: a small displacement dq changes the force by −k_h dq with
         // k_h = β (A₁²/V₁ + A₂²/V₂).
         let c = cyl();
-        let f = Fluid { bulk_modulus_pa: 1.4e9, density_kg_m3: 870.0, air_release_pressure_pa: 5e5 };
+        let f = Fluid {
+            bulk_modulus_pa: 1.4e9,
+            density_kg_m3: 870.0,
+            air_release_pressure_pa: 5e5,
+        };
         let (q, v, p1, p2) = (1.5, 1e-3, 2e7, 5e6);
         let r = chamber_rates(&c, &f, q, v, p1, p2, 1e5, 0.0, 0.0);
         let df_dt = c.area_piston_m2 * r.dp1_pa_s - c.area_rod_side_m2 * r.dp2_pa_s;
         let kh = hydraulic_stiffness(&c, &f, q, p1, p2);
         assert!((df_dt / v + kh).abs() / kh < 1e-12);
         // analytic: V1 = 0.01 + 0.02835*1.5, V2 = 0.01 + 0.015*1.5
-        let expect = 1.4e9 * (0.02835f64.powi(2) / (0.01 + 0.02835 * 1.5) + 0.015f64.powi(2) / (0.01 + 0.015 * 1.5));
+        let expect = 1.4e9
+            * (0.02835f64.powi(2) / (0.01 + 0.02835 * 1.5)
+                + 0.015f64.powi(2) / (0.01 + 0.015 * 1.5));
         assert!((kh - expect).abs() / expect < 1e-12);
     }
 
@@ -120,7 +145,11 @@ mod tests {
         let mut c = cyl();
         c.internal_leakage = 1e-12;
         c.external_leakage = 1e-13;
-        let f = Fluid { bulk_modulus_pa: 1.4e9, density_kg_m3: 870.0, air_release_pressure_pa: 5e5 };
+        let f = Fluid {
+            bulk_modulus_pa: 1.4e9,
+            density_kg_m3: 870.0,
+            air_release_pressure_pa: 5e5,
+        };
         let r = chamber_rates(&c, &f, 1.0, 0.0, 2e7, 5e6, 1e5, 0.0, 0.0);
         assert!(r.dp1_pa_s < 0.0 && r.dp2_pa_s > 0.0);
         let e = 1e-12 * 1.5e7f64.powi(2) + 1e-13 * (1.99e7f64.powi(2) + 4.9e6f64.powi(2));

@@ -44,7 +44,11 @@ impl Actuator for Motor {
     }
     #[inline]
     fn friction(&self, qdot: f64) -> f64 {
-        let c = if self.coulomb_friction_n_m > 0.0 { self.coulomb_friction_n_m * (qdot / self.coulomb_speed_rad_s).tanh() } else { 0.0 };
+        let c = if self.coulomb_friction_n_m > 0.0 {
+            self.coulomb_friction_n_m * (qdot / self.coulomb_speed_rad_s).tanh()
+        } else {
+            0.0
+        };
         self.viscous_friction_n_m_s * qdot + c
     }
     #[inline]
@@ -69,8 +73,22 @@ mod tests {
 
     #[test]
     fn steady_speed_needs_displacement_flow_plus_leakage() {
-        let m = Motor { displacement_m3_per_rad: 5e-5, volume_a_m3: 5e-3, volume_b_m3: 5e-3, internal_leakage: 1e-12, external_leakage: 0.0, viscous_friction_n_m_s: 0.5, coulomb_friction_n_m: 0.0, coulomb_speed_rad_s: 0.1, inertia_kg_m2: 0.0 };
-        let f = Fluid { bulk_modulus_pa: 1e9, density_kg_m3: 890.0, air_release_pressure_pa: 5e5 };
+        let m = Motor {
+            displacement_m3_per_rad: 5e-5,
+            volume_a_m3: 5e-3,
+            volume_b_m3: 5e-3,
+            internal_leakage: 1e-12,
+            external_leakage: 0.0,
+            viscous_friction_n_m_s: 0.5,
+            coulomb_friction_n_m: 0.0,
+            coulomb_speed_rad_s: 0.1,
+            inertia_kg_m2: 0.0,
+        };
+        let f = Fluid {
+            bulk_modulus_pa: 1e9,
+            density_kg_m3: 890.0,
+            air_release_pressure_pa: 5e5,
+        };
         let (w, pa, pb) = (180.0, 1.095e7, 0.915e7);
         let q = 5e-5 * w + 1e-12 * (pa - pb);
         let r = chamber_rates(&m, &f, 0.0, w, pa, pb, 1e5, q, -q);

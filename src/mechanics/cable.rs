@@ -33,7 +33,12 @@ impl Cable {
     pub fn span(&self, length_m: f64) -> CableSpan {
         let k = self.axial_stiffness_n / length_m; // (2.1)
         let m = self.linear_mass_kg_per_m * length_m; // (2.3)
-        CableSpan { length_m, stiffness_n_per_m: k, mass_kg: m, damping_n_s_per_m: 2.0 * self.damping_ratio * (k * m).sqrt() } // (2.2)
+        CableSpan {
+            length_m,
+            stiffness_n_per_m: k,
+            mass_kg: m,
+            damping_n_s_per_m: 2.0 * self.damping_ratio * (k * m).sqrt(),
+        } // (2.2)
     }
 }
 
@@ -42,7 +47,11 @@ impl CableSpan {
     /// the damping of 2.2). A slack cable (stretch ≤ 0) carries nothing.
     #[inline]
     pub fn tension_n(&self, stretch_m: f64, stretch_rate_m_s: f64) -> f64 {
-        if stretch_m > 0.0 { self.stiffness_n_per_m * stretch_m + self.damping_n_s_per_m * stretch_rate_m_s } else { 0.0 }
+        if stretch_m > 0.0 {
+            self.stiffness_n_per_m * stretch_m + self.damping_n_s_per_m * stretch_rate_m_s
+        } else {
+            0.0
+        }
     }
 
     /// Elastic energy ½ k δ² in J.
@@ -54,7 +63,11 @@ impl CableSpan {
     /// Power dissipated by cable damping, b δ̇² in W (zero when slack).
     #[inline]
     pub fn damping_power_w(&self, stretch_m: f64, stretch_rate_m_s: f64) -> f64 {
-        if stretch_m > 0.0 { self.damping_n_s_per_m * stretch_rate_m_s * stretch_rate_m_s } else { 0.0 }
+        if stretch_m > 0.0 {
+            self.damping_n_s_per_m * stretch_rate_m_s * stretch_rate_m_s
+        } else {
+            0.0
+        }
     }
 
     /// Natural frequency (2.5) in rad/s for a load-end mass `mass_kg`.
@@ -69,7 +82,13 @@ mod tests {
 
     #[test]
     fn stiffness_mass_and_damping_follow_2_1_to_2_3() {
-        let c = Cable { diameter_m: 0.034, axial_stiffness_n: 5.0e7, linear_mass_kg_per_m: 4.0, material_density_kg_m3: 7850.0, damping_ratio: 0.1 };
+        let c = Cable {
+            diameter_m: 0.034,
+            axial_stiffness_n: 5.0e7,
+            linear_mass_kg_per_m: 4.0,
+            material_density_kg_m3: 7850.0,
+            damping_ratio: 0.1,
+        };
         let s = c.span(3000.0);
         assert!((s.stiffness_n_per_m - 5.0e7 / 3000.0).abs() < 1e-9);
         assert!((s.mass_kg - 12000.0).abs() < 1e-9);

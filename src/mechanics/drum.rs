@@ -55,7 +55,12 @@ impl Drum {
             }
             n += 1;
         }
-        DrumState { wound_length_m, layers: n, effective_diameter_m: self.layer_diameter_m(cable, n), inertia_kg_m2: inertia }
+        DrumState {
+            wound_length_m,
+            layers: n,
+            effective_diameter_m: self.layer_diameter_m(cable, n),
+            inertia_kg_m2: inertia,
+        }
     }
 }
 
@@ -64,13 +69,24 @@ mod tests {
     use super::*;
 
     fn cable() -> Cable {
-        Cable { diameter_m: 0.034, axial_stiffness_n: 5e7, linear_mass_kg_per_m: 4.0, material_density_kg_m3: 7850.0, damping_ratio: 0.1 }
+        Cable {
+            diameter_m: 0.034,
+            axial_stiffness_n: 5e7,
+            linear_mass_kg_per_m: 4.0,
+            material_density_kg_m3: 7850.0,
+            damping_ratio: 0.1,
+        }
     }
 
     #[test]
     fn layers_diameter_and_inertia_follow_2_9_to_2_11() {
         let c = cable();
-        let d = Drum { core_diameter_m: 2.6, width_m: 1.47, empty_inertia_kg_m2: 3e4, cable_capacity_m: 3050.0 };
+        let d = Drum {
+            core_diameter_m: 2.6,
+            width_m: 1.47,
+            empty_inertia_kg_m2: 3e4,
+            cable_capacity_m: 3050.0,
+        };
         assert!((d.layer_diameter_m(&c, 1) - 2.634).abs() < 1e-12);
         assert!((d.layer_diameter_m(&c, 8) - (2.634 + 14.0 * 0.0272)).abs() < 1e-12);
         let l1 = d.layer_length_m(&c, 1);

@@ -24,7 +24,11 @@ impl Load {
     /// Drag force ½ ρ C_d A_f |v| v in N, opposing `velocity_m_s` (2.8).
     #[inline]
     pub fn drag_n(&self, velocity_m_s: f64) -> f64 {
-        0.5 * self.water_density_kg_m3 * self.drag_coefficient * self.projected_area_m2 * velocity_m_s.abs() * velocity_m_s
+        0.5 * self.water_density_kg_m3
+            * self.drag_coefficient
+            * self.projected_area_m2
+            * velocity_m_s.abs()
+            * velocity_m_s
     }
 
     /// Submerged weight F_g − F_b of the load alone in N (2.6).
@@ -39,7 +43,14 @@ mod tests {
 
     #[test]
     fn steel_load_loses_an_eighth_of_its_weight() {
-        let l = Load { mass_kg: 30e3, displaced_volume_m3: 30e3 / 7850.0, added_mass_kg: 0.0, drag_coefficient: 1.0, projected_area_m2: 4.0, water_density_kg_m3: 1025.0 };
+        let l = Load {
+            mass_kg: 30e3,
+            displaced_volume_m3: 30e3 / 7850.0,
+            added_mass_kg: 0.0,
+            drag_coefficient: 1.0,
+            projected_area_m2: 4.0,
+            water_density_kg_m3: 1025.0,
+        };
         let w = l.submerged_weight_n() / GRAVITY_M_S2;
         assert!((w - 30e3 * (1.0 - 1025.0 / 7850.0)).abs() < 1e-6);
         assert!((l.drag_n(-2.0) + 0.5 * 1025.0 * 4.0 * 4.0).abs() < 1e-9);

@@ -19,6 +19,12 @@ pub struct MruSample {
 pub trait VesselMotion: Send + Sync {
     /// The motion at time `t_s`.
     fn sample(&self, t_s: f64) -> MruSample;
+
+    /// The motion at t = 0, dt, 2dt, … (`n` samples); sources may override with a faster
+    /// evaluation on a uniform grid.
+    fn samples(&self, dt_s: f64, n: usize) -> Vec<MruSample> {
+        (0..n).map(|i| self.sample(i as f64 * dt_s)).collect()
+    }
 }
 
 /// A vessel at rest.

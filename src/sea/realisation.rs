@@ -22,15 +22,27 @@ impl Harmonics {
     /// equal bins; each frequency is drawn uniformly inside its bin (so the sum has no common
     /// period and does not repeat), each phase uniformly on [0, 2π). `scale` multiplies every
     /// amplitude (used for roll and pitch driven by a wave-shaped spectrum).
-    pub fn from_spectrum(spectrum: &Spectrum, n: usize, lo: f64, hi: f64, scale: f64, seed: u64) -> Self {
+    pub fn from_spectrum(
+        spectrum: &Spectrum,
+        n: usize,
+        lo: f64,
+        hi: f64,
+        scale: f64,
+        seed: u64,
+    ) -> Self {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let dw = (hi - lo) / n as f64;
-        let mut out = Harmonics { amplitude: Vec::with_capacity(n), omega_rad_s: Vec::with_capacity(n), phase_rad: Vec::with_capacity(n) };
+        let mut out = Harmonics {
+            amplitude: Vec::with_capacity(n),
+            omega_rad_s: Vec::with_capacity(n),
+            phase_rad: Vec::with_capacity(n),
+        };
         for i in 0..n {
             let u: f64 = rng.random();
             let phi: f64 = rng.random::<f64>() * std::f64::consts::TAU;
             let w = lo + (i as f64 + u) * dw;
-            out.amplitude.push(scale * (2.0 * spectrum.density(w) * dw).sqrt());
+            out.amplitude
+                .push(scale * (2.0 * spectrum.density(w) * dw).sqrt());
             out.omega_rad_s.push(w);
             out.phase_rad.push(phi);
         }
@@ -39,7 +51,11 @@ impl Harmonics {
 
     /// No motion.
     pub fn none() -> Self {
-        Harmonics { amplitude: vec![], omega_rad_s: vec![], phase_rad: vec![] }
+        Harmonics {
+            amplitude: vec![],
+            omega_rad_s: vec![],
+            phase_rad: vec![],
+        }
     }
 
     /// Value, first and second derivative at `t`.
@@ -53,6 +69,28 @@ impl Harmonics {
             a -= amp * w * w * c;
         }
         (x, v, a)
+    }
+
+    /// Value, first and second derivative at t = k·dt for k < n, each component advanced by a
+    /// phasor rotation e^{iωdt} and re-anchored exactly every 512 samples (bounded round-off).
+    pub fn eval_grid(&self, dt: f64, n: usize) -> Vec<(f64, f64, f64)> {
+        let mut out = vec![(0.0, 0.0, 0.0); n];
+        for i in 0..self.amplitude.len() {
+            let (amp, w, phi) = (self.amplitude[i], self.omega_rad_s[i], self.phase_rad[i]);
+            let (rs, rc) = (w * dt).sin_cos();
+            let (mut s, mut c) = (0.0, 0.0);
+            for (k, o) in out.iter_mut().enumerate() {
+                if k % 512 == 0 {
+                    (s, c) = (w * (k as f64 * dt) + phi).sin_cos();
+                } else {
+                    (s, c) = (s * rc + c * rs, c * rc - s * rs);
+                }
+                o.0 += amp * c;
+                o.1 -= amp * w * s;
+                o.2 -= amp * w * w * c;
+            }
+        }
+        out
     }
 
     /// Variance of the signal, Σ aᵢ²/2.
@@ -70,6 +108,27 @@ pub struct SpectralSea {
 }
 
 impl VesselMotion for SpectralSea {
+    fn samples(&self, dt: f64, n: usize) -> Vec<MruSample> {
+        let (h, r, p) = (
+            self.heave.eval_grid(dt, n),
+            self.roll.eval_grid(dt, n),
+            self.pitch.eval_grid(dt, n),
+        );
+        (0..n)
+            .map(|k| MruSample {
+                heave_m: h[k].0,
+                heave_rate_m_s: h[k].1,
+                heave_accel_m_s2: h[k].2,
+                roll_rad: r[k].0,
+                roll_rate_rad_s: r[k].1,
+                roll_accel_rad_s2: r[k].2,
+                pitch_rad: p[k].0,
+                pitch_rate_rad_s: p[k].1,
+                pitch_accel_rad_s2: p[k].2,
+            })
+            .collect()
+    }
+
     fn sample(&self, t: f64) -> MruSample {
         let (z, zd, zdd) = self.heave.eval(t);
         let (r, rd, rdd) = self.roll.eval(t);
@@ -93,7 +152,11 @@ mod tests {
     use super::*;
 
     fn sea(seed: u64) -> Harmonics {
-        let s = Spectrum::Jonswap { hs_m: 2.5, tp_s: 8.0, gamma: 3.3 };
+        let s = Spectrum::Jonswap {
+            hs_m: 2.5,
+            tp_s: 8.0,
+            gamma: 3.3,
+        };
         let (lo, hi) = s.default_band_rad_s();
         Harmonics::from_spectrum(&s, 38, lo, hi, 1.0, seed)
     }
@@ -109,8 +172,27 @@ mod tests {
     }
 
     #[test]
+    fn grid_evaluation_matches_direct_sums() {
+        let h = sea(5);
+        let g = h.eval_grid(0.01, 60_000);
+        for k in [0, 1, 511, 512, 513, 33_333, 59_999] {
+            let (x, v, a) = h.eval(k as f64 * 0.01);
+            assert!(
+                (g[k].0 - x).abs() < 1e-12
+                    && (g[k].1 - v).abs() < 1e-12
+                    && (g[k].2 - a).abs() < 1e-12,
+                "k = {k}"
+            );
+        }
+    }
+
+    #[test]
     fn realised_variance_matches_spectrum() {
-        let s = Spectrum::Jonswap { hs_m: 2.5, tp_s: 8.0, gamma: 3.3 };
+        let s = Spectrum::Jonswap {
+            hs_m: 2.5,
+            tp_s: 8.0,
+            gamma: 3.3,
+        };
         let (lo, hi) = s.default_band_rad_s();
         let h = Harmonics::from_spectrum(&s, 400, lo, hi, 1.0, 1);
         let hs = 4.0 * h.variance().sqrt();
@@ -133,7 +215,11 @@ mod tests {
     fn does_not_repeat_with_the_bin_period() {
         // An equally spaced comb would repeat after 2π/Δω; jittered frequencies must not.
         let h = sea(11);
-        let s = Spectrum::Jonswap { hs_m: 2.5, tp_s: 8.0, gamma: 3.3 };
+        let s = Spectrum::Jonswap {
+            hs_m: 2.5,
+            tp_s: 8.0,
+            gamma: 3.3,
+        };
         let (lo, hi) = s.default_band_rad_s();
         let period = std::f64::consts::TAU / ((hi - lo) / 38.0);
         let (mut num, mut den) = (0.0, 0.0);

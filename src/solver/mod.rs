@@ -19,6 +19,19 @@ pub trait OdeSystem {
         dy: &mut Self::State,
         probe: Option<&mut Self::Probe>,
     );
+
+    /// Absolute error tolerance of each state component for adaptive methods, in the
+    /// component's unit; `f64::INFINITY` leaves a component (a pure quadrature) out of the error
+    /// control. `None`: every component uses the method's default.
+    fn absolute_tolerances(&self) -> Option<Self::State> {
+        None
+    }
+
+    /// False for a state the model cannot be in (a negative absolute pressure, say); an adaptive
+    /// method then rejects the step and tries a shorter one.
+    fn is_admissible(&self, _y: &Self::State) -> bool {
+        true
+    }
 }
 
 /// Classic fixed-step fourth-order Runge–Kutta (Butcher 2016, eq. 235a).
@@ -48,6 +61,222 @@ impl Rk4 {
         let (k1, k2, k3, k4) = (k1.as_ref(), k2.as_ref(), k3.as_ref(), k4.as_ref());
         for (i, yi) in y.as_mut().iter_mut().enumerate() {
             *yi += h / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
+        }
+    }
+}
+
+/// Dormand–Prince 5(4) with error control and first-same-as-last evaluation (Dormand & Prince
+/// 1980; Hairer, Nørsett & Wanner, Solving ODEs I, §II.5 and §II.4 for the step-size control).
+///
+/// Written here rather than taken from a crate because the simulator must see every accepted
+/// step (statistics, divergence checks) without storing the trajectory, and must land exactly on
+/// output times; ode_solvers' Dopri5 reports steps only through its stored results.
+#[derive(Debug, Clone)]
+pub struct DormandPrince<S: OdeSystem> {
+    /// Relative tolerance.
+    pub rtol: f64,
+    /// Absolute tolerances per component.
+    atol: S::State,
+    /// Largest step, s.
+    pub h_max: f64,
+    /// Smallest step before the run is declared stiff beyond this method, s.
+    pub h_min: f64,
+    /// Step to try next, s.
+    h: f64,
+    /// Derivative at the current point (FSAL), valid when `fsal` is true.
+    k1: S::State,
+    fsal: bool,
+    probe_next: S::Probe,
+    /// Accepted and rejected steps so far.
+    pub accepted: u64,
+    pub rejected: u64,
+}
+
+/// Result of one adaptive step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Advance {
+    /// The state moved by this step (s).
+    Accepted(f64),
+    /// The step could not meet the tolerance even at `h_min`.
+    Failed(f64),
+}
+
+const C: [f64; 7] = [0.0, 0.2, 0.3, 0.8, 8.0 / 9.0, 1.0, 1.0];
+const A: [[f64; 6]; 7] = [
+    [0.0; 6],
+    [0.2, 0.0, 0.0, 0.0, 0.0, 0.0],
+    [3.0 / 40.0, 9.0 / 40.0, 0.0, 0.0, 0.0, 0.0],
+    [44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0, 0.0, 0.0, 0.0],
+    [
+        19372.0 / 6561.0,
+        -25360.0 / 2187.0,
+        64448.0 / 6561.0,
+        -212.0 / 729.0,
+        0.0,
+        0.0,
+    ],
+    [
+        9017.0 / 3168.0,
+        -355.0 / 33.0,
+        46732.0 / 5247.0,
+        49.0 / 176.0,
+        -5103.0 / 18656.0,
+        0.0,
+    ],
+    [
+        35.0 / 384.0,
+        0.0,
+        500.0 / 1113.0,
+        125.0 / 192.0,
+        -2187.0 / 6784.0,
+        11.0 / 84.0,
+    ],
+];
+/// Fifth-order weights minus fourth-order weights.
+const E: [f64; 7] = [
+    71.0 / 57600.0,
+    0.0,
+    -71.0 / 16695.0,
+    71.0 / 1920.0,
+    -17253.0 / 339200.0,
+    22.0 / 525.0,
+    -1.0 / 40.0,
+];
+
+impl<S: OdeSystem> DormandPrince<S> {
+    /// A stepper for `sys` with relative tolerance `rtol`, default absolute tolerance
+    /// `atol_default`, and step bounds.
+    pub fn new(
+        sys: &S,
+        y: &S::State,
+        rtol: f64,
+        atol_default: f64,
+        h_max: f64,
+        h_min: f64,
+    ) -> Self {
+        let atol = sys.absolute_tolerances().unwrap_or_else(|| {
+            let mut a = *y;
+            a.as_mut().iter_mut().for_each(|v| *v = atol_default);
+            a
+        });
+        DormandPrince {
+            rtol,
+            atol,
+            h_max,
+            h_min,
+            h: (h_max * 1e-3).max(h_min),
+            k1: *y,
+            fsal: false,
+            probe_next: S::Probe::default(),
+            accepted: 0,
+            rejected: 0,
+        }
+    }
+
+    /// Forgets the stored derivative (after the state was changed from outside).
+    pub fn reset(&mut self) {
+        self.fsal = false;
+    }
+
+    /// Advances `y` from `t` by one accepted step no longer than `limit` s. `probe` receives the
+    /// signals at `(t, y)`, the start of the step.
+    pub fn step(
+        &mut self,
+        sys: &S,
+        t: f64,
+        y: &mut S::State,
+        limit: f64,
+        probe: &mut S::Probe,
+    ) -> Advance {
+        if self.fsal {
+            *probe = self.probe_next.clone();
+        } else {
+            sys.derivatives(t, y, &mut self.k1, Some(probe));
+            self.fsal = true;
+        }
+        let mut k = [*y; 7];
+        k[0] = self.k1;
+        let mut ytmp = *y;
+        let mut ynew = *y;
+        let mut last_failed = false;
+        loop {
+            let h = self.h.min(self.h_max).min(limit);
+            for s in 1..7 {
+                {
+                    let yt = ytmp.as_mut();
+                    let y0 = y.as_ref();
+                    for i in 0..yt.len() {
+                        let mut acc = 0.0;
+                        for (j, kj) in k.iter().enumerate().take(s) {
+                            acc += A[s][j] * kj.as_ref()[i];
+                        }
+                        yt[i] = y0[i] + h * acc;
+                    }
+                }
+                let (head, tail) = k.split_at_mut(s);
+                let _ = head;
+                if s == 6 {
+                    ynew = ytmp;
+                    sys.derivatives(
+                        t + C[s] * h,
+                        &ytmp,
+                        &mut tail[0],
+                        Some(&mut self.probe_next),
+                    );
+                } else {
+                    sys.derivatives(t + C[s] * h, &ytmp, &mut tail[0], None);
+                }
+            }
+            // error estimate (the 7th stage is the FSAL derivative at ynew)
+            let mut sum = 0.0;
+            let mut n = 0usize;
+            {
+                let (y0, y1, at) = (y.as_ref(), ynew.as_ref(), self.atol.as_ref());
+                for i in 0..y0.len() {
+                    if !at[i].is_finite() {
+                        continue;
+                    }
+                    let mut e = 0.0;
+                    for (j, kj) in k.iter().enumerate() {
+                        e += E[j] * kj.as_ref()[i];
+                    }
+                    let sc = at[i] + self.rtol * y0[i].abs().max(y1[i].abs());
+                    let r = h * e / sc;
+                    sum += r * r;
+                    n += 1;
+                }
+            }
+            let err = if n > 0 { (sum / n as f64).sqrt() } else { 0.0 };
+            let err = if sys.is_admissible(&ynew) {
+                err
+            } else {
+                f64::INFINITY
+            };
+            if err <= 1.0 && err.is_finite() {
+                let fac = if err == 0.0 {
+                    5.0
+                } else {
+                    (0.9 * err.powf(-0.2)).clamp(0.2, if last_failed { 1.0 } else { 5.0 })
+                };
+                // keep the proposal from the full step, not from a step cut by `limit`
+                self.h = (self.h.max(h) * fac).min(self.h_max);
+                *y = ynew;
+                self.k1 = k[6];
+                self.accepted += 1;
+                return Advance::Accepted(h);
+            }
+            self.rejected += 1;
+            last_failed = true;
+            if h <= self.h_min {
+                self.fsal = false;
+                return Advance::Failed(h);
+            }
+            let fac = if err.is_finite() {
+                (0.9 * err.powf(-0.2)).clamp(0.1, 0.9)
+            } else {
+                0.25
+            };
+            self.h = (h * fac).max(self.h_min);
         }
     }
 }
@@ -86,6 +315,30 @@ mod tests {
             rk.step(&sys, i as f64 * step, &mut y, &mut ());
         }
         (y[0] - (2.0f64 * 10.0).cos()).abs()
+    }
+
+    #[test]
+    fn dormand_prince_meets_its_tolerance_with_fewer_steps() {
+        let sys = Oscillator { omega: 2.0 };
+        for rtol in [1e-6, 1e-9] {
+            let mut y = [1.0, 0.0];
+            let mut dp = DormandPrince::new(&sys, &y, rtol, rtol, 0.5, 1e-12);
+            let mut t = 0.0;
+            while t < 10.0 - 1e-12 {
+                match dp.step(&sys, t, &mut y, 10.0 - t, &mut ()) {
+                    Advance::Accepted(h) => t += h,
+                    Advance::Failed(_) => panic!("failed"),
+                }
+            }
+            let err = (y[0] - 20f64.cos()).abs();
+            assert!(err < 200.0 * rtol, "rtol {rtol}: error {err}");
+            assert!(
+                dp.accepted < if rtol > 1e-7 { 400 } else { 2500 },
+                "{} steps",
+                dp.accepted
+            );
+            assert!((t - 10.0).abs() < 1e-12);
+        }
     }
 
     #[test]

@@ -8,7 +8,7 @@ use crate::hydraulics::{Cylinder, Fluid, Motor, Relief, Valve};
 use crate::mechanics::{Cable, CableSpan, Drum, DrumState, GRAVITY_M_S2, Load};
 use crate::sea::{Calm, Harmonics, SpectralSea, Spectrum, VesselMotion};
 use crate::system::rig::{Rig, RigControl, Signal};
-use crate::system::{HeaveSystem, RunSettings, StepCheck, SystemKind};
+use crate::system::{HeaveSystem, Integrator, RunSettings, StepCheck, SystemKind};
 use std::f64::consts::PI;
 use std::sync::Arc;
 
@@ -16,14 +16,25 @@ const LPM_PER_BAR: f64 = 1e-3 / 60.0 / 1e5; // (L/min)/bar in m³/(s·Pa)
 
 /// Oil.
 pub fn fluid(f: &FluidSpec) -> Fluid {
-    Fluid { bulk_modulus_pa: f.bulk_modulus_mpa * 1e6, density_kg_m3: f.density_kg_m3, air_release_pressure_pa: f.air_release_pressure_bar * 1e5 }
+    Fluid {
+        bulk_modulus_pa: f.bulk_modulus_mpa * 1e6,
+        density_kg_m3: f.density_kg_m3,
+        air_release_pressure_pa: f.air_release_pressure_bar * 1e5,
+    }
 }
 
 /// Valve; the edge coefficient comes from the rating or from the geometry (3.2, 3.9).
 pub fn valve(v: &ValveSpec, fluid: &Fluid) -> Valve {
     let k = match (v.rated_flow_lpm, v.rated_pressure_drop_bar) {
         (Some(q), Some(dp)) => q / 6e4 / (dp * 1e5).sqrt(),
-        _ => v.discharge_coefficient.unwrap_or(0.0) * v.area_gradient_mm.unwrap_or(0.0) * 1e-3 * v.spool_stroke_mm.unwrap_or(0.0) * 1e-3 * (2.0 / fluid.density_kg_m3).sqrt(),
+        _ => {
+            v.discharge_coefficient.unwrap_or(0.0)
+                * v.area_gradient_mm.unwrap_or(0.0)
+                * 1e-3
+                * v.spool_stroke_mm.unwrap_or(0.0)
+                * 1e-3
+                * (2.0 / fluid.density_kg_m3).sqrt()
+        }
     };
     Valve {
         flow_coefficient: k,
@@ -75,23 +86,47 @@ pub fn motor(m: &MotorSpec, extra_inertia: f64) -> Motor {
 
 /// Relief valves: cracking at the set pressure (default 1.15 p_s), rated flow at 10 % override.
 pub fn relief(s: &SupplySpec) -> Relief {
-    let set = s.relief_pressure_bar.unwrap_or(1.15 * s.supply_pressure_bar) * 1e5;
-    Relief { set_pressure_pa: set, gradient_m3_s_per_pa: s.relief_rated_flow_lpm / 6e4 / (0.1 * set) }
+    let set = s
+        .relief_pressure_bar
+        .unwrap_or(1.15 * s.supply_pressure_bar)
+        * 1e5;
+    Relief {
+        set_pressure_pa: set,
+        gradient_m3_s_per_pa: s.relief_rated_flow_lpm / 6e4 / (0.1 * set),
+    }
 }
 
 /// Cable.
 pub fn cable(c: &CableSpec) -> Cable {
-    Cable { diameter_m: c.diameter_mm * 1e-3, axial_stiffness_n: c.axial_stiffness_mn * 1e6, linear_mass_kg_per_m: c.linear_mass_kg_per_m, material_density_kg_m3: c.material_density_kg_m3, damping_ratio: c.damping_ratio }
+    Cable {
+        diameter_m: c.diameter_mm * 1e-3,
+        axial_stiffness_n: c.axial_stiffness_mn * 1e6,
+        linear_mass_kg_per_m: c.linear_mass_kg_per_m,
+        material_density_kg_m3: c.material_density_kg_m3,
+        damping_ratio: c.damping_ratio,
+    }
 }
 
 /// Drum.
 pub fn drum(d: &DrumSpec) -> Drum {
-    Drum { core_diameter_m: d.core_diameter_m, width_m: d.width_m, empty_inertia_kg_m2: d.empty_inertia_kg_m2, cable_capacity_m: d.cable_capacity_m }
+    Drum {
+        core_diameter_m: d.core_diameter_m,
+        width_m: d.width_m,
+        empty_inertia_kg_m2: d.empty_inertia_kg_m2,
+        cable_capacity_m: d.cable_capacity_m,
+    }
 }
 
 /// Crane geometry.
 pub fn crane(c: &CraneSpec) -> Crane {
-    Crane { d1_m: c.pedestal_height_m, a2_m: c.boom_length_m, a3_m: c.jib_length_m, q1_rad: c.slew_deg.to_radians(), q2_rad: c.boom_angle_deg.to_radians(), q3_rad: c.jib_angle_deg.to_radians() }
+    Crane {
+        d1_m: c.pedestal_height_m,
+        a2_m: c.boom_length_m,
+        a3_m: c.jib_length_m,
+        q1_rad: c.slew_deg.to_radians(),
+        q2_rad: c.boom_angle_deg.to_radians(),
+        q3_rad: c.jib_angle_deg.to_radians(),
+    }
 }
 
 /// Static quantities of one design on one load case.
@@ -107,6 +142,8 @@ pub struct OperatingPoint {
     /// Submerged weight of load plus lower half cable, N.
     pub load_weight_n: f64,
     pub top_mass_kg: f64,
+    /// The upper half moves with the cable (else it sits at the crane tip).
+    pub top_moves_with_cable: bool,
     pub cable_gravity_m_s2: f64,
     /// Static tension at the tip, N.
     pub static_tension_n: f64,
@@ -146,17 +183,29 @@ pub fn operating_point(d: &Design, c: &Case) -> Result<OperatingPoint, String> {
             let ds = d.drum.as_ref().ok_or("no drum")?;
             let dr = drum(ds);
             if depth > ds.cable_capacity_m {
-                return Err(format!("depth {depth} m is longer than the {} m of cable on the drum", ds.cable_capacity_m));
+                return Err(format!(
+                    "depth {depth} m is longer than the {} m of cable on the drum",
+                    ds.cable_capacity_m
+                ));
             }
             let full = dr.state(&cab, ds.cable_capacity_m);
             if full.layers as u64 > ds.max_layers {
-                return Err(format!("{} m of {} mm cable needs {} layers, more than max_layers = {}", ds.cable_capacity_m, c.cable.diameter_mm, full.layers, ds.max_layers));
+                return Err(format!(
+                    "{} m of {} mm cable needs {} layers, more than max_layers = {}",
+                    ds.cable_capacity_m, c.cable.diameter_mm, full.layers, ds.max_layers
+                ));
             }
             let st = dr.state(&cab, ds.cable_capacity_m - depth);
-            (0.5 * st.effective_diameter_m, Some(st), motor(d.motor.as_ref().ok_or("no motor")?, 0.0).displacement_m3_per_rad)
+            (
+                0.5 * st.effective_diameter_m,
+                Some(st),
+                motor(d.motor.as_ref().ok_or("no motor")?, 0.0).displacement_m3_per_rad,
+            )
         }
     };
-    let static_force = ratio * (static_tension + half * cable_gravity);
+    let top_moves = c.cable.top_half_mass == TopHalfMass::MovesWithCable;
+    let static_force =
+        ratio * (static_tension + if top_moves { half * cable_gravity } else { 0.0 });
     Ok(OperatingPoint {
         ratio,
         span,
@@ -165,6 +214,7 @@ pub fn operating_point(d: &Design, c: &Case) -> Result<OperatingPoint, String> {
         load_end_mass_kg: load.mass_kg + load.added_mass_kg + half,
         load_weight_n: load_weight,
         top_mass_kg: half,
+        top_moves_with_cable: top_moves,
         cable_gravity_m_s2: cable_gravity,
         static_tension_n: static_tension,
         static_stretch_m: static_tension / span.stiffness_n_per_m,
@@ -179,32 +229,56 @@ pub fn controller(c: &ControllerSpec) -> Controller {
         kp_v_per_m: c.kp_v_per_m,
         kd_v_s_per_m: c.kd_v_s_per_m,
         feedforward: c.feedforward,
-        tension: if c.tension_feedback { Some(TensionFeedback { gain: c.tension_gain, leak_time_s: c.tension_leak_time_s }) } else { None },
+        tension: if c.tension_feedback {
+            Some(TensionFeedback {
+                gain: c.tension_gain,
+                leak_time_s: c.tension_leak_time_s,
+            })
+        } else {
+            None
+        },
     }
 }
 
 /// Vessel motion of the study.
 pub fn vessel_motion(study: &Study) -> Box<dyn VesselMotion> {
-    let Some(sea) = &study.sea else { return Box::new(Calm) };
+    let Some(sea) = &study.sea else {
+        return Box::new(Calm);
+    };
     let seed = study.simulation.seed;
     let spectral = |kind: SeaKind, hs: f64, tp: f64| match kind {
         SeaKind::PiersonMoskowitz => Spectrum::PiersonMoskowitz { hs_m: hs, tp_s: tp },
-        _ => Spectrum::Jonswap { hs_m: hs, tp_s: tp, gamma: sea.gamma },
+        _ => Spectrum::Jonswap {
+            hs_m: hs,
+            tp_s: tp,
+            gamma: sea.gamma,
+        },
     };
     match sea.kind {
         SeaKind::Calm => Box::new(Calm),
         SeaKind::MruFile => Box::new(study.mru.clone().expect("checked at load")),
         SeaKind::Regular => {
             let w = 2.0 * PI / sea.period_s.unwrap_or(1.0);
-            let h = Harmonics { amplitude: vec![sea.amplitude_m.unwrap_or(0.0)], omega_rad_s: vec![w], phase_rad: vec![-0.5 * PI] };
-            Box::new(SpectralSea { heave: h, roll: Harmonics::none(), pitch: Harmonics::none() })
+            let h = Harmonics {
+                amplitude: vec![sea.amplitude_m.unwrap_or(0.0)],
+                omega_rad_s: vec![w],
+                phase_rad: vec![-0.5 * PI],
+            };
+            Box::new(SpectralSea {
+                heave: h,
+                roll: Harmonics::none(),
+                pitch: Harmonics::none(),
+            })
         }
         SeaKind::Jonswap | SeaKind::PiersonMoskowitz => {
             let (hs, tp) = (sea.hs_m.unwrap_or(1.0), sea.tp_s.unwrap_or(8.0));
             let n = sea.components as usize;
             let s = spectral(sea.kind, hs, tp);
             let (lo0, hi0) = s.default_band_rad_s();
-            let (lo, hi) = (sea.omega_min_rad_s.unwrap_or(lo0), sea.omega_max_rad_s.unwrap_or(hi0));
+            let (lo, hi) = (
+                sea.omega_min_rad_s.unwrap_or(lo0),
+                sea.omega_max_rad_s.unwrap_or(hi0),
+            );
             let heave = Harmonics::from_spectrum(&s, n, lo, hi, 1.0, seed);
             // roll and pitch: the wave spectrum shape at their own T_p, scaled so that twice the
             // standard deviation is the significant amplitude, independent phases
@@ -218,8 +292,16 @@ pub fn vessel_motion(study: &Study) -> Box<dyn VesselMotion> {
                 let scale = amp_deg.to_radians() / (2.0 * unit.variance().sqrt());
                 Harmonics::from_spectrum(&sp, n, lo, hi, scale, seed.wrapping_add(salt))
             };
-            let roll = angular(sea.roll_significant_amplitude_deg, sea.roll_tp_s, 0x5EED_0001);
-            let pitch = angular(sea.pitch_significant_amplitude_deg, sea.pitch_tp_s, 0x5EED_0002);
+            let roll = angular(
+                sea.roll_significant_amplitude_deg,
+                sea.roll_tp_s,
+                0x5EED_0001,
+            );
+            let pitch = angular(
+                sea.pitch_significant_amplitude_deg,
+                sea.pitch_tp_s,
+                0x5EED_0002,
+            );
             Box::new(SpectralSea { heave, roll, pitch })
         }
     }
@@ -228,7 +310,12 @@ pub fn vessel_motion(study: &Study) -> Box<dyn VesselMotion> {
 /// Crane-tip motion table of the study.
 pub fn tip_table(study: &Study, duration_s: f64) -> Arc<TipTable> {
     let motion = vessel_motion(study);
-    Arc::new(TipTable::new(&crane(&study.crane), motion.as_ref(), duration_s, study.simulation.tip_table_step_s))
+    Arc::new(TipTable::new(
+        &crane(&study.crane),
+        motion.as_ref(),
+        duration_s,
+        study.simulation.tip_table_step_s,
+    ))
 }
 
 /// Run settings of the study.
@@ -238,7 +325,18 @@ pub fn run_settings(study: &Study, duration_s: f64) -> RunSettings {
         duration_s,
         step_s: s.step_s,
         output_interval_s: s.output_interval_s,
-        checks: StepCheck { max_pressure_pa: s.max_pressure_bar * 1e5, max_load_error_m: s.max_load_error_m, max_cable_speed_m_s: s.max_cable_speed_m_s },
+        checks: StepCheck {
+            max_pressure_pa: s.max_pressure_bar * 1e5,
+            max_load_error_m: s.max_load_error_m,
+            max_cable_speed_m_s: s.max_cable_speed_m_s,
+        },
+        integrator: match s.integrator {
+            IntegratorKind::Rk4 => Integrator::Rk4,
+            IntegratorKind::DormandPrince => Integrator::DormandPrince {
+                rtol: s.relative_tolerance,
+                max_step_s: s.max_step_s,
+            },
+        },
     }
 }
 
@@ -249,12 +347,30 @@ pub enum AnySystem {
     Rotational(HeaveSystem<Motor>),
 }
 
-fn assemble<A: crate::hydraulics::Actuator>(kind: SystemKind, actuator: A, d: &Design, op: &OperatingPoint, tip: Arc<TipTable>, extra_inertia: f64) -> HeaveSystem<A> {
+fn assemble<A: crate::hydraulics::Actuator>(
+    kind: SystemKind,
+    actuator: A,
+    d: &Design,
+    op: &OperatingPoint,
+    tip: Arc<TipTable>,
+    extra_inertia: f64,
+) -> HeaveSystem<A> {
     let fl = fluid(&d.fluid);
     let va = valve(&d.valve, &fl);
-    let (ps, pt) = (d.supply.supply_pressure_bar * 1e5, d.supply.tank_pressure_bar * 1e5);
+    let (ps, pt) = (
+        d.supply.supply_pressure_bar * 1e5,
+        d.supply.tank_pressure_bar * 1e5,
+    );
     let (a1, a2) = (actuator.displacement_1(), actuator.displacement_2());
-    let inverse = InverseValve::new(va.flow_coefficient, a1, a2, ps, pt, op.static_force, d.controller.volumetric_efficiency);
+    let inverse = InverseValve::new(
+        va.flow_coefficient,
+        a1,
+        a2,
+        ps,
+        pt,
+        op.static_force,
+        d.controller.volumetric_efficiency,
+    );
     let q0 = actuator.initial_position();
     HeaveSystem {
         kind,
@@ -274,6 +390,7 @@ fn assemble<A: crate::hydraulics::Actuator>(kind: SystemKind, actuator: A, d: &D
         load_end_mass_kg: op.load_end_mass_kg,
         load_weight_n: op.load_weight_n,
         top_mass_kg: op.top_mass_kg,
+        top_moves_with_cable: op.top_moves_with_cable,
         cable_gravity_m_s2: op.cable_gravity_m_s2,
         static_tension_n: op.static_tension_n,
         static_stretch_m: op.static_stretch_m,
@@ -286,10 +403,24 @@ fn assemble<A: crate::hydraulics::Actuator>(kind: SystemKind, actuator: A, d: &D
 pub fn system(d: &Design, c: &Case, tip: Arc<TipTable>) -> Result<AnySystem, String> {
     let op = operating_point(d, c)?;
     Ok(match d.head.kind {
-        DesignKind::Translational => AnySystem::Translational(assemble(SystemKind::Translational, cylinder(d.cylinder.as_ref().unwrap(), 0.0), d, &op, tip, 0.0)),
+        DesignKind::Translational => AnySystem::Translational(assemble(
+            SystemKind::Translational,
+            cylinder(d.cylinder.as_ref().unwrap(), 0.0),
+            d,
+            &op,
+            tip,
+            0.0,
+        )),
         DesignKind::Rotational => {
             let drum_inertia = op.drum.map_or(0.0, |s| s.inertia_kg_m2);
-            AnySystem::Rotational(assemble(SystemKind::Rotational, motor(d.motor.as_ref().unwrap(), 0.0), d, &op, tip, drum_inertia))
+            AnySystem::Rotational(assemble(
+                SystemKind::Rotational,
+                motor(d.motor.as_ref().unwrap(), 0.0),
+                d,
+                &op,
+                tip,
+                drum_inertia,
+            ))
         }
     })
 }
@@ -304,9 +435,24 @@ pub enum AnyRig {
 fn signal(c: &RigControlSpec) -> Signal {
     match c.signal {
         SignalKind::Constant => Signal::Constant(c.initial),
-        SignalKind::Step => Signal::Step { time_s: c.start_s, initial: c.initial, final_value: c.final_value },
-        SignalKind::Sine => Signal::Sine { offset: c.initial, amplitude: c.amplitude, frequency_hz: c.frequency_hz, start_s: c.start_s },
-        SignalKind::Chirp => Signal::Chirp { offset: c.initial, amplitude: c.amplitude, f0_hz: c.frequency_hz, f1_hz: c.end_frequency_hz, duration_s: c.sweep_s },
+        SignalKind::Step => Signal::Step {
+            time_s: c.start_s,
+            initial: c.initial,
+            final_value: c.final_value,
+        },
+        SignalKind::Sine => Signal::Sine {
+            offset: c.initial,
+            amplitude: c.amplitude,
+            frequency_hz: c.frequency_hz,
+            start_s: c.start_s,
+        },
+        SignalKind::Chirp => Signal::Chirp {
+            offset: c.initial,
+            amplitude: c.amplitude,
+            f0_hz: c.frequency_hz,
+            f1_hz: c.end_frequency_hz,
+            duration_s: c.sweep_s,
+        },
     }
 }
 
@@ -314,12 +460,22 @@ fn signal(c: &RigControlSpec) -> Signal {
 pub fn rig(r: &RigDef) -> AnyRig {
     let fl = fluid(&r.fluid);
     let va = valve(&r.valve, &fl);
-    let (ps, pt) = (r.supply.supply_pressure_bar * 1e5, r.supply.tank_pressure_bar * 1e5);
+    let (ps, pt) = (
+        r.supply.supply_pressure_bar * 1e5,
+        r.supply.tank_pressure_bar * 1e5,
+    );
     let s = signal(&r.control);
     let control = match r.control.mode {
         RigMode::OpenLoop => RigControl::OpenLoop(s),
-        RigMode::Position => RigControl::Position { kp: r.control.kp, kd: r.control.kd, reference: s },
-        RigMode::Speed => RigControl::Speed { kp: r.control.kp, reference: s },
+        RigMode::Position => RigControl::Position {
+            kp: r.control.kp,
+            kd: r.control.kd,
+            reference: s,
+        },
+        RigMode::Speed => RigControl::Speed {
+            kp: r.control.kp,
+            reference: s,
+        },
     };
     let l = &r.load;
     macro_rules! make {
@@ -329,11 +485,40 @@ pub fn rig(r: &RigDef) -> AnyRig {
                 Some(v) => (v[0] * 1e5, v[1] * 1e5),
                 None => Rig::centred_pressures(&act, ps, pt, $force),
             };
-            Rig { actuator: act, valve: va, fluid: fl, supply_pa: ps, tank_pa: pt, pump_efficiency: r.supply.pump_efficiency, relief: relief(&r.supply), load_inertia: $inertia, load_damping: $damp, load_stiffness: $stiff, load_force: $force, control, initial_pressures_pa: p0, position_names: $names }
+            Rig {
+                actuator: act,
+                valve: va,
+                fluid: fl,
+                supply_pa: ps,
+                tank_pa: pt,
+                pump_efficiency: r.supply.pump_efficiency,
+                relief: relief(&r.supply),
+                load_inertia: $inertia,
+                load_damping: $damp,
+                load_stiffness: $stiff,
+                load_force: $force,
+                control,
+                initial_pressures_pa: p0,
+                position_names: $names,
+            }
         }};
     }
     match r.head.kind {
-        RigKind::Cylinder => AnyRig::Cylinder(make!(cylinder(r.cylinder.as_ref().unwrap(), 0.0), l.mass_kg, l.damping_n_s_per_m, l.stiffness_n_per_m, l.force_n, ("piston_position_m", "piston_velocity_m_s"))),
-        RigKind::Motor => AnyRig::Motor(make!(motor(r.motor.as_ref().unwrap(), 0.0), l.inertia_kg_m2, l.damping_n_m_s_per_rad, l.stiffness_n_m_per_rad, l.torque_n_m, ("shaft_angle_rad", "shaft_speed_rad_s"))),
+        RigKind::Cylinder => AnyRig::Cylinder(make!(
+            cylinder(r.cylinder.as_ref().unwrap(), 0.0),
+            l.mass_kg,
+            l.damping_n_s_per_m,
+            l.stiffness_n_per_m,
+            l.force_n,
+            ("piston_position_m", "piston_velocity_m_s")
+        )),
+        RigKind::Motor => AnyRig::Motor(make!(
+            motor(r.motor.as_ref().unwrap(), 0.0),
+            l.inertia_kg_m2,
+            l.damping_n_m_s_per_rad,
+            l.stiffness_n_m_per_rad,
+            l.torque_n_m,
+            ("shaft_angle_rad", "shaft_speed_rad_s")
+        )),
     }
 }

@@ -6,3 +6,18 @@ pub mod params;
 pub mod schema;
 
 pub use load::{Case, Design, RigDef, Study, StudyError, load, parse};
+
+/// The study-file reference (Markdown), generated from the parameter declarations; it is
+/// `docs/study-reference.md` (regenerate with `heavecomp reference > docs/study-reference.md`).
+pub fn reference_document() -> String {
+    let head = "# Study-file reference\n\n\
+Generated from the parameter declarations by `heavecomp reference > docs/study-reference.md`; a test\n\
+keeps it current. Pressures are absolute. A key without a default is required. `[[design]]`,\n\
+`[[case]]` and `[[rig]]` are arrays of tables; an entry may start from an earlier one with\n\
+`based_on = \"name\"` and override any key. Unknown keys are errors, so a misspelt key or a key\n\
+in the wrong unit (`stroke_mm` for `stroke_m`) is reported, never ignored.\n\n";
+    format!(
+        "{head}{}",
+        params::reference_markdown(&schema::all_tables())
+    )
+}

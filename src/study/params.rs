@@ -51,7 +51,11 @@ pub trait Checkable {
 
 impl Checkable for f64 {
     fn check(&self, c: Check) -> Result<(), String> {
-        if c.admits(*self) { Ok(()) } else { Err(format!("{self} is not allowed; allowed: {c}")) }
+        if c.admits(*self) {
+            Ok(())
+        } else {
+            Err(format!("{self} is not allowed; allowed: {c}"))
+        }
     }
 }
 impl Checkable for Option<f64> {
@@ -99,7 +103,10 @@ pub struct KeyError {
 
 impl KeyError {
     pub fn new(key: impl Into<String>, message: impl Into<String>) -> Self {
-        KeyError { key: key.into(), message: message.into() }
+        KeyError {
+            key: key.into(),
+            message: message.into(),
+        }
     }
 }
 
@@ -164,20 +171,65 @@ macro_rules! params {
     (@check $c:expr) => { Some($c) };
 }
 
+/// A default as a study file would write it: `Kind::DormandPrince` → `"dormand-prince"`,
+/// `vec![a, b]` → `[a, b]`, `1u64` → `1`.
+fn pretty_default(d: &str) -> String {
+    let mut out = String::new();
+    let d = d.replace("vec![", "[").replace("u64", "");
+    for (i, part) in d.split(", ").enumerate() {
+        if i > 0 {
+            out.push_str(", ");
+        }
+        let (pre, rest) = part.split_at(
+            part.find(|c: char| c.is_alphanumeric() || c == '"' || c == '-')
+                .unwrap_or(0),
+        );
+        let (body, post) = rest.split_at(
+            rest.rfind(|c: char| c.is_alphanumeric() || c == '"')
+                .map_or(0, |k| k + 1),
+        );
+        out.push_str(pre);
+        match body.rsplit_once("::") {
+            Some((_, variant)) => {
+                let mut kebab = String::new();
+                for (k, c) in variant.chars().enumerate() {
+                    if c.is_uppercase() && k > 0 {
+                        kebab.push('-');
+                    }
+                    kebab.push(c.to_ascii_lowercase());
+                }
+                out.push_str(&format!("\"{kebab}\""));
+            }
+            None => out.push_str(body),
+        }
+        out.push_str(post);
+    }
+    out
+}
+
 /// Markdown reference of the given tables.
 pub fn reference_markdown(tables: &[TableDoc]) -> String {
     let mut s = String::new();
     for t in tables {
         s.push_str(&format!("### `[{}]`\n\n{}\n\n", t.table, t.doc.trim()));
-        s.push_str("| key | unit | default | allowed | meaning |\n| --- | --- | --- | --- | --- |\n");
+        s.push_str(
+            "| key | unit | default | allowed | meaning |\n| --- | --- | --- | --- | --- |\n",
+        );
         for p in t.params {
             let def = match p.default {
                 None => "required".to_string(),
                 Some("None") => "unset".to_string(),
-                Some(d) => format!("`{}`", d.trim_matches('"')),
+                Some(d) => format!("`{}`", pretty_default(d)),
             };
             let chk = p.check.map(|c| c.to_string()).unwrap_or_default();
-            s.push_str(&format!("| `{}` | {} | {} | {} | {} |\n", p.key, p.unit, def, chk, p.doc.trim().replace('\n', " ")));
+            s.push_str(&format!(
+                "| `{}` | {} | {} | {} | {} |\n",
+                p.key,
+                p.unit,
+                def,
+                chk,
+                p.doc.trim().replace('\n', " ")
+            ));
         }
         s.push('\n');
     }
@@ -186,7 +238,6 @@ pub fn reference_markdown(tables: &[TableDoc]) -> String {
 
 #[cfg(test)]
 mod tests {
-    use crate::params;
 
     params! {
         /// A test table.
@@ -213,6 +264,19 @@ mod tests {
         let r: RawDemo = toml::from_str("length_m = 1.0\nextra_bar = -2.0").unwrap();
         assert_eq!(r.resolve("x").unwrap_err().key, "x.extra_bar");
         assert_eq!(Demo::DOC.params.len(), 3);
-        assert!(super::reference_markdown(&[Demo::DOC]).contains("| `length_m` | m | required | > 0 | Needed. |"));
+        assert_eq!(
+            super::pretty_default("vec![Task::Simulate, Task::Inspect]"),
+            "[\"simulate\", \"inspect\"]"
+        );
+        assert_eq!(
+            super::pretty_default("IntegratorKind::DormandPrince"),
+            "\"dormand-prince\""
+        );
+        assert_eq!(super::pretty_default("1u64"), "1");
+        assert_eq!(super::pretty_default("\"\""), "\"\"");
+        assert!(
+            super::reference_markdown(&[Demo::DOC])
+                .contains("| `length_m` | m | required | > 0 | Needed. |")
+        );
     }
 }

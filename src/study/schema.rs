@@ -29,6 +29,22 @@ pub enum SeaKind {
     Calm,
 }
 
+/// Where the upper half of the cable mass sits (section 2.1: "half of this mass is placed at the
+/// bottom of the cable, attached to the load. The other half is placed at the top of the cable in
+/// the crane tip").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum TopHalfMass {
+    /// At the crane tip, moving with the vessel; the actuator carries only the tension of the
+    /// lower half and the load (the report's model: F_l = 624 kN in table 6).
+    CraneTip,
+    /// Moving with the cable at the tip sheave (v_tip + i·q̇): the actuator also carries the
+    /// upper half's weight and inertia. This overstates the inertia the hydraulic mode sees: at
+    /// tens of rad/s only the top few hundred metres of cable move with the actuator (axial wave
+    /// speed √(EA/μ) ≈ 3.6 km/s).
+    MovesWithCable,
+}
+
 /// Rig actuator.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
 #[serde(rename_all = "kebab-case")]
@@ -56,6 +72,16 @@ pub enum SignalKind {
     Chirp,
 }
 
+/// Time-integration method.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum IntegratorKind {
+    /// Fixed-step classic Runge–Kutta at `step_s`.
+    Rk4,
+    /// Adaptive Dormand–Prince 5(4) at `relative_tolerance`, steps up to `max_step_s`.
+    DormandPrince,
+}
+
 /// A study task.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
 #[serde(rename_all = "kebab-case")]
@@ -81,14 +107,20 @@ params! {
     pub struct Simulation / RawSimulation ("simulation") {
         /// Simulated time.
         duration_s: f64 ["s"], check Positive;
+        /// `dormand-prince` (adaptive, the default) or `rk4` (fixed step).
+        integrator: IntegratorKind ["-"] = IntegratorKind::DormandPrince;
         /// Fixed RK4 integration step.
         step_s: f64 ["s"] = 1e-4, check AboveUpTo(0.0, 1e-2);
+        /// Relative error tolerance of the adaptive integrator.
+        relative_tolerance: f64 ["-"] = 1e-6, check AboveUpTo(0.0, 1e-2);
+        /// Largest step of the adaptive integrator.
+        max_step_s: f64 ["s"] = 0.01, check AboveUpTo(0.0, 0.1);
         /// Interval between rows of `timeseries.csv` (a multiple of the step).
         output_interval_s: f64 ["s"] = 0.05, check Positive;
         /// Seed of the sea-state realisation.
         seed: u64 ["-"] = 1u64;
         /// Grid on which the crane-tip motion is tabulated for the inner loop.
-        tip_table_step_s: f64 ["s"] = 0.01, check AboveUpTo(0.0, 0.05);
+        tip_table_step_s: f64 ["s"] = 0.02, check AboveUpTo(0.0, 0.05);
         /// A load excursion beyond this ends the run as unstable.
         max_load_error_m: f64 ["m"] = 20.0, check Positive;
         /// A chamber pressure beyond this ends the run as unstable (absolute).
@@ -166,6 +198,8 @@ params! {
         material_density_kg_m3: f64 ["kg/m³"] = 7850.0, check Range(1000.0, 20000.0);
         /// Damping ratio ζ of (2.2).
         damping_ratio: f64 ["-"] = 0.1, check Range(0.0, 2.0);
+        /// Where the upper half of the cable mass sits: `crane-tip` (report) or `moves-with-cable`.
+        top_half_mass: TopHalfMass ["-"] = TopHalfMass::CraneTip;
     }
 }
 

@@ -6,22 +6,23 @@
 //! Vertical coordinates, up positive, earth frame. With q the actuator coordinate (hauling in
 //! for q̇ > 0) the cable paid out changes by −i·(q − q₀). The cable stretch is
 //! δ = δ₀ + z_tip − z_l + i(q − q₀), the tension F_c = k_c δ + b_c δ̇ (2.1–2.4). Half the cable
-//! mass hangs at the load (2.7); the other half, m_top, moves with the cable at the tip at
-//! velocity v_tip + i q̇ (earth frame), so the actuator feels its inertia i²·m_top and the tip's
-//! acceleration:
-//! (J + i² m_top) q̈ = F_hyd − F_fric + F_stop − i[F_c + m_top(g' + a_tip)]  (3.12/3.26 with
-//! the cable as load force) and M_tot ẍ_l = F_c − (F_g − F_b) − b_l(ẋ_l)ẋ_l  (2.6).
+//! mass hangs at the load (2.7). The other half, m_top, sits at the crane tip as in the report
+//! (the vessel carries it; J q̈ = F_hyd − F_fric + F_stop − i F_c, 3.12/3.26 with the cable as
+//! load force), or, when it moves with the cable at velocity v_tip + i q̇, the actuator also
+//! feels its weight, inertia and the tip's acceleration:
+//! (J + i² m_top) q̈ = F_hyd − F_fric + F_stop − i[F_c + m_top(g' + a_tip)].
+//! The load: M_tot ẍ_l = F_c − (F_g − F_b) − b_l(ẋ_l)ẋ_l  (2.6).
 
 use super::energy::{EnergyBreakdown, Stored};
 use super::stats::{Extremes, MinMaxRms};
 use super::{Plant, StepCheck};
-use serde_json::{Map, Value, json};
 use crate::control::{Controller, InverseValve, Measurements};
 use crate::crane::tip_table::TipTable;
 use crate::hydraulics::actuator::{chamber_rates, hydraulic_force};
 use crate::hydraulics::{Actuator, Fluid, Relief, Valve};
 use crate::mechanics::{CableSpan, Load};
 use crate::solver::OdeSystem;
+use serde_json::{Map, Value, json};
 use std::sync::Arc;
 
 /// State layout.
@@ -83,6 +84,8 @@ pub struct HeaveSystem<A: Actuator> {
     pub load_weight_n: f64,
     /// Upper half of the cable mass, kg.
     pub top_mass_kg: f64,
+    /// The upper half moves with the cable at the tip (else it sits at the crane tip).
+    pub top_moves_with_cable: bool,
     /// Submerged gravity of cable material g(1 − ρ_w/ρ_c), m/s².
     pub cable_gravity_m_s2: f64,
     /// Static tension at the tip, N.
@@ -116,14 +119,23 @@ impl<A: Actuator> HeaveSystem<A> {
         self.actuator.inertia() + self.extra_inertia
     }
 
-    /// Inertia on the actuator coordinate including the reflected top cable mass.
+    /// Upper cable mass moving with the actuator, kg.
+    fn top_mass_on_actuator(&self) -> f64 {
+        if self.top_moves_with_cable {
+            self.top_mass_kg
+        } else {
+            0.0
+        }
+    }
+
+    /// Inertia on the actuator coordinate including any reflected top cable mass.
     pub fn effective_inertia(&self) -> f64 {
-        self.actuator_inertia() + self.ratio * self.ratio * self.top_mass_kg
+        self.actuator_inertia() + self.ratio * self.ratio * self.top_mass_on_actuator()
     }
 
     /// Static force (N or N·m) the actuator holds.
     pub fn static_actuator_force(&self) -> f64 {
-        self.ratio * (self.static_tension_n + self.top_mass_kg * self.cable_gravity_m_s2)
+        self.ratio * (self.static_tension_n + self.top_mass_on_actuator() * self.cable_gravity_m_s2)
     }
 
     /// Stored energies at (t, y).
@@ -131,12 +143,20 @@ impl<A: Actuator> HeaveSystem<A> {
         let tip = self.tip.at(t);
         let i = self.ratio;
         let dq = y[idx::Q] - self.q0;
-        let v_top = tip.v_m_s + i * y[idx::QD];
+        let (v_top, z_top) = if self.top_moves_with_cable {
+            (tip.v_m_s + i * y[idx::QD], tip.z_m + i * dq)
+        } else {
+            (tip.v_m_s, tip.z_m)
+        };
         let stretch = self.static_stretch_m + tip.z_m - y[idx::ZL] + i * dq;
         Stored {
-            kinetic_j: 0.5 * self.actuator_inertia() * y[idx::QD].powi(2) + 0.5 * self.top_mass_kg * v_top * v_top + 0.5 * self.load_end_mass_kg * y[idx::VL].powi(2),
-            elastic_j: self.span.elastic_energy_j(stretch) + self.actuator.end_stop(y[idx::Q], 0.0).energy_j,
-            potential_j: self.top_mass_kg * self.cable_gravity_m_s2 * (tip.z_m + i * dq) + self.load_weight_n * y[idx::ZL],
+            kinetic_j: 0.5 * self.actuator_inertia() * y[idx::QD].powi(2)
+                + 0.5 * self.top_mass_kg * v_top * v_top
+                + 0.5 * self.load_end_mass_kg * y[idx::VL].powi(2),
+            elastic_j: self.span.elastic_energy_j(stretch)
+                + self.actuator.end_stop(y[idx::Q], 0.0).energy_j,
+            potential_j: self.top_mass_kg * self.cable_gravity_m_s2 * z_top
+                + self.load_weight_n * y[idx::ZL],
         }
     }
 }
@@ -145,8 +165,33 @@ impl<A: Actuator> OdeSystem for HeaveSystem<A> {
     type State = [f64; idx::N];
     type Probe = HeaveProbe;
 
+    fn is_admissible(&self, y: &[f64; idx::N]) -> bool {
+        y[idx::P1] >= 0.0 && y[idx::P2] >= 0.0
+    }
+
+    fn absolute_tolerances(&self) -> Option<[f64; idx::N]> {
+        use idx::*;
+        let mut a = [f64::INFINITY; N]; // energy quadratures take no part in the step control
+        a[Q] = 1e-6; // m or rad
+        a[QD] = 1e-6;
+        a[P1] = 1e2; // Pa
+        a[P2] = 1e2;
+        a[ZL] = 1e-6; // m
+        a[VL] = 1e-6;
+        a[XS] = 1e-6; // normalised spool
+        a[XSD] = 1e-4;
+        a[W] = 1e-6;
+        Some(a)
+    }
+
     #[inline]
-    fn derivatives(&self, t: f64, y: &[f64; idx::N], dy: &mut [f64; idx::N], probe: Option<&mut HeaveProbe>) {
+    fn derivatives(
+        &self,
+        t: f64,
+        y: &[f64; idx::N],
+        dy: &mut [f64; idx::N],
+        probe: Option<&mut HeaveProbe>,
+    ) {
         use idx::*;
         let tip = self.tip.at(t);
         let (q, qd, p1, p2) = (y[Q], y[QD], y[P1], y[P2]);
@@ -163,22 +208,48 @@ impl<A: Actuator> OdeSystem for HeaveSystem<A> {
         let al = (tension - self.load_weight_n - drag) / self.load_end_mass_kg;
 
         // controller (5.1–5.9)
-        let meas = Measurements { tip_error_m: tip.z_m + i * dq, tip_error_rate_m_s: tip.v_m_s + i * qd, tip_velocity_m_s: tip.v_m_s, tension_velocity: y[W] };
+        let meas = Measurements {
+            tip_error_m: tip.z_m + i * dq,
+            tip_error_rate_m_s: tip.v_m_s + i * qd,
+            tip_velocity_m_s: tip.v_m_s,
+            tension_velocity: y[W],
+        };
         let cmd = self.controller.command(&meas, i, &self.inverse);
-        let dw = self.controller.tension_rate(y[W], tension - self.static_tension_n, i, self.actuator_inertia());
+        let dw = self.controller.tension_rate(
+            y[W],
+            tension - self.static_tension_n,
+            i,
+            self.actuator_inertia(),
+        );
 
         // valve (3.2) and chambers (3.10–3.11, 3.25)
         let xsdd = self.valve.spool_acceleration(cmd.valve_v, y[XS], y[XSD]);
         let f = self.valve.flows(y[XS], ps, pt, p1, p2);
         let (r1, r2) = (self.relief.flow(p1), self.relief.flow(p2));
-        let ch = chamber_rates(&self.actuator, &self.fluid, q, qd, p1, p2, pt, f.q_a - r1, f.q_b - r2);
+        let ch = chamber_rates(
+            &self.actuator,
+            &self.fluid,
+            q,
+            qd,
+            p1,
+            p2,
+            pt,
+            f.q_a - r1,
+            f.q_b - r2,
+        );
 
         // actuator (3.12, 3.26)
         let fh = hydraulic_force(&self.actuator, p1, p2, pt);
         let fric = self.actuator.friction(qd);
         let stop = self.actuator.end_stop(q, qd);
-        let top_force = tension + self.top_mass_kg * (self.cable_gravity_m_s2 + tip.a_m_s2);
-        let qdd = (fh - fric + stop.force - i * top_force) / self.effective_inertia();
+        // the actuator carries the tension, and the upper half's weight and tip-driven inertia
+        // when that half moves with the cable
+        let on_actuator = if self.top_moves_with_cable {
+            tension + self.top_mass_kg * (self.cable_gravity_m_s2 + tip.a_m_s2)
+        } else {
+            tension
+        };
+        let qdd = (fh - fric + stop.force - i * on_actuator) / self.effective_inertia();
 
         dy[Q] = qd;
         dy[QD] = qdd;
@@ -198,7 +269,14 @@ impl<A: Actuator> OdeSystem for HeaveSystem<A> {
         dy[E_STOP] = stop.damping_power_w;
         dy[E_CABLE] = self.span.damping_power_w(stretch, stretch_rate);
         dy[E_DRAG] = drag * vl;
-        dy[E_VESSEL] = tip.v_m_s * top_force;
+        // the tip sheave pushes on the cable with the tension plus the upper half's weight and
+        // inertia; when that half moves with the cable its acceleration is a_tip + i q̈
+        let a_top = if self.top_moves_with_cable {
+            tip.a_m_s2 + i * qdd
+        } else {
+            tip.a_m_s2
+        };
+        dy[E_VESSEL] = tip.v_m_s * (tension + self.top_mass_kg * (self.cable_gravity_m_s2 + a_top));
 
         if let Some(p) = probe {
             *p = HeaveProbe {
@@ -228,6 +306,8 @@ pub struct HeaveStats {
     position: MinMaxRms,
     pump_flow_max: f64,
     pump_power_max: f64,
+    relief_s: f64,
+    duration_s: f64,
     q1_max: f64,
     q2_max: f64,
     saturated_s: f64,
@@ -249,7 +329,9 @@ impl<A: Actuator> Plant for HeaveSystem<A> {
         st.pressure.add(y[idx::P1].min(y[idx::P2]), 0.0);
         st.position.add(y[idx::Q], dt);
         st.pump_flow_max = st.pump_flow_max.max(p.pump_flow_m3_s);
-        st.pump_power_max = st.pump_power_max.max((self.supply_pa - self.tank_pa) * p.pump_flow_m3_s / self.pump_efficiency);
+        st.pump_power_max = st
+            .pump_power_max
+            .max((self.supply_pa - self.tank_pa) * p.pump_flow_m3_s / self.pump_efficiency);
         st.q1_max = st.q1_max.max(p.q1_m3_s.abs());
         st.q2_max = st.q2_max.max(p.q2_m3_s.abs());
         if p.valve_v.abs() >= 10.0 {
@@ -265,13 +347,27 @@ impl<A: Actuator> Plant for HeaveSystem<A> {
         if p.slack {
             st.slack_s += dt;
         }
+        if y[idx::P1].max(y[idx::P2]) > self.relief.set_pressure_pa {
+            st.relief_s += dt;
+        }
+        st.duration_s += dt;
     }
 
     fn summarize(&self, st: &HeaveStats) -> Map<String, Value> {
         let mut m = Map::new();
-        let kn = |e: Extremes| Extremes { min: e.min * 1e-3, max: e.max * 1e-3, rms: e.rms * 1e-3 };
+        let kn = |e: Extremes| Extremes {
+            min: e.min * 1e-3,
+            max: e.max * 1e-3,
+            rms: e.rms * 1e-3,
+        };
         let p = st.pressure.finish();
-        m.insert("system".into(), json!(match self.kind { SystemKind::Translational => "translational", SystemKind::Rotational => "rotational" }));
+        m.insert(
+            "system".into(),
+            json!(match self.kind {
+                SystemKind::Translational => "translational",
+                SystemKind::Rotational => "rotational",
+            }),
+        );
         m.insert("tip_error_m".into(), json!(st.tip.finish()));
         m.insert("load_error_m".into(), json!(st.load.finish()));
         m.insert("cable_tension_kn".into(), json!(kn(st.tension.finish())));
@@ -285,22 +381,65 @@ impl<A: Actuator> Plant for HeaveSystem<A> {
         match self.kind {
             SystemKind::Translational => {
                 m.insert("stroke_used_m".into(), json!(pos.max - pos.min));
-                m.insert("piston_position_m".into(), json!({"min": pos.min, "max": pos.max}));
+                m.insert(
+                    "piston_position_m".into(),
+                    json!({"min": pos.min, "max": pos.max}),
+                );
             }
             SystemKind::Rotational => {
                 m.insert("drum_angle_range_rad".into(), json!(pos.max - pos.min));
             }
         }
         m.insert("valve_saturated_s".into(), json!(st.saturated_s));
-        m.insert("end_stop".into(), json!({"hits": st.end_stop_hits, "contact_s": st.end_stop_s}));
+        m.insert(
+            "end_stop".into(),
+            json!({"hits": st.end_stop_hits, "contact_s": st.end_stop_s}),
+        );
         m.insert("slack_cable_s".into(), json!(st.slack_s));
+        m.insert("relief_open_s".into(), json!(st.relief_s));
+        let mut warnings = Vec::new();
+        let frac = |x: f64| {
+            if st.duration_s > 0.0 {
+                100.0 * x / st.duration_s
+            } else {
+                0.0
+            }
+        };
+        if frac(st.saturated_s) > 5.0 {
+            warnings.push(format!(
+                "valve command saturated {:.0} % of the time: undersized valve or a limit cycle",
+                frac(st.saturated_s)
+            ));
+        }
+        if st.relief_s > 0.0 {
+            warnings.push(format!("relief valve open {:.2} s", st.relief_s));
+        }
+        if st.end_stop_hits > 0 {
+            warnings.push(format!(
+                "cylinder hit its end stops {} times ({:.2} s in contact)",
+                st.end_stop_hits, st.end_stop_s
+            ));
+        }
+        if st.slack_s > 0.0 {
+            warnings.push(format!("cable slack for {:.2} s", st.slack_s));
+        }
+        m.insert("warnings".into(), json!(warnings));
         m
     }
 
     fn initial_state(&self) -> [f64; idx::N] {
         let mut y = [0.0; idx::N];
-        let (a1, a2) = (self.actuator.displacement_1(), self.actuator.displacement_2());
-        let (p1, p2) = InverseValve::centred_pressures(a1, a2, self.supply_pa, self.tank_pa, self.static_actuator_force());
+        let (a1, a2) = (
+            self.actuator.displacement_1(),
+            self.actuator.displacement_2(),
+        );
+        let (p1, p2) = InverseValve::centred_pressures(
+            a1,
+            a2,
+            self.supply_pa,
+            self.tank_pa,
+            self.static_actuator_force(),
+        );
         y[idx::Q] = self.q0;
         y[idx::P1] = p1;
         y[idx::P2] = p2;
@@ -313,7 +452,21 @@ impl<A: Actuator> Plant for HeaveSystem<A> {
             SystemKind::Rotational => ("drum_angle_rad", "drum_speed_rad_s"),
         };
         vec![
-            "time_s", "heave_m", "tip_position_m", "tip_error_m", "load_position_m", "load_error_m", "cable_tension_kn", pos, vel, "p1_bar", "p2_bar", "q1_lpm", "q2_lpm", "valve_command_v", "pump_power_kw",
+            "time_s",
+            "heave_m",
+            "tip_position_m",
+            "tip_error_m",
+            "load_position_m",
+            "load_error_m",
+            "cable_tension_kn",
+            pos,
+            vel,
+            "p1_bar",
+            "p2_bar",
+            "q1_lpm",
+            "q2_lpm",
+            "valve_command_v",
+            "pump_power_kw",
         ]
     }
 
@@ -340,22 +493,38 @@ impl<A: Actuator> Plant for HeaveSystem<A> {
 
     fn check(&self, t: f64, y: &[f64; idx::N], limits: &StepCheck) -> Result<(), String> {
         if let Some(k) = y.iter().position(|v| !v.is_finite()) {
-            return Err(format!("state {k} became non-finite at t = {t:.4} s (numerical divergence)"));
+            return Err(format!(
+                "state {k} became non-finite at t = {t:.4} s (numerical divergence)"
+            ));
         }
         for (name, p) in [("p1", y[idx::P1]), ("p2", y[idx::P2])] {
             if p > limits.max_pressure_pa {
-                return Err(format!("runaway pressure: {name} = {:.1} bar at t = {t:.4} s exceeds {:.0} bar", p * 1e-5, limits.max_pressure_pa * 1e-5));
+                return Err(format!(
+                    "runaway pressure: {name} = {:.1} bar at t = {t:.4} s exceeds {:.0} bar",
+                    p * 1e-5,
+                    limits.max_pressure_pa * 1e-5
+                ));
             }
             if p < 0.0 {
-                return Err(format!("negative absolute pressure: {name} = {:.3} bar at t = {t:.4} s", p * 1e-5));
+                return Err(format!(
+                    "negative absolute pressure: {name} = {:.3} bar at t = {t:.4} s",
+                    p * 1e-5
+                ));
             }
         }
         if y[idx::ZL].abs() > limits.max_load_error_m {
-            return Err(format!("load excursion {:.2} m at t = {t:.4} s exceeds {} m (growing oscillation)", y[idx::ZL], limits.max_load_error_m));
+            return Err(format!(
+                "load excursion {:.2} m at t = {t:.4} s exceeds {} m (growing oscillation)",
+                y[idx::ZL],
+                limits.max_load_error_m
+            ));
         }
         let v_top = self.ratio * y[idx::QD];
         if v_top.abs() > limits.max_cable_speed_m_s {
-            return Err(format!("cable speed {v_top:.1} m/s at t = {t:.4} s exceeds {} m/s (runaway actuator)", limits.max_cable_speed_m_s));
+            return Err(format!(
+                "cable speed {v_top:.1} m/s at t = {t:.4} s exceeds {} m/s (runaway actuator)",
+                limits.max_cable_speed_m_s
+            ));
         }
         Ok(())
     }

@@ -8,7 +8,7 @@ pub mod stats;
 
 pub use energy::EnergyBreakdown;
 pub use heave::{HeaveSystem, SystemKind};
-pub use run::{RunResult, RunSettings, run};
+pub use run::{Integrator, RunResult, RunSettings, run, run_from};
 
 use crate::solver::OdeSystem;
 

@@ -1,7 +1,7 @@
 //! The simulation loop: integrate, check, record, summarise.
 
 use super::{EnergyBreakdown, Plant, StepCheck};
-use crate::solver::Rk4;
+use crate::solver::{Advance, DormandPrince, Rk4};
 use serde_json::{Map, Value, json};
 
 /// How to run a plant.
@@ -14,6 +14,16 @@ pub struct RunSettings {
     /// Interval between output rows, s (a multiple of the step).
     pub output_interval_s: f64,
     pub checks: StepCheck,
+    pub integrator: Integrator,
+}
+
+/// The time-integration method.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Integrator {
+    /// Classic RK4 at the fixed `step_s`.
+    Rk4,
+    /// Adaptive Dormand–Prince 5(4) with relative tolerance `rtol`, steps up to `max_step_s`.
+    DormandPrince { rtol: f64, max_step_s: f64 },
 }
 
 /// A finished run.
@@ -35,13 +45,20 @@ impl RunResult {
     /// Values of one output column.
     pub fn column(&self, name: &str) -> Vec<f64> {
         let n = self.columns.len();
-        let k = self.columns.iter().position(|c| *c == name).unwrap_or_else(|| panic!("no column {name}"));
+        let k = self
+            .columns
+            .iter()
+            .position(|c| *c == name)
+            .unwrap_or_else(|| panic!("no column {name}"));
         self.rows.chunks(n).map(|r| r[k]).collect()
     }
 
     /// A summary number by key path, e.g. `["load_error_m", "rms"]`.
     pub fn summary_f64(&self, path: &[&str]) -> f64 {
-        let mut v = self.summary.get(path[0]).unwrap_or_else(|| panic!("no summary key {}", path[0]));
+        let mut v = self
+            .summary
+            .get(path[0])
+            .unwrap_or_else(|| panic!("no summary key {}", path[0]));
         for k in &path[1..] {
             v = &v[*k];
         }
@@ -52,42 +69,96 @@ impl RunResult {
 /// Runs `plant` from its initial state. The stats see every step; rows are written every
 /// `output_interval_s`. A diverging state stops the run and is reported, not panicked on.
 pub fn run<P: Plant>(plant: &P, s: &RunSettings) -> RunResult {
-    let rk = Rk4 { step_s: s.step_s };
-    let n_steps = (s.duration_s / s.step_s).round() as u64;
-    let every = ((s.output_interval_s / s.step_s).round() as u64).max(1);
+    run_from(plant, s, plant.initial_state())
+}
+
+/// As [`run`], from the state `y0` instead of the plant's initial state.
+pub fn run_from<P: Plant>(plant: &P, s: &RunSettings, y0: P::State) -> RunResult {
     let columns = plant.columns();
-    let mut rows = Vec::with_capacity(columns.len() * (n_steps / every + 2) as usize);
-    let y0 = plant.initial_state();
+    let n_rows = (s.duration_s / s.output_interval_s).round() as usize + 2;
+    let mut rows = Vec::with_capacity(columns.len() * n_rows);
     let mut y = y0;
     let mut probe = P::Probe::default();
     let mut stats = P::Stats::default();
     let mut reason = plant.check(0.0, &y, &s.checks).err();
     let mut t = 0.0;
     let mut steps = 0;
+    let mut rejected = 0;
+    let mut final_row_due = true;
     if reason.is_none() {
-        for k in 0..n_steps {
-            t = k as f64 * s.step_s;
-            let y_start = y;
-            rk.step(plant, t, &mut y, &mut probe);
-            plant.observe(&mut stats, t, s.step_s, &y_start, &probe);
-            if k % every == 0 {
-                plant.row(t, &y_start, &probe, &mut rows);
+        match s.integrator {
+            Integrator::Rk4 => {
+                let rk = Rk4 { step_s: s.step_s };
+                let n_steps = (s.duration_s / s.step_s).round() as u64;
+                let every = ((s.output_interval_s / s.step_s).round() as u64).max(1);
+                for k in 0..n_steps {
+                    t = k as f64 * s.step_s;
+                    let y_start = y;
+                    rk.step(plant, t, &mut y, &mut probe);
+                    plant.observe(&mut stats, t, s.step_s, &y_start, &probe);
+                    if k % every == 0 {
+                        plant.row(t, &y_start, &probe, &mut rows);
+                    }
+                    steps = k + 1;
+                    t = (k + 1) as f64 * s.step_s;
+                    if let Err(r) = plant.check(t, &y, &s.checks) {
+                        reason = Some(r);
+                        break;
+                    }
+                }
+                final_row_due = steps % every == 0;
             }
-            steps = k + 1;
-            t = (k + 1) as f64 * s.step_s;
-            if let Err(r) = plant.check(t, &y, &s.checks) {
-                reason = Some(r);
-                break;
+            Integrator::DormandPrince { rtol, max_step_s } => {
+                let h_max = max_step_s.min(s.output_interval_s);
+                let mut dp = DormandPrince::new(plant, &y, rtol, 1e-6, h_max, 1e-9);
+                let interval = s.output_interval_s;
+                let mut k_out: u64 = 0;
+                let eps = 1e-9 * interval;
+                while t < s.duration_s - eps {
+                    let out_time = k_out as f64 * interval;
+                    let at_output = (t - out_time).abs() <= eps;
+                    let next_out = if at_output {
+                        (k_out + 1) as f64 * interval
+                    } else {
+                        out_time
+                    };
+                    let limit = next_out.min(s.duration_s) - t;
+                    let y_start = y;
+                    let h = match dp.step(plant, t, &mut y, limit, &mut probe) {
+                        Advance::Accepted(h) => h,
+                        Advance::Failed(h) => {
+                            reason = Some(format!(
+                                "step size fell to {h:.1e} s at t = {t:.4} s without meeting the tolerance (stiff or discontinuous dynamics; use rk4 with a small step)"
+                            ));
+                            break;
+                        }
+                    };
+                    plant.observe(&mut stats, t, h, &y_start, &probe);
+                    if at_output {
+                        plant.row(t, &y_start, &probe, &mut rows);
+                        k_out += 1;
+                    }
+                    steps += 1;
+                    t = if (h - limit).abs() <= eps {
+                        next_out.min(s.duration_s)
+                    } else {
+                        t + h
+                    };
+                    if let Err(r) = plant.check(t, &y, &s.checks) {
+                        reason = Some(r);
+                        break;
+                    }
+                }
+                rejected = dp.rejected;
+                final_row_due = ((t / interval).round() * interval - t).abs() <= eps;
             }
         }
     }
-    if reason.is_none() {
+    if reason.is_none() && final_row_due {
         // final row at the end time
         let mut dy = y;
         plant.derivatives(t, &y, &mut dy, Some(&mut probe));
-        if steps % every == 0 {
-            plant.row(t, &y, &probe, &mut rows);
-        }
+        plant.row(t, &y, &probe, &mut rows);
     }
     let energy = plant.energy(0.0, &y0, t, &y);
     let stable = reason.is_none();
@@ -97,10 +168,28 @@ pub fn run<P: Plant>(plant: &P, s: &RunSettings) -> RunResult {
     summary.insert("simulated_s".into(), json!(t));
     summary.insert("step_s".into(), json!(s.step_s));
     summary.insert("steps".into(), json!(steps));
+    summary.insert("rejected_steps".into(), json!(rejected));
+    summary.insert(
+        "integrator".into(),
+        json!(match s.integrator {
+            Integrator::Rk4 => "rk4".to_string(),
+            Integrator::DormandPrince { rtol, .. } => format!("dormand-prince rtol {rtol:e}"),
+        }),
+    );
     let kwh = |j: f64| j / 3.6e6;
     summary.insert("pump_energy_kwh".into(), json!(kwh(energy.pump_shaft_j)));
-    summary.insert("pump_hydraulic_energy_kwh".into(), json!(kwh(energy.pump_hydraulic_j)));
-    summary.insert("mean_pump_power_kw".into(), json!(if t > 0.0 { energy.pump_shaft_j / t * 1e-3 } else { 0.0 }));
+    summary.insert(
+        "pump_hydraulic_energy_kwh".into(),
+        json!(kwh(energy.pump_hydraulic_j)),
+    );
+    summary.insert(
+        "mean_pump_power_kw".into(),
+        json!(if t > 0.0 {
+            energy.pump_shaft_j / t * 1e-3
+        } else {
+            0.0
+        }),
+    );
     let e = &energy;
     summary.insert(
         "energy_kwh".into(),
@@ -121,6 +210,17 @@ pub fn run<P: Plant>(plant: &P, s: &RunSettings) -> RunResult {
             "residual": kwh(e.residual_j()),
         }),
     );
-    summary.insert("energy_closure_error".into(), json!(e.closure_error_fraction()));
-    RunResult { columns, rows, summary, stable, reason, energy, steps }
+    summary.insert(
+        "energy_closure_error".into(),
+        json!(e.closure_error_fraction()),
+    );
+    RunResult {
+        columns,
+        rows,
+        summary,
+        stable,
+        reason,
+        energy,
+        steps,
+    }
 }

@@ -5,8 +5,8 @@ use crate::hydraulics::actuator::hydraulic_stiffness;
 use crate::study::build::{self, AnySystem, OperatingPoint};
 use crate::study::{Case, Design, Study};
 use crate::system::HeaveSystem;
-use crate::system::heave::idx;
 use crate::system::Plant;
+use crate::system::heave::idx;
 use serde_json::{Value, json};
 
 /// Linearised hydraulic mode of an actuator at its operating point (3.19, 3.29).
@@ -30,31 +30,66 @@ pub fn hydraulic_mode<A: Actuator>(sys: &HeaveSystem<A>) -> HydraulicMode {
     let y = sys.initial_state();
     let (q, p1, p2) = (y[idx::Q], y[idx::P1], y[idx::P2]);
     let a = &sys.actuator;
-    mode(a, &sys.fluid, &sys.valve, sys.supply_pa, sys.tank_pa, q, p1, p2, sys.effective_inertia(), a.friction(1.0) - a.friction(0.0))
+    mode(
+        a,
+        &sys.fluid,
+        &sys.valve,
+        sys.supply_pa,
+        sys.tank_pa,
+        q,
+        p1,
+        p2,
+        sys.effective_inertia(),
+        a.friction(1.0) - a.friction(0.0),
+    )
 }
 
 /// Hydraulic mode of actuator `a` at (q, p1, p2) with inertia `inertia` and viscous damping `b`.
 #[allow(clippy::too_many_arguments)]
-pub fn mode<A: Actuator + ?Sized>(a: &A, fluid: &crate::hydraulics::Fluid, valve: &crate::hydraulics::Valve, ps: f64, pt: f64, q: f64, p1: f64, p2: f64, inertia: f64, b: f64) -> HydraulicMode {
+pub fn mode<A: Actuator + ?Sized>(
+    a: &A,
+    fluid: &crate::hydraulics::Fluid,
+    valve: &crate::hydraulics::Valve,
+    ps: f64,
+    pt: f64,
+    q: f64,
+    p1: f64,
+    p2: f64,
+    inertia: f64,
+    b: f64,
+) -> HydraulicMode {
     let kh = hydraulic_stiffness(a, fluid, q, p1, p2);
     let (v1, v2) = a.volumes_m3(q);
     let k1 = fluid.bulk_modulus_at(p1) * a.displacement_1().powi(2) / v1;
     let k2 = fluid.bulk_modulus_at(p2) * a.displacement_2().powi(2) / v2;
     let dp = 1.0;
-    let kc1 = -(valve.flows(0.0, ps, pt, p1 + dp, p2).q_a - valve.flows(0.0, ps, pt, p1 - dp, p2).q_a) / (2.0 * dp);
-    let kc2 = -(valve.flows(0.0, ps, pt, p1, p2 + dp).q_b - valve.flows(0.0, ps, pt, p1, p2 - dp).q_b) / (2.0 * dp);
+    let kc1 = -(valve.flows(0.0, ps, pt, p1 + dp, p2).q_a
+        - valve.flows(0.0, ps, pt, p1 - dp, p2).q_a)
+        / (2.0 * dp);
+    let kc2 = -(valve.flows(0.0, ps, pt, p1, p2 + dp).q_b
+        - valve.flows(0.0, ps, pt, p1, p2 - dp).q_b)
+        / (2.0 * dp);
     let g1 = kc1 + a.external_leakage() + 2.0 * a.internal_leakage();
     let g2 = kc2 + a.external_leakage() + 2.0 * a.internal_leakage();
     let omega = (kh / inertia).sqrt();
-    let two_zeta_omega = b / inertia + k1 / kh * fluid.bulk_modulus_at(p1) * g1 / v1 + k2 / kh * fluid.bulk_modulus_at(p2) * g2 / v2;
-    HydraulicMode { stiffness: kh, inertia, omega_rad_s: omega, damping_ratio: two_zeta_omega / (2.0 * omega) }
+    let two_zeta_omega = b / inertia
+        + k1 / kh * fluid.bulk_modulus_at(p1) * g1 / v1
+        + k2 / kh * fluid.bulk_modulus_at(p2) * g2 / v2;
+    HydraulicMode {
+        stiffness: kh,
+        inertia,
+        omega_rad_s: omega,
+        damping_ratio: two_zeta_omega / (2.0 * omega),
+    }
 }
 
 fn entry<A: Actuator>(d: &Design, c: &Case, op: &OperatingPoint, sys: &HeaveSystem<A>) -> Value {
     let m = hydraulic_mode(sys);
     let mass_tot = op.load_end_mass_kg;
     let wc = op.span.natural_frequency_rad_s(mass_tot);
-    let wc_full = op.span.natural_frequency_rad_s(op.load.mass_kg + op.load.added_mass_kg + op.span.mass_kg);
+    let wc_full = op
+        .span
+        .natural_frequency_rad_s(op.load.mass_kg + op.load.added_mass_kg + op.span.mass_kg);
     let vpo = sys.inverse.velocity_per_opening();
     let k_v = sys.controller.loop_gain_per_s(vpo, sys.ratio);
     let mut v = json!({
@@ -88,7 +123,10 @@ fn entry<A: Actuator>(d: &Design, c: &Case, op: &OperatingPoint, sys: &HeaveSyst
             o.insert("moving_inertia_kg_m2".into(), json!(m.inertia));
             if let Some(s) = op.drum {
                 o.insert("drum_layers".into(), json!(s.layers));
-                o.insert("drum_effective_diameter_m".into(), json!(s.effective_diameter_m));
+                o.insert(
+                    "drum_effective_diameter_m".into(),
+                    json!(s.effective_diameter_m),
+                );
                 o.insert("drum_wound_length_m".into(), json!(s.wound_length_m));
                 o.insert("drum_inertia_kg_m2".into(), json!(s.inertia_kg_m2));
             }

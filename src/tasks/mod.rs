@@ -15,7 +15,8 @@ pub fn run_all(study: &Study, out: &Path, progress: bool) -> Result<Vec<String>,
         match task {
             Task::Inspect => {
                 let v = inspect::inspect(study)?;
-                write_atomic(&out.join("inspect.json"), &json_bytes(&v)).map_err(|e| format!("{}: {e}", out.display()))?;
+                write_atomic(&out.join("inspect.json"), &json_bytes(&v))
+                    .map_err(|e| format!("{}: {e}", out.display()))?;
                 lines.push(format!("inspect: {}", out.join("inspect.json").display()));
             }
             Task::Simulate => {
@@ -53,6 +54,10 @@ pub fn describe(f: &simulate::Finished) -> String {
             s.summary_f64(&["peak_flow_lpm"]),
         )
     } else {
-        format!("{name}: pump {:.4} kWh, peak {:.1} bar", s.summary_f64(&["pump_energy_kwh"]), s.summary_f64(&["peak_pressure_bar"]))
+        format!(
+            "{name}: pump {:.4} kWh, peak {:.1} bar",
+            s.summary_f64(&["pump_energy_kwh"]),
+            s.summary_f64(&["peak_pressure_bar"])
+        )
     }
 }

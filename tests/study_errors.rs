@@ -1,0 +1,206 @@
+//! Malformed study files: each fails before any work, with the file, the key path and what is
+//! allowed, a non-zero exit, and no output.
+
+mod common;
+use std::process::Command;
+
+const GOOD: &str = include_str!("../studies/tms_rotational.toml");
+
+fn check(name: &str, text: &str, expect: &[&str]) {
+    let dir = tempfile::tempdir().unwrap();
+    let study = dir.path().join(format!("{name}.toml"));
+    std::fs::write(&study, text).unwrap();
+    let out = dir.path().join("out");
+    let o = Command::new(env!("CARGO_BIN_EXE_heavecomp"))
+        .arg("run")
+        .arg(&study)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success(), "{name}: accepted");
+    assert!(
+        err.contains(&format!("{name}.toml")),
+        "{name}: no file name in: {err}"
+    );
+    for e in expect {
+        assert!(err.contains(e), "{name}: `{e}` not in: {err}");
+    }
+    assert!(!out.exists(), "{name}: output written");
+}
+
+#[test]
+fn the_good_study_is_accepted() {
+    heavecomp::study::parse(std::path::Path::new("studies/tms_rotational.toml"), GOOD).unwrap();
+}
+
+#[test]
+fn unknown_key() {
+    check(
+        "unknown_key",
+        &GOOD.replace(
+            "supply_pressure_bar = 320.0",
+            "supply_pressure_bar = 320.0\nsupply_presure_bar = 320.0",
+        ),
+        &["design[0].supply", "supply_presure_bar", "expected one of"],
+    );
+}
+
+#[test]
+fn wrong_unit_in_the_key() {
+    check(
+        "wrong_unit",
+        &GOOD.replace(
+            "displacement_l_per_rad = 23.0",
+            "displacement_cc_per_rev = 144500.0",
+        ),
+        &[
+            "design[0].motor",
+            "displacement_cc_per_rev",
+            "displacement_l_per_rad",
+        ],
+    );
+}
+
+#[test]
+fn missing_value() {
+    check(
+        "missing_value",
+        &GOOD.replace("mass_t = 30.0\n", ""),
+        &["case[0](3000m-30t).load.mass_t", "missing value", "(t)"],
+    );
+}
+
+#[test]
+fn negative_mass() {
+    check(
+        "negative_mass",
+        &GOOD.replace("mass_t = 30.0", "mass_t = -30.0"),
+        &["case[0](3000m-30t).load.mass_t", "> 0"],
+    );
+}
+
+#[test]
+fn load_pressure_at_or_above_supply() {
+    check(
+        "overload",
+        &GOOD.replace("mass_t = 30.0", "mass_t = 60.0"),
+        &[
+            "supply_pressure_bar",
+            "static load pressure",
+            "cannot hold the load",
+        ],
+    );
+}
+
+#[test]
+fn zero_stroke() {
+    let t =
+        include_str!("../studies/compare_table6.toml").replace("stroke_m = 3.0", "stroke_m = 0.0");
+    check(
+        "zero_stroke",
+        &t,
+        &["design[0](cylinder).cylinder.stroke_m", "> 0"],
+    );
+}
+
+#[test]
+fn depth_longer_than_the_cable_on_the_drum() {
+    check(
+        "too_deep",
+        &GOOD.replace("depth_m = 3000.0", "depth_m = 3100.0"),
+        &["3100 m is longer than the 3050 m of cable on the drum"],
+    );
+}
+
+#[test]
+fn string_where_a_number_belongs() {
+    check(
+        "string_number",
+        &GOOD.replace("hs_m = 1.5", "hs_m = \"1.5 m\""),
+        &["sea.hs_m", "invalid type"],
+    );
+}
+
+#[test]
+fn based_on_an_unknown_design() {
+    check(
+        "bad_base",
+        &GOOD.replace("based_on = \"pd\"", "based_on = \"pid\""),
+        &["design[1].based_on", "no design named `pid`"],
+    );
+}
+
+#[test]
+fn rod_wider_than_bore() {
+    let t =
+        include_str!("../studies/compare_table6.toml").replace("rod_mm = 130.0", "rod_mm = 200.0");
+    check("rod", &t, &["cylinder.rod_mm", "does not fit"]);
+}
+
+#[test]
+fn not_toml() {
+    check("not_toml", "[study\nname = 1", &["not valid TOML"]);
+}
+
+#[test]
+fn output_interval_shorter_than_the_step() {
+    check(
+        "interval",
+        &GOOD.replace("output_interval_s = 0.1", "output_interval_s = 1e-5"),
+        &["simulation.output_interval_s", "shorter than the step"],
+    );
+}
+
+#[test]
+fn spectral_sea_without_wave_height() {
+    check(
+        "no_hs",
+        &GOOD.replace("hs_m = 1.5\n", ""),
+        &["sea.hs_m", "missing value"],
+    );
+}
+
+#[test]
+fn relief_below_supply() {
+    check(
+        "relief",
+        &GOOD.replace(
+            "supply_pressure_bar = 320.0",
+            "supply_pressure_bar = 320.0\nrelief_pressure_bar = 300.0",
+        ),
+        &["relief_pressure_bar", "above the supply pressure"],
+    );
+}
+
+#[test]
+fn rotational_design_with_a_cylinder_table() {
+    check(
+        "mixed",
+        &GOOD.replace(
+            "[design.drum]",
+            "[design.cylinder]\nbore_mm = 190.0\nrod_mm = 130.0\nstroke_m = 3.0\n[design.drum]",
+        ),
+        &["design[0](pd).cylinder", "has no cylinder"],
+    );
+}
+
+#[test]
+fn missing_mru_file() {
+    let t = GOOD.replace(
+        "kind = \"jonswap\"",
+        "kind = \"mru-file\"\nfile = \"no_such_record.csv\"",
+    );
+    check("no_mru", &t, &["sea.file", "no_such_record.csv"]);
+}
+
+#[test]
+fn missing_study_file() {
+    let o = Command::new(env!("CARGO_BIN_EXE_heavecomp"))
+        .args(["run", "does/not/exist.toml"])
+        .output()
+        .unwrap();
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("does/not/exist.toml"));
+}
