@@ -10,16 +10,11 @@ use std::path::Path;
 
 fn tms(duration: f64) -> (heavecomp::study::Study, AnySystem) {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/tms_rotational.toml");
-    let text = std::fs::read_to_string(&path)
-        .unwrap()
-        .replace("duration_s = 300.0", &format!("duration_s = {duration:.1}"));
+    let text =
+        std::fs::read_to_string(&path).unwrap().replace("duration_s = 300.0", &format!("duration_s = {duration:.1}"));
     let s = heavecomp::study::parse(&path, &text).unwrap();
     let tip = build::tip_table(&s, duration);
-    let d = s
-        .designs
-        .iter()
-        .find(|d| d.head.name == "pd-ff-tension")
-        .unwrap();
+    let d = s.designs.iter().find(|d| d.head.name == "pd-ff-tension").unwrap();
     let sys = build::system(d, &s.cases[0], tip).unwrap();
     (s, sys)
 }
@@ -27,25 +22,13 @@ fn tms(duration: f64) -> (heavecomp::study::Study, AnySystem) {
 fn bench(c: &mut Criterion) {
     let (s, sys) = tms(600.0);
     let adaptive = build::run_settings(&s, 600.0);
-    assert!(matches!(
-        adaptive.integrator,
-        Integrator::DormandPrince { .. }
-    ));
-    let fixed = RunSettings {
-        integrator: Integrator::Rk4,
-        ..adaptive
-    };
-    let AnySystem::Rotational(p) = sys else {
-        panic!("rotational")
-    };
+    assert!(matches!(adaptive.integrator, Integrator::DormandPrince { .. }));
+    let fixed = RunSettings { integrator: Integrator::Rk4, ..adaptive };
+    let AnySystem::Rotational(p) = sys else { panic!("rotational") };
     let mut g = c.benchmark_group("tms_rotational");
     g.sample_size(10);
-    g.bench_function("run_600s_dormand_prince_1e-6", |b| {
-        b.iter(|| black_box(run(&p, &adaptive).steps))
-    });
-    g.bench_function("run_600s_rk4_1e-4", |b| {
-        b.iter(|| black_box(run(&p, &fixed).steps))
-    });
+    g.bench_function("run_600s_dormand_prince_1e-6", |b| b.iter(|| black_box(run(&p, &adaptive).steps)));
+    g.bench_function("run_600s_rk4_1e-4", |b| b.iter(|| black_box(run(&p, &fixed).steps)));
     g.finish();
 
     let y = p.initial_state();
@@ -56,9 +39,7 @@ fn bench(c: &mut Criterion) {
             black_box(dy[1])
         })
     });
-    c.bench_function("tip_table_build_600s", |b| {
-        b.iter(|| black_box(build::tip_table(&s, 600.0).z0_m))
-    });
+    c.bench_function("tip_table_build_600s", |b| b.iter(|| black_box(build::tip_table(&s, 600.0).z0_m)));
 }
 
 criterion_group!(benches, bench);

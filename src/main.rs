@@ -7,11 +7,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 #[derive(Parser)]
-#[command(
-    name = "heavecomp",
-    version,
-    about = "Design, sizing and simulation of hydraulic heave compensation"
-)]
+#[command(name = "heavecomp", version, about = "Design, sizing and simulation of hydraulic heave compensation")]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -91,18 +87,9 @@ fn real_main() -> Result<(), String> {
             for line in tasks::run_all(&s, &out, true)? {
                 println!("{line}");
             }
-            eprintln!(
-                "done in {:.1} s; outputs in {}",
-                t0.elapsed().as_secs_f64(),
-                out.display()
-            );
+            eprintln!("done in {:.1} s; outputs in {}", t0.elapsed().as_secs_f64(), out.display());
         }
-        Command::Simulate {
-            study,
-            design,
-            case,
-            out,
-        } => {
+        Command::Simulate { study, design, case, out } => {
             let s = heavecomp::study::load(&study).map_err(|e| e.to_string())?;
             let out = out.unwrap_or_else(|| default_out(&study, &s.stem));
             let runs = simulate::simulate(&s, &simulate::Selection { design, case }, true)?;
@@ -114,18 +101,9 @@ fn real_main() -> Result<(), String> {
         Command::Inspect { study, json: _ } => {
             let s = heavecomp::study::load(&study).map_err(|e| e.to_string())?;
             let v = inspect::inspect(&s)?;
-            println!(
-                "{}",
-                serde_json::to_string_pretty(&v).map_err(|e| e.to_string())?
-            );
+            println!("{}", serde_json::to_string_pretty(&v).map_err(|e| e.to_string())?);
         }
-        Command::Spectrum {
-            kind,
-            hs_m,
-            tp_s,
-            gamma,
-            omega_rad_s,
-        } => {
+        Command::Spectrum { kind, hs_m, tp_s, gamma, omega_rad_s } => {
             if !(hs_m > 0.0 && tp_s > 0.0 && hs_m.is_finite() && tp_s.is_finite()) {
                 return Err("--hs-m and --tp-s must be positive".into());
             }
@@ -139,11 +117,8 @@ fn real_main() -> Result<(), String> {
                 SpectrumKind::Jonswap => Spectrum::Jonswap { hs_m, tp_s, gamma },
                 SpectrumKind::Pm => Spectrum::PiersonMoskowitz { hs_m, tp_s },
             };
-            let grid: Vec<f64> = if omega_rad_s.is_empty() {
-                (10..=300).map(|i| i as f64 * 0.01).collect()
-            } else {
-                omega_rad_s
-            };
+            let grid: Vec<f64> =
+                if omega_rad_s.is_empty() { (10..=300).map(|i| i as f64 * 0.01).collect() } else { omega_rad_s };
             println!("omega_rad_s,s_m2s_per_rad");
             for w in grid {
                 println!("{w},{:e}", s.density(w));

@@ -96,16 +96,8 @@ fn load_oscillates_at_the_cable_natural_frequency() {
             assert!(r.stable, "{:?}", r.reason);
             let f = frequency_hz(&r.column("time_s"), &r.column("load_error_m"));
             let err = (f - expect) / expect;
-            eprintln!(
-                "{kind} {}: simulated {f:.5} Hz, (2.5) {expect:.5} Hz, {:+.2} %",
-                c.spec.name,
-                100.0 * err
-            );
-            assert!(
-                err.abs() < 0.03,
-                "{kind} {}: {f} Hz vs {expect} Hz",
-                c.spec.name
-            );
+            eprintln!("{kind} {}: simulated {f:.5} Hz, (2.5) {expect:.5} Hz, {:+.2} %", c.spec.name, 100.0 * err);
+            assert!(err.abs() < 0.03, "{kind} {}: {f} Hz vs {expect} Hz", c.spec.name);
         }
     }
 }

@@ -18,10 +18,7 @@ fn files(dir: &Path) -> Vec<(String, Vec<u8>)> {
             if p.is_dir() {
                 stack.push(p);
             } else {
-                out.push((
-                    p.strip_prefix(dir).unwrap().display().to_string(),
-                    std::fs::read(&p).unwrap(),
-                ));
+                out.push((p.strip_prefix(dir).unwrap().display().to_string(), std::fs::read(&p).unwrap()));
             }
         }
     }
@@ -52,24 +49,14 @@ fn same_study_same_bytes_whatever_the_thread_count() {
         outs.push(files(&out));
     }
     let names: Vec<&String> = outs[0].iter().map(|(n, _)| n).collect();
-    assert!(
-        names.iter().any(|n| n.ends_with("timeseries.csv"))
-            && names.iter().any(|n| n.ends_with("summary.json"))
-    );
-    assert!(
-        names.iter().any(|n| n.as_str() == "inspect.json")
-            && names.iter().any(|n| n.as_str() == "runs.csv")
-    );
+    assert!(names.iter().any(|n| n.ends_with("timeseries.csv")) && names.iter().any(|n| n.ends_with("summary.json")));
+    assert!(names.iter().any(|n| n.as_str() == "inspect.json") && names.iter().any(|n| n.as_str() == "runs.csv"));
     assert!(!names.iter().any(|n| n.contains(".partial")));
     assert_eq!(names.len(), 2 + 2 * 4);
     assert_eq!(outs[0], outs[1]);
     assert_eq!(outs[1], outs[2]);
     // a 20 s run sampled every 0.1 s: 201 rows plus the header, not one per step
-    let ts = &outs[0]
-        .iter()
-        .find(|(n, _)| n.ends_with("cylinder/lc1-3000m/timeseries.csv"))
-        .unwrap()
-        .1;
+    let ts = &outs[0].iter().find(|(n, _)| n.ends_with("cylinder/lc1-3000m/timeseries.csv")).unwrap().1;
     assert_eq!(String::from_utf8_lossy(ts).lines().count(), 202);
 }
 
@@ -98,10 +85,8 @@ fn inspect_prints_one_object_per_design_and_case() {
             assert!(e.get(k).is_some(), "missing {k}");
         }
         let limit = e["stability_limit_per_s"].as_f64().unwrap();
-        let (z, w) = (
-            e["hydraulic_damping_ratio"].as_f64().unwrap(),
-            e["hydraulic_natural_frequency_rad_s"].as_f64().unwrap(),
-        );
+        let (z, w) =
+            (e["hydraulic_damping_ratio"].as_f64().unwrap(), e["hydraulic_natural_frequency_rad_s"].as_f64().unwrap());
         assert!((limit - 2.0 * z * w).abs() < 1e-9); // (5.4)
         // (2.1): k_c = EA/L
         let k = e["cable_stiffness_n_per_m"].as_f64().unwrap();
@@ -131,35 +116,20 @@ fn a_measured_mru_record_drives_the_simulation() {
     let mut csv = String::from("time_s,heave_m,roll_deg,pitch_deg\n");
     for i in 0..=700 {
         let t = i as f64 * 0.1;
-        csv.push_str(&format!(
-            "{t},{},{},{}\n",
-            0.8 * (0.7 * t).sin(),
-            2.0 * (0.5 * t).sin(),
-            0.5 * (0.9 * t).cos()
-        ));
+        csv.push_str(&format!("{t},{},{},{}\n", 0.8 * (0.7 * t).sin(), 2.0 * (0.5 * t).sin(), 0.5 * (0.9 * t).cos()));
     }
     std::fs::write(dir.path().join("mru.csv"), csv).unwrap();
     let text = std::fs::read_to_string(common::root().join("studies/tms_rotational.toml"))
         .unwrap()
-        .replace(
-            "kind = \"jonswap\"",
-            "kind = \"mru-file\"\nfile = \"mru.csv\"",
-        )
+        .replace("kind = \"jonswap\"", "kind = \"mru-file\"\nfile = \"mru.csv\"")
         .replace("hs_m = 1.5\n", "")
         .replace("tp_s = 8.0\n", "")
         .replace("duration_s = 300.0", "duration_s = 60.0");
     let study = dir.path().join("mru.toml");
     std::fs::write(&study, &text).unwrap();
     let out = dir.path().join("out");
-    let o = heavecomp()
-        .arg("simulate")
-        .arg(&study)
-        .arg("--design")
-        .arg("pd-ff")
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
+    let o =
+        heavecomp().arg("simulate").arg(&study).arg("--design").arg("pd-ff").arg("--out").arg(&out).output().unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let (h, cols) = common::read_csv(&out.join("pd-ff/3000m-30t/timeseries.csv"));
     let heave = &cols[h.iter().position(|c| c == "heave_m").unwrap()];
@@ -169,29 +139,12 @@ fn a_measured_mru_record_drives_the_simulation() {
     for i in (0..t.len()).step_by(97) {
         assert!((heave[i] - 0.8 * (0.7 * t[i]).sin()).abs() < 2e-3);
     }
-    let spread = |x: &Vec<f64>| {
-        x.iter().cloned().fold(f64::MIN, f64::max) - x.iter().cloned().fold(f64::MAX, f64::min)
-    };
-    assert!(
-        spread(tip) > spread(heave) + 0.5,
-        "roll must move the tip: {} vs {}",
-        spread(tip),
-        spread(heave)
-    );
+    let spread = |x: &Vec<f64>| x.iter().cloned().fold(f64::MIN, f64::max) - x.iter().cloned().fold(f64::MAX, f64::min);
+    assert!(spread(tip) > spread(heave) + 0.5, "roll must move the tip: {} vs {}", spread(tip), spread(heave));
     // the record is shorter than asked: refused before any work
     let long = dir.path().join("long.toml");
-    std::fs::write(
-        &long,
-        text.replace("duration_s = 60.0", "duration_s = 100.0"),
-    )
-    .unwrap();
-    let o = heavecomp()
-        .arg("run")
-        .arg(&long)
-        .arg("--out")
-        .arg(dir.path().join("o2"))
-        .output()
-        .unwrap();
+    std::fs::write(&long, text.replace("duration_s = 60.0", "duration_s = 100.0")).unwrap();
+    let o = heavecomp().arg("run").arg(&long).arg("--out").arg(dir.path().join("o2")).output().unwrap();
     assert!(!o.status.success());
     assert!(String::from_utf8_lossy(&o.stderr).contains("the record ends at 70 s"));
 }

@@ -80,12 +80,7 @@ fn response(kind: &str, omega: f64) -> ((f64, f64), (f64, f64), f64, f64) {
                 p.load_damping,
             );
             let kq = p.valve.flow_gain(p.supply_pa, p.tank_pa, 0.0);
-            (
-                run(&p, &settings),
-                m.omega_rad_s,
-                m.damping_ratio,
-                kq / p.actuator.displacement_1(),
-            )
+            (run(&p, &settings), m.omega_rad_s, m.damping_ratio, kq / p.actuator.displacement_1())
         }
         AnyRig::Motor(p) => {
             let y = p.initial_state();
@@ -102,12 +97,7 @@ fn response(kind: &str, omega: f64) -> ((f64, f64), (f64, f64), f64, f64) {
                 p.load_damping,
             );
             let kq = p.valve.flow_gain(p.supply_pa, p.tank_pa, 0.0);
-            (
-                run(&p, &settings),
-                m.omega_rad_s,
-                m.damping_ratio,
-                kq / p.actuator.displacement_1(),
-            )
+            (run(&p, &settings), m.omega_rad_s, m.damping_ratio, kq / p.actuator.displacement_1())
         }
     };
     assert!(r.stable);
@@ -136,36 +126,19 @@ fn db(z: (f64, f64)) -> f64 {
 
 fn check(kind: &str, wh_expect: f64) {
     let (_, _, wh, zh) = response(kind, 10.0);
-    assert!(
-        (wh - wh_expect).abs() / wh_expect < 0.02,
-        "{kind}: ω_h {wh}"
-    );
+    assert!((wh - wh_expect).abs() / wh_expect < 0.02, "{kind}: ω_h {wh}");
     assert!(zh > 0.05 && zh < 0.2, "{kind}: ζ_h {zh}");
     // magnitude within 1 dB below ω_h/2
     for frac in [0.1, 0.2, 0.3, 0.4, 0.5] {
         let (m, a, _, _) = response(kind, frac * wh);
         let err = db(m) - db(a);
-        eprintln!(
-            "{kind}: {frac:.1} ω_h: measured {:.3} dB, (3.18) {:.3} dB",
-            db(m),
-            db(a)
-        );
-        assert!(
-            err.abs() < 1.0,
-            "{kind} at {frac} ω_h: {:.2} dB measured vs {:.2} dB (3.18)",
-            db(m),
-            db(a)
-        );
+        eprintln!("{kind}: {frac:.1} ω_h: measured {:.3} dB, (3.18) {:.3} dB", db(m), db(a));
+        assert!(err.abs() < 1.0, "{kind} at {frac} ω_h: {:.2} dB measured vs {:.2} dB (3.18)", db(m), db(a));
     }
     // resonance: peak of |jω · x_p/x_v| (velocity response) at ω_h √(1 − 2ζ²), within 3 %
     let grid: Vec<f64> = (0..=12).map(|k| (0.85 + 0.025 * k as f64) * wh).collect();
-    let mags: Vec<f64> = grid
-        .iter()
-        .map(|&w| db(response(kind, w).0) + 20.0 * w.log10())
-        .collect();
-    let k = (1..grid.len() - 1)
-        .max_by(|&i, &j| mags[i].partial_cmp(&mags[j]).unwrap())
-        .unwrap();
+    let mags: Vec<f64> = grid.iter().map(|&w| db(response(kind, w).0) + 20.0 * w.log10()).collect();
+    let k = (1..grid.len() - 1).max_by(|&i, &j| mags[i].partial_cmp(&mags[j]).unwrap()).unwrap();
     // parabolic refinement
     let (y0, y1, y2) = (mags[k - 1], mags[k], mags[k + 1]);
     let shift = 0.5 * (y0 - y2) / (y0 - 2.0 * y1 + y2);

@@ -11,19 +11,11 @@ fn check(name: &str, text: &str, expect: &[&str]) {
     let study = dir.path().join(format!("{name}.toml"));
     std::fs::write(&study, text).unwrap();
     let out = dir.path().join("out");
-    let o = Command::new(env!("CARGO_BIN_EXE_heavecomp"))
-        .arg("run")
-        .arg(&study)
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
+    let o =
+        Command::new(env!("CARGO_BIN_EXE_heavecomp")).arg("run").arg(&study).arg("--out").arg(&out).output().unwrap();
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(!o.status.success(), "{name}: accepted");
-    assert!(
-        err.contains(&format!("{name}.toml")),
-        "{name}: no file name in: {err}"
-    );
+    assert!(err.contains(&format!("{name}.toml")), "{name}: no file name in: {err}");
     for e in expect {
         assert!(err.contains(e), "{name}: `{e}` not in: {err}");
     }
@@ -39,10 +31,7 @@ fn the_good_study_is_accepted() {
 fn unknown_key() {
     check(
         "unknown_key",
-        &GOOD.replace(
-            "supply_pressure_bar = 320.0",
-            "supply_pressure_bar = 320.0\nsupply_presure_bar = 320.0",
-        ),
+        &GOOD.replace("supply_pressure_bar = 320.0", "supply_pressure_bar = 320.0\nsupply_presure_bar = 320.0"),
         &["design[0].supply", "supply_presure_bar", "expected one of"],
     );
 }
@@ -51,15 +40,8 @@ fn unknown_key() {
 fn wrong_unit_in_the_key() {
     check(
         "wrong_unit",
-        &GOOD.replace(
-            "displacement_l_per_rad = 23.0",
-            "displacement_cc_per_rev = 144500.0",
-        ),
-        &[
-            "design[0].motor",
-            "displacement_cc_per_rev",
-            "displacement_l_per_rad",
-        ],
+        &GOOD.replace("displacement_l_per_rad = 23.0", "displacement_cc_per_rev = 144500.0"),
+        &["design[0].motor", "displacement_cc_per_rev", "displacement_l_per_rad"],
     );
 }
 
@@ -86,23 +68,14 @@ fn load_pressure_at_or_above_supply() {
     check(
         "overload",
         &GOOD.replace("mass_t = 30.0", "mass_t = 60.0"),
-        &[
-            "supply_pressure_bar",
-            "static load pressure",
-            "cannot hold the load",
-        ],
+        &["supply_pressure_bar", "static load pressure", "cannot hold the load"],
     );
 }
 
 #[test]
 fn zero_stroke() {
-    let t =
-        include_str!("../studies/compare_table6.toml").replace("stroke_m = 3.0", "stroke_m = 0.0");
-    check(
-        "zero_stroke",
-        &t,
-        &["design[0](cylinder).cylinder.stroke_m", "> 0"],
-    );
+    let t = include_str!("../studies/compare_table6.toml").replace("stroke_m = 3.0", "stroke_m = 0.0");
+    check("zero_stroke", &t, &["design[0](cylinder).cylinder.stroke_m", "> 0"]);
 }
 
 #[test]
@@ -116,11 +89,7 @@ fn depth_longer_than_the_cable_on_the_drum() {
 
 #[test]
 fn string_where_a_number_belongs() {
-    check(
-        "string_number",
-        &GOOD.replace("hs_m = 1.5", "hs_m = \"1.5 m\""),
-        &["sea.hs_m", "invalid type"],
-    );
+    check("string_number", &GOOD.replace("hs_m = 1.5", "hs_m = \"1.5 m\""), &["sea.hs_m", "invalid type"]);
 }
 
 #[test]
@@ -134,8 +103,7 @@ fn based_on_an_unknown_design() {
 
 #[test]
 fn rod_wider_than_bore() {
-    let t =
-        include_str!("../studies/compare_table6.toml").replace("rod_mm = 130.0", "rod_mm = 200.0");
+    let t = include_str!("../studies/compare_table6.toml").replace("rod_mm = 130.0", "rod_mm = 200.0");
     check("rod", &t, &["cylinder.rod_mm", "does not fit"]);
 }
 
@@ -155,21 +123,14 @@ fn output_interval_shorter_than_the_step() {
 
 #[test]
 fn spectral_sea_without_wave_height() {
-    check(
-        "no_hs",
-        &GOOD.replace("hs_m = 1.5\n", ""),
-        &["sea.hs_m", "missing value"],
-    );
+    check("no_hs", &GOOD.replace("hs_m = 1.5\n", ""), &["sea.hs_m", "missing value"]);
 }
 
 #[test]
 fn relief_below_supply() {
     check(
         "relief",
-        &GOOD.replace(
-            "supply_pressure_bar = 320.0",
-            "supply_pressure_bar = 320.0\nrelief_pressure_bar = 300.0",
-        ),
+        &GOOD.replace("supply_pressure_bar = 320.0", "supply_pressure_bar = 320.0\nrelief_pressure_bar = 300.0"),
         &["relief_pressure_bar", "above the supply pressure"],
     );
 }
@@ -188,19 +149,13 @@ fn rotational_design_with_a_cylinder_table() {
 
 #[test]
 fn missing_mru_file() {
-    let t = GOOD.replace(
-        "kind = \"jonswap\"",
-        "kind = \"mru-file\"\nfile = \"no_such_record.csv\"",
-    );
+    let t = GOOD.replace("kind = \"jonswap\"", "kind = \"mru-file\"\nfile = \"no_such_record.csv\"");
     check("no_mru", &t, &["sea.file", "no_such_record.csv"]);
 }
 
 #[test]
 fn missing_study_file() {
-    let o = Command::new(env!("CARGO_BIN_EXE_heavecomp"))
-        .args(["run", "does/not/exist.toml"])
-        .output()
-        .unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_heavecomp")).args(["run", "does/not/exist.toml"]).output().unwrap();
     assert!(!o.status.success());
     assert!(String::from_utf8_lossy(&o.stderr).contains("does/not/exist.toml"));
 }

@@ -41,11 +41,7 @@ impl InverseValve {
     /// Valve command in V for velocity `v` (actuator units/s).
     #[inline]
     pub fn command_v(&self, v: f64) -> f64 {
-        let x = if v >= 0.0 {
-            v * self.opening_per_velocity_pos
-        } else {
-            v * self.opening_per_velocity_neg
-        };
+        let x = if v >= 0.0 { v * self.opening_per_velocity_pos } else { v * self.opening_per_velocity_neg };
         x * FULL_COMMAND_V
     }
 
@@ -77,19 +73,11 @@ mod tests {
             let x = inv.command_v(vel) / 10.0;
             // pressures of the steady state
             let c = vel * vel / (v.flow_coefficient * x).powi(2);
-            let (p1, p2) = if vel > 0.0 {
-                (ps - a1 * a1 * c, pt + a2 * a2 * c)
-            } else {
-                (pt + a1 * a1 * c, ps - a2 * a2 * c)
-            };
+            let (p1, p2) =
+                if vel > 0.0 { (ps - a1 * a1 * c, pt + a2 * a2 * c) } else { (pt + a1 * a1 * c, ps - a2 * a2 * c) };
             assert!((a1 * (p1 - pt) - a2 * (p2 - pt) - f0).abs() < 1e-3 * f0);
             let f = v.flows(x, ps, pt, p1, p2);
-            assert!(
-                (f.q_a - a1 * vel).abs() < 1e-9,
-                "q_a {} vs {}",
-                f.q_a,
-                a1 * vel
-            );
+            assert!((f.q_a - a1 * vel).abs() < 1e-9, "q_a {} vs {}", f.q_a, a1 * vel);
             assert!((f.q_b + a2 * vel).abs() < 1e-9);
         }
         // symmetric motor: (5.7) with Δp = (p_s − p_t − T/D)/2

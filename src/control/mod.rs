@@ -66,10 +66,7 @@ impl Controller {
             v += m.tension_velocity;
         }
         let ff = if v != 0.0 { inv.command_v(v) } else { 0.0 }; // (5.6)–(5.7)
-        Command {
-            valve_v: (pd + ff).clamp(-10.0, 10.0),
-            feedforward_velocity: v,
-        }
+        Command { valve_v: (pd + ff).clamp(-10.0, 10.0), feedforward_velocity: v }
     }
 
     /// Rate of the tension-loop velocity state w (actuator units/s²): ẇ = −g·i·ΔF/J − w/τ, for

@@ -140,14 +140,7 @@ mod tests {
     use super::*;
 
     fn crane() -> Crane {
-        Crane {
-            d1_m: 3.0,
-            a2_m: 15.0,
-            a3_m: 12.0,
-            q1_rad: 1.2,
-            q2_rad: 0.8,
-            q3_rad: -1.0,
-        }
+        Crane { d1_m: 3.0, a2_m: 15.0, a3_m: 12.0, q1_rad: 1.2, q2_rad: 0.8, q3_rad: -1.0 }
     }
 
     #[test]
@@ -158,11 +151,7 @@ mod tests {
         let (c2, s2) = (c.q2_rad.cos(), c.q2_rad.sin());
         let (c3, s3) = (c.q3_rad.cos(), c.q3_rad.sin());
         let reach = c.a3_m * (c2 * c3 - s2 * s3) + c.a2_m * c2;
-        let expect = Vector3::new(
-            c1 * reach,
-            s1 * reach,
-            c.a3_m * (s2 * c3 + c2 * s3) + c.a2_m * s2 + c.d1_m,
-        );
+        let expect = Vector3::new(c1 * reach, s1 * reach, c.a3_m * (s2 * c3 + c2 * s3) + c.a2_m * s2 + c.d1_m);
         assert!((p - expect).norm() < 1e-12);
     }
 
@@ -228,8 +217,8 @@ mod tests {
             m.roll_rate_rad_s,
             0.0,
         );
-        let v_report = Vector3::z() * m.heave_rate_m_s
-            + sk * base_rotation(m.roll_rad, m.pitch_rad) * c.tip_in_base_m();
+        let v_report =
+            Vector3::z() * m.heave_rate_m_s + sk * base_rotation(m.roll_rad, m.pitch_rad) * c.tip_in_base_m();
         assert!((v_report - s.velocity_m_s).norm() < 0.05 * s.velocity_m_s.norm());
     }
 }

@@ -79,21 +79,9 @@ impl TipTable {
             [self.z[i + 1], self.v[i + 1], self.a[i + 1]],
             t_s,
         );
-        let (h, _, _) = hermite(
-            t0,
-            t1,
-            self.heave[i],
-            self.heave[i + 1],
-            self.heave_rate[i],
-            self.heave_rate[i + 1],
-            t_s,
-        );
-        TipVertical {
-            z_m: z,
-            v_m_s: v,
-            a_m_s2: a,
-            heave_m: h,
-        }
+        let (h, _, _) =
+            hermite(t0, t1, self.heave[i], self.heave[i + 1], self.heave_rate[i], self.heave_rate[i + 1], t_s);
+        TipVertical { z_m: z, v_m_s: v, a_m_s2: a, heave_m: h }
     }
 }
 
@@ -128,14 +116,7 @@ pub fn quintic_hermite(t0: f64, t1: f64, p0: [f64; 3], p1: [f64; 3], t: f64) -> 
         -24.0 * s + 84.0 * s2 - 60.0 * s3,
         0.5 * (6.0 * s - 24.0 * s2 + 20.0 * s3),
     ];
-    let c = [
-        p0[0],
-        h * p0[1],
-        h * h * p0[2],
-        p1[0],
-        h * p1[1],
-        h * h * p1[2],
-    ];
+    let c = [p0[0], h * p0[1], h * h * p0[2], p1[0], h * p1[1], h * h * p1[2]];
     let dot = |w: &[f64; 6]| w.iter().zip(&c).map(|(a, b)| a * b).sum::<f64>();
     (dot(&b), dot(&d) / h, dot(&dd) / (h * h))
 }
@@ -162,25 +143,14 @@ mod tests {
 
     #[test]
     fn table_matches_exact_kinematics() {
-        let s = Spectrum::Jonswap {
-            hs_m: 3.0,
-            tp_s: 7.0,
-            gamma: 3.3,
-        };
+        let s = Spectrum::Jonswap { hs_m: 3.0, tp_s: 7.0, gamma: 3.3 };
         let (lo, hi) = s.default_band_rad_s();
         let sea = SpectralSea {
             heave: Harmonics::from_spectrum(&s, 38, lo, hi, 1.0, 1),
             roll: Harmonics::from_spectrum(&s, 38, lo, hi, 0.02, 2),
             pitch: Harmonics::from_spectrum(&s, 38, lo, hi, 0.01, 3),
         };
-        let crane = Crane {
-            d1_m: 3.0,
-            a2_m: 15.0,
-            a3_m: 12.0,
-            q1_rad: 1.57,
-            q2_rad: 0.78,
-            q3_rad: -1.0,
-        };
+        let crane = Crane { d1_m: 3.0, a2_m: 15.0, a3_m: 12.0, q1_rad: 1.57, q2_rad: 0.78, q3_rad: -1.0 };
         let tab = TipTable::new(&crane, &sea, 100.0, 0.01);
         for k in 0..500 {
             let t = 0.1987 * k as f64;

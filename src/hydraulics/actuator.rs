@@ -90,14 +90,16 @@ pub fn hydraulic_force<A: Actuator + ?Sized>(a: &A, p1: f64, p2: f64, p_t: f64) 
 }
 
 /// Hydraulic stiffness β(A₁²/V₁ + A₂²/V₂) at position q and pressures p1, p2 (N/m or N·m/rad).
-pub fn hydraulic_stiffness<A: Actuator + ?Sized>(
-    a: &A,
-    fluid: &super::Fluid,
-    q: f64,
-    p1: f64,
-    p2: f64,
-) -> f64 {
+pub fn hydraulic_stiffness<A: Actuator + ?Sized>(a: &A, fluid: &super::Fluid, q: f64, p1: f64, p2: f64) -> f64 {
     let (v1, v2) = a.volumes_m3(q);
     fluid.bulk_modulus_at(p1) * a.displacement_1().powi(2) / v1
         + fluid.bulk_modulus_at(p2) * a.displacement_2().powi(2) / v2
+}
+
+/// Viscous plus Coulomb friction opposing `speed`: B·v + F_c·tanh(v/v_s), the tanh smoothing the
+/// sign change over `coulomb_speed` (N or N·m).
+#[inline]
+pub fn friction(viscous: f64, coulomb: f64, coulomb_speed: f64, speed: f64) -> f64 {
+    let c = if coulomb > 0.0 { coulomb * (speed / coulomb_speed).tanh() } else { 0.0 };
+    viscous * speed + c
 }

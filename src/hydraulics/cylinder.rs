@@ -45,8 +45,7 @@ impl Actuator for Cylinder {
     fn volumes_m3(&self, q: f64) -> (f64, f64) {
         // (3.10)–(3.11); never below a tenth of the dead volume, even deep in an end stop
         let v1 = (self.dead_volume_1_m3 + self.area_piston_m2 * q).max(0.1 * self.dead_volume_1_m3);
-        let v2 = (self.dead_volume_2_m3 + self.area_rod_side_m2 * (self.stroke_m - q))
-            .max(0.1 * self.dead_volume_2_m3);
+        let v2 = (self.dead_volume_2_m3 + self.area_rod_side_m2 * (self.stroke_m - q)).max(0.1 * self.dead_volume_2_m3);
         (v1, v2)
     }
     fn internal_leakage(&self) -> f64 {
@@ -57,12 +56,12 @@ impl Actuator for Cylinder {
     }
     #[inline]
     fn friction(&self, qdot: f64) -> f64 {
-        let c = if self.coulomb_friction_n > 0.0 {
-            self.coulomb_friction_n * (qdot / self.coulomb_speed_m_s).tanh()
-        } else {
-            0.0
-        };
-        self.viscous_friction_n_s_per_m * qdot + c
+        super::actuator::friction(
+            self.viscous_friction_n_s_per_m,
+            self.coulomb_friction_n,
+            self.coulomb_speed_m_s,
+            qdot,
+        )
     }
     #[inline]
     fn end_stop(&self, q: f64, qdot: f64) -> EndStop {
@@ -73,10 +72,7 @@ impl Actuator for Cylinder {
         } else {
             return EndStop::default();
         };
-        let (k, c) = (
-            self.end_stop_stiffness_n_per_m,
-            self.end_stop_damping_n_s_per_m,
-        );
+        let (k, c) = (self.end_stop_stiffness_n_per_m, self.end_stop_damping_n_s_per_m);
         EndStop {
             force: -k * pen - c * qdot,
             energy_j: 0.5 * k * pen * pen,
@@ -123,20 +119,14 @@ mod tests {
         // Blocked ports: a small displacement dq changes the force by −k_h dq with
         // k_h = β (A₁²/V₁ + A₂²/V₂).
         let c = cyl();
-        let f = Fluid {
-            bulk_modulus_pa: 1.4e9,
-            density_kg_m3: 870.0,
-            air_release_pressure_pa: 5e5,
-        };
+        let f = Fluid { bulk_modulus_pa: 1.4e9, density_kg_m3: 870.0, air_release_pressure_pa: 5e5 };
         let (q, v, p1, p2) = (1.5, 1e-3, 2e7, 5e6);
         let r = chamber_rates(&c, &f, q, v, p1, p2, 1e5, 0.0, 0.0);
         let df_dt = c.area_piston_m2 * r.dp1_pa_s - c.area_rod_side_m2 * r.dp2_pa_s;
         let kh = hydraulic_stiffness(&c, &f, q, p1, p2);
         assert!((df_dt / v + kh).abs() / kh < 1e-12);
         // analytic: V1 = 0.01 + 0.02835*1.5, V2 = 0.01 + 0.015*1.5
-        let expect = 1.4e9
-            * (0.02835f64.powi(2) / (0.01 + 0.02835 * 1.5)
-                + 0.015f64.powi(2) / (0.01 + 0.015 * 1.5));
+        let expect = 1.4e9 * (0.02835f64.powi(2) / (0.01 + 0.02835 * 1.5) + 0.015f64.powi(2) / (0.01 + 0.015 * 1.5));
         assert!((kh - expect).abs() / expect < 1e-12);
     }
 
@@ -145,11 +135,7 @@ mod tests {
         let mut c = cyl();
         c.internal_leakage = 1e-12;
         c.external_leakage = 1e-13;
-        let f = Fluid {
-            bulk_modulus_pa: 1.4e9,
-            density_kg_m3: 870.0,
-            air_release_pressure_pa: 5e5,
-        };
+        let f = Fluid { bulk_modulus_pa: 1.4e9, density_kg_m3: 870.0, air_release_pressure_pa: 5e5 };
         let r = chamber_rates(&c, &f, 1.0, 0.0, 2e7, 5e6, 1e5, 0.0, 0.0);
         assert!(r.dp1_pa_s < 0.0 && r.dp2_pa_s > 0.0);
         let e = 1e-12 * 1.5e7f64.powi(2) + 1e-13 * (1.99e7f64.powi(2) + 4.9e6f64.powi(2));

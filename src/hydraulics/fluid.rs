@@ -30,11 +30,7 @@ mod tests {
 
     #[test]
     fn bulk_modulus_softens_only_below_the_air_release_pressure() {
-        let f = Fluid {
-            bulk_modulus_pa: 1.4e9,
-            density_kg_m3: 870.0,
-            air_release_pressure_pa: 5e5,
-        };
+        let f = Fluid { bulk_modulus_pa: 1.4e9, density_kg_m3: 870.0, air_release_pressure_pa: 5e5 };
         assert_eq!(f.bulk_modulus_at(2e7), 1.4e9);
         assert!((f.bulk_modulus_at(2.5e5) - 0.7e9).abs() < 1.0);
         assert_eq!(f.bulk_modulus_at(-1.0), 0.0);

@@ -44,12 +44,12 @@ impl Actuator for Motor {
     }
     #[inline]
     fn friction(&self, qdot: f64) -> f64 {
-        let c = if self.coulomb_friction_n_m > 0.0 {
-            self.coulomb_friction_n_m * (qdot / self.coulomb_speed_rad_s).tanh()
-        } else {
-            0.0
-        };
-        self.viscous_friction_n_m_s * qdot + c
+        super::actuator::friction(
+            self.viscous_friction_n_m_s,
+            self.coulomb_friction_n_m,
+            self.coulomb_speed_rad_s,
+            qdot,
+        )
     }
     #[inline]
     fn end_stop(&self, _q: f64, _qdot: f64) -> EndStop {
@@ -84,11 +84,7 @@ mod tests {
             coulomb_speed_rad_s: 0.1,
             inertia_kg_m2: 0.0,
         };
-        let f = Fluid {
-            bulk_modulus_pa: 1e9,
-            density_kg_m3: 890.0,
-            air_release_pressure_pa: 5e5,
-        };
+        let f = Fluid { bulk_modulus_pa: 1e9, density_kg_m3: 890.0, air_release_pressure_pa: 5e5 };
         let (w, pa, pb) = (180.0, 1.095e7, 0.915e7);
         let q = 5e-5 * w + 1e-12 * (pa - pb);
         let r = chamber_rates(&m, &f, 0.0, w, pa, pb, 1e5, q, -q);

@@ -23,10 +23,7 @@ mod tests {
 
     #[test]
     fn closed_below_set_pressure() {
-        let r = Relief {
-            set_pressure_pa: 3.8e7,
-            gradient_m3_s_per_pa: 1e-8,
-        };
+        let r = Relief { set_pressure_pa: 3.8e7, gradient_m3_s_per_pa: 1e-8 };
         assert_eq!(r.flow(3.7e7), 0.0);
         assert!((r.flow(3.9e7) - 1e-2).abs() < 1e-12);
     }

@@ -56,27 +56,15 @@ impl Valve {
     pub fn flows(&self, x: f64, p_s: f64, p_t: f64, p_a: f64, p_b: f64) -> ValveFlows {
         let x = x.clamp(-1.0, 1.0);
         let o = self.overlap_fraction;
-        let (k, tr, cl) = (
-            self.flow_coefficient,
-            self.transition_pa,
-            self.leakage_m3_s_per_pa,
-        );
+        let (k, tr, cl) = (self.flow_coefficient, self.transition_pa, self.leakage_m3_s_per_pa);
         let open_pos = (x - o).max(0.0);
         let open_neg = (-x - o).max(0.0);
         let edge = |open: f64, dp: f64| -> f64 {
-            let q = if open > 0.0 {
-                orifice::flow(k * open, dp, tr)
-            } else {
-                0.0
-            };
+            let q = if open > 0.0 { orifice::flow(k * open, dp, tr) } else { 0.0 };
             q + cl * dp
         };
         let (dp_pa, dp_at, dp_pb, dp_bt) = (p_s - p_a, p_a - p_t, p_s - p_b, p_b - p_t);
-        let (mut q_pa, q_bt, mut q_pb) = (
-            edge(open_pos, dp_pa),
-            edge(open_pos, dp_bt),
-            edge(open_neg, dp_pb),
-        );
+        let (mut q_pa, q_bt, mut q_pb) = (edge(open_pos, dp_pa), edge(open_pos, dp_bt), edge(open_neg, dp_pb));
         if self.supply_check_valve {
             q_pa = q_pa.max(0.0);
             q_pb = q_pb.max(0.0);
@@ -145,9 +133,6 @@ mod tests {
     #[test]
     fn command_saturates_at_ten_volts() {
         let v = valve();
-        assert_eq!(
-            v.spool_acceleration(25.0, 0.0, 0.0),
-            v.spool_acceleration(10.0, 0.0, 0.0)
-        );
+        assert_eq!(v.spool_acceleration(25.0, 0.0, 0.0), v.spool_acceleration(10.0, 0.0, 0.0));
     }
 }

@@ -63,11 +63,7 @@ impl CableSpan {
     /// Power dissipated by cable damping, b δ̇² in W (zero when slack).
     #[inline]
     pub fn damping_power_w(&self, stretch_m: f64, stretch_rate_m_s: f64) -> f64 {
-        if stretch_m > 0.0 {
-            self.damping_n_s_per_m * stretch_rate_m_s * stretch_rate_m_s
-        } else {
-            0.0
-        }
+        if stretch_m > 0.0 { self.damping_n_s_per_m * stretch_rate_m_s * stretch_rate_m_s } else { 0.0 }
     }
 
     /// Natural frequency (2.5) in rad/s for a load-end mass `mass_kg`.

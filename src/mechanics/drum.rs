@@ -81,12 +81,7 @@ mod tests {
     #[test]
     fn layers_diameter_and_inertia_follow_2_9_to_2_11() {
         let c = cable();
-        let d = Drum {
-            core_diameter_m: 2.6,
-            width_m: 1.47,
-            empty_inertia_kg_m2: 3e4,
-            cable_capacity_m: 3050.0,
-        };
+        let d = Drum { core_diameter_m: 2.6, width_m: 1.47, empty_inertia_kg_m2: 3e4, cable_capacity_m: 3050.0 };
         assert!((d.layer_diameter_m(&c, 1) - 2.634).abs() < 1e-12);
         assert!((d.layer_diameter_m(&c, 8) - (2.634 + 14.0 * 0.0272)).abs() < 1e-12);
         let l1 = d.layer_length_m(&c, 1);

@@ -8,10 +8,7 @@ use std::path::Path;
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     let dir = path.parent().unwrap_or(Path::new("."));
     std::fs::create_dir_all(dir)?;
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
+    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
     let tmp = dir.join(format!(".{name}.partial"));
     {
         let mut f = std::fs::File::create(&tmp)?;
@@ -65,10 +62,7 @@ mod tests {
         let p = d.path().join("a/b.csv");
         write_atomic(&p, b"x,y\n").unwrap();
         assert_eq!(std::fs::read(&p).unwrap(), b"x,y\n");
-        let names: Vec<_> = std::fs::read_dir(d.path().join("a"))
-            .unwrap()
-            .map(|e| e.unwrap().file_name())
-            .collect();
+        let names: Vec<_> = std::fs::read_dir(d.path().join("a")).unwrap().map(|e| e.unwrap().file_name()).collect();
         assert_eq!(names.len(), 1);
         assert_eq!(format_number(0.1 + 0.2), "0.3");
         assert_eq!(format_number(-1234567.891234), "-1234567.891");

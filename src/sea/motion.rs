@@ -15,6 +15,23 @@ pub struct MruSample {
     pub pitch_accel_rad_s2: f64,
 }
 
+impl MruSample {
+    /// From (value, rate, acceleration) of heave, roll and pitch.
+    pub fn from_channels(heave: (f64, f64, f64), roll: (f64, f64, f64), pitch: (f64, f64, f64)) -> Self {
+        MruSample {
+            heave_m: heave.0,
+            heave_rate_m_s: heave.1,
+            heave_accel_m_s2: heave.2,
+            roll_rad: roll.0,
+            roll_rate_rad_s: roll.1,
+            roll_accel_rad_s2: roll.2,
+            pitch_rad: pitch.0,
+            pitch_rate_rad_s: pitch.1,
+            pitch_accel_rad_s2: pitch.2,
+        }
+    }
+}
+
 /// A source of vessel motion.
 pub trait VesselMotion: Send + Sync {
     /// The motion at time `t_s`.

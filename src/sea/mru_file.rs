@@ -51,58 +51,33 @@ impl MruRecord {
             .trim(csv::Trim::All)
             .from_path(path)
             .map_err(|e| format!("{}: cannot read MRU record: {e}", path.display()))?;
-        let headers = rdr
-            .headers()
-            .map_err(|e| format!("{}: {e}", path.display()))?
-            .clone();
+        let headers = rdr.headers().map_err(|e| format!("{}: {e}", path.display()))?.clone();
         let col = |name: &str| headers.iter().position(|h| h == name);
-        let known = [
-            "time_s",
-            "heave_m",
-            "roll_deg",
-            "pitch_deg",
-            "heave_rate_m_s",
-            "roll_rate_deg_s",
-            "pitch_rate_deg_s",
-        ];
+        let known =
+            ["time_s", "heave_m", "roll_deg", "pitch_deg", "heave_rate_m_s", "roll_rate_deg_s", "pitch_rate_deg_s"];
         for h in headers.iter() {
             if !known.contains(&h) {
-                return Err(format!(
-                    "{}: unknown column `{h}`; allowed: {}",
-                    path.display(),
-                    known.join(", ")
-                ));
+                return Err(format!("{}: unknown column `{h}`; allowed: {}", path.display(), known.join(", ")));
             }
         }
         let (Some(it), Some(iz)) = (col("time_s"), col("heave_m")) else {
-            return Err(format!(
-                "{}: needs columns `time_s` and `heave_m`",
-                path.display()
-            ));
+            return Err(format!("{}: needs columns `time_s` and `heave_m`", path.display()));
         };
-        let opt = [
-            col("roll_deg"),
-            col("pitch_deg"),
-            col("heave_rate_m_s"),
-            col("roll_rate_deg_s"),
-            col("pitch_rate_deg_s"),
-        ];
+        let opt =
+            [col("roll_deg"), col("pitch_deg"), col("heave_rate_m_s"), col("roll_rate_deg_s"), col("pitch_rate_deg_s")];
         let mut cols: Vec<Vec<f64>> = vec![vec![]; 7];
         for (row, rec) in rdr.records().enumerate() {
             let rec = rec.map_err(|e| format!("{}: row {}: {e}", path.display(), row + 2))?;
             let get = |i: usize| -> Result<f64, String> {
                 let s = rec.get(i).unwrap_or("");
-                s.parse::<f64>()
-                    .ok()
-                    .filter(|v| v.is_finite())
-                    .ok_or_else(|| {
-                        format!(
-                            "{}: row {}, column `{}`: `{s}` is not a finite number",
-                            path.display(),
-                            row + 2,
-                            &headers[i]
-                        )
-                    })
+                s.parse::<f64>().ok().filter(|v| v.is_finite()).ok_or_else(|| {
+                    format!(
+                        "{}: row {}, column `{}`: `{s}` is not a finite number",
+                        path.display(),
+                        row + 2,
+                        &headers[i]
+                    )
+                })
             };
             cols[0].push(get(it)?);
             cols[1].push(get(iz)?);
@@ -117,11 +92,7 @@ impl MruRecord {
             return Err(format!("{}: needs at least two samples", path.display()));
         }
         if let Some(i) = t.windows(2).position(|w| w[1] <= w[0]) {
-            return Err(format!(
-                "{}: time_s must increase strictly (row {})",
-                path.display(),
-                i + 3
-            ));
+            return Err(format!("{}: time_s must increase strictly (row {})", path.display(), i + 3));
         }
         let deg = std::f64::consts::PI / 180.0;
         let n = t.len();
@@ -130,28 +101,12 @@ impl MruRecord {
             Channel { value: x, slope }
         };
         let scaled = |v: &Vec<f64>| -> Option<Vec<f64>> {
-            if v.is_empty() {
-                None
-            } else {
-                Some(v.iter().map(|x| x * deg).collect())
-            }
+            if v.is_empty() { None } else { Some(v.iter().map(|x| x * deg).collect()) }
         };
-        let heave = chan(
-            cols[1].clone(),
-            if cols[4].is_empty() {
-                None
-            } else {
-                Some(cols[4].clone())
-            },
-        );
+        let heave = chan(cols[1].clone(), if cols[4].is_empty() { None } else { Some(cols[4].clone()) });
         let roll = chan(scaled(&cols[2]).unwrap_or(vec![0.0; n]), scaled(&cols[5]));
         let pitch = chan(scaled(&cols[3]).unwrap_or(vec![0.0; n]), scaled(&cols[6]));
-        Ok(MruRecord {
-            time_s: t,
-            heave,
-            roll,
-            pitch,
-        })
+        Ok(MruRecord { time_s: t, heave, roll, pitch })
     }
 
     /// Duration covered by the record, in s.
@@ -166,15 +121,7 @@ impl MruRecord {
             Ok(i) => i.min(ts.len() - 2),
             Err(i) => i.saturating_sub(1).min(ts.len() - 2),
         };
-        hermite(
-            ts[i],
-            ts[i + 1],
-            c.value[i],
-            c.value[i + 1],
-            c.slope[i],
-            c.slope[i + 1],
-            t,
-        )
+        hermite(ts[i], ts[i + 1], c.value[i], c.value[i + 1], c.slope[i], c.slope[i + 1], t)
     }
 }
 
@@ -201,20 +148,7 @@ pub fn hermite(t0: f64, t1: f64, x0: f64, x1: f64, m0: f64, m1: f64, t: f64) -> 
 
 impl VesselMotion for MruRecord {
     fn sample(&self, t: f64) -> MruSample {
-        let (z, zd, zdd) = self.interp(&self.heave, t);
-        let (r, rd, rdd) = self.interp(&self.roll, t);
-        let (p, pd, pdd) = self.interp(&self.pitch, t);
-        MruSample {
-            heave_m: z,
-            heave_rate_m_s: zd,
-            heave_accel_m_s2: zdd,
-            roll_rad: r,
-            roll_rate_rad_s: rd,
-            roll_accel_rad_s2: rdd,
-            pitch_rad: p,
-            pitch_rate_rad_s: pd,
-            pitch_accel_rad_s2: pdd,
-        }
+        MruSample::from_channels(self.interp(&self.heave, t), self.interp(&self.roll, t), self.interp(&self.pitch, t))
     }
 }
 

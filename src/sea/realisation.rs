@@ -22,14 +22,7 @@ impl Harmonics {
     /// equal bins; each frequency is drawn uniformly inside its bin (so the sum has no common
     /// period and does not repeat), each phase uniformly on [0, 2π). `scale` multiplies every
     /// amplitude (used for roll and pitch driven by a wave-shaped spectrum).
-    pub fn from_spectrum(
-        spectrum: &Spectrum,
-        n: usize,
-        lo: f64,
-        hi: f64,
-        scale: f64,
-        seed: u64,
-    ) -> Self {
+    pub fn from_spectrum(spectrum: &Spectrum, n: usize, lo: f64, hi: f64, scale: f64, seed: u64) -> Self {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let dw = (hi - lo) / n as f64;
         let mut out = Harmonics {
@@ -41,8 +34,7 @@ impl Harmonics {
             let u: f64 = rng.random();
             let phi: f64 = rng.random::<f64>() * std::f64::consts::TAU;
             let w = lo + (i as f64 + u) * dw;
-            out.amplitude
-                .push(scale * (2.0 * spectrum.density(w) * dw).sqrt());
+            out.amplitude.push(scale * (2.0 * spectrum.density(w) * dw).sqrt());
             out.omega_rad_s.push(w);
             out.phase_rad.push(phi);
         }
@@ -51,11 +43,7 @@ impl Harmonics {
 
     /// No motion.
     pub fn none() -> Self {
-        Harmonics {
-            amplitude: vec![],
-            omega_rad_s: vec![],
-            phase_rad: vec![],
-        }
+        Harmonics { amplitude: vec![], omega_rad_s: vec![], phase_rad: vec![] }
     }
 
     /// Value, first and second derivative at `t`.
@@ -109,41 +97,12 @@ pub struct SpectralSea {
 
 impl VesselMotion for SpectralSea {
     fn samples(&self, dt: f64, n: usize) -> Vec<MruSample> {
-        let (h, r, p) = (
-            self.heave.eval_grid(dt, n),
-            self.roll.eval_grid(dt, n),
-            self.pitch.eval_grid(dt, n),
-        );
-        (0..n)
-            .map(|k| MruSample {
-                heave_m: h[k].0,
-                heave_rate_m_s: h[k].1,
-                heave_accel_m_s2: h[k].2,
-                roll_rad: r[k].0,
-                roll_rate_rad_s: r[k].1,
-                roll_accel_rad_s2: r[k].2,
-                pitch_rad: p[k].0,
-                pitch_rate_rad_s: p[k].1,
-                pitch_accel_rad_s2: p[k].2,
-            })
-            .collect()
+        let (h, r, p) = (self.heave.eval_grid(dt, n), self.roll.eval_grid(dt, n), self.pitch.eval_grid(dt, n));
+        (0..n).map(|k| MruSample::from_channels(h[k], r[k], p[k])).collect()
     }
 
     fn sample(&self, t: f64) -> MruSample {
-        let (z, zd, zdd) = self.heave.eval(t);
-        let (r, rd, rdd) = self.roll.eval(t);
-        let (p, pd, pdd) = self.pitch.eval(t);
-        MruSample {
-            heave_m: z,
-            heave_rate_m_s: zd,
-            heave_accel_m_s2: zdd,
-            roll_rad: r,
-            roll_rate_rad_s: rd,
-            roll_accel_rad_s2: rdd,
-            pitch_rad: p,
-            pitch_rate_rad_s: pd,
-            pitch_accel_rad_s2: pdd,
-        }
+        MruSample::from_channels(self.heave.eval(t), self.roll.eval(t), self.pitch.eval(t))
     }
 }
 
@@ -152,11 +111,7 @@ mod tests {
     use super::*;
 
     fn sea(seed: u64) -> Harmonics {
-        let s = Spectrum::Jonswap {
-            hs_m: 2.5,
-            tp_s: 8.0,
-            gamma: 3.3,
-        };
+        let s = Spectrum::Jonswap { hs_m: 2.5, tp_s: 8.0, gamma: 3.3 };
         let (lo, hi) = s.default_band_rad_s();
         Harmonics::from_spectrum(&s, 38, lo, hi, 1.0, seed)
     }
@@ -177,22 +132,13 @@ mod tests {
         let g = h.eval_grid(0.01, 60_000);
         for k in [0, 1, 511, 512, 513, 33_333, 59_999] {
             let (x, v, a) = h.eval(k as f64 * 0.01);
-            assert!(
-                (g[k].0 - x).abs() < 1e-12
-                    && (g[k].1 - v).abs() < 1e-12
-                    && (g[k].2 - a).abs() < 1e-12,
-                "k = {k}"
-            );
+            assert!((g[k].0 - x).abs() < 1e-12 && (g[k].1 - v).abs() < 1e-12 && (g[k].2 - a).abs() < 1e-12, "k = {k}");
         }
     }
 
     #[test]
     fn realised_variance_matches_spectrum() {
-        let s = Spectrum::Jonswap {
-            hs_m: 2.5,
-            tp_s: 8.0,
-            gamma: 3.3,
-        };
+        let s = Spectrum::Jonswap { hs_m: 2.5, tp_s: 8.0, gamma: 3.3 };
         let (lo, hi) = s.default_band_rad_s();
         let h = Harmonics::from_spectrum(&s, 400, lo, hi, 1.0, 1);
         let hs = 4.0 * h.variance().sqrt();
@@ -215,11 +161,7 @@ mod tests {
     fn does_not_repeat_with_the_bin_period() {
         // An equally spaced comb would repeat after 2π/Δω; jittered frequencies must not.
         let h = sea(11);
-        let s = Spectrum::Jonswap {
-            hs_m: 2.5,
-            tp_s: 8.0,
-            gamma: 3.3,
-        };
+        let s = Spectrum::Jonswap { hs_m: 2.5, tp_s: 8.0, gamma: 3.3 };
         let (lo, hi) = s.default_band_rad_s();
         let period = std::f64::consts::TAU / ((hi - lo) / 38.0);
         let (mut num, mut den) = (0.0, 0.0);

@@ -15,9 +15,7 @@ impl Spectrum {
     /// Peak frequency ω_p = 2π/T_p in rad/s.
     pub fn peak_omega_rad_s(&self) -> f64 {
         match *self {
-            Spectrum::PiersonMoskowitz { tp_s, .. } | Spectrum::Jonswap { tp_s, .. } => {
-                2.0 * PI / tp_s
-            }
+            Spectrum::PiersonMoskowitz { tp_s, .. } | Spectrum::Jonswap { tp_s, .. } => 2.0 * PI / tp_s,
         }
     }
 
@@ -36,12 +34,7 @@ impl Spectrum {
         let wp = self.peak_omega_rad_s();
         let hs = self.hs_m();
         // DNV-RP-C205 eq. 3.5.5.1: S_PM = 5/16 Hs² ωp⁴ ω⁻⁵ exp(−5/4 (ω/ωp)⁻⁴)
-        let pm = 5.0 / 16.0
-            * hs
-            * hs
-            * wp.powi(4)
-            * omega.powi(-5)
-            * (-1.25 * (omega / wp).powi(-4)).exp();
+        let pm = 5.0 / 16.0 * hs * hs * wp.powi(4) * omega.powi(-5) * (-1.25 * (omega / wp).powi(-4)).exp();
         match *self {
             Spectrum::PiersonMoskowitz { .. } => pm,
             Spectrum::Jonswap { gamma, .. } => {
@@ -80,10 +73,7 @@ mod tests {
 
     #[test]
     fn pm_integrates_to_hs() {
-        let s = Spectrum::PiersonMoskowitz {
-            hs_m: 2.5,
-            tp_s: 8.0,
-        };
+        let s = Spectrum::PiersonMoskowitz { hs_m: 2.5, tp_s: 8.0 };
         let m0 = s.moment0_m2(0.05, 20.0);
         // Hs = 4 √m0 (DNV-RP-C205 eq. 3.5.1.5)
         assert!((4.0 * m0.sqrt() - 2.5).abs() < 2e-3, "{}", 4.0 * m0.sqrt());
@@ -91,26 +81,15 @@ mod tests {
 
     #[test]
     fn jonswap_normalisation_keeps_hs_within_one_percent() {
-        let s = Spectrum::Jonswap {
-            hs_m: 2.5,
-            tp_s: 8.0,
-            gamma: 3.3,
-        };
+        let s = Spectrum::Jonswap { hs_m: 2.5, tp_s: 8.0, gamma: 3.3 };
         let hs = 4.0 * s.moment0_m2(0.05, 20.0).sqrt();
         assert!((hs - 2.5).abs() / 2.5 < 0.01, "{hs}");
     }
 
     #[test]
     fn jonswap_gamma_one_is_pm() {
-        let j = Spectrum::Jonswap {
-            hs_m: 2.0,
-            tp_s: 10.0,
-            gamma: 1.0,
-        };
-        let p = Spectrum::PiersonMoskowitz {
-            hs_m: 2.0,
-            tp_s: 10.0,
-        };
+        let j = Spectrum::Jonswap { hs_m: 2.0, tp_s: 10.0, gamma: 1.0 };
+        let p = Spectrum::PiersonMoskowitz { hs_m: 2.0, tp_s: 10.0 };
         for w in [0.3, 0.6, 0.9, 1.5] {
             assert!((j.density(w) - p.density(w)).abs() < 1e-15);
         }

@@ -12,13 +12,7 @@ pub trait OdeSystem {
     /// Intermediate signals recorded at an evaluation point.
     type Probe: Default + Clone;
     /// Writes `dy = f(t, y)`; when `probe` is given, also records the signals at `(t, y)`.
-    fn derivatives(
-        &self,
-        t: f64,
-        y: &Self::State,
-        dy: &mut Self::State,
-        probe: Option<&mut Self::Probe>,
-    );
+    fn derivatives(&self, t: f64, y: &Self::State, dy: &mut Self::State, probe: Option<&mut Self::Probe>);
 
     /// Absolute error tolerance of each state component for adaptive methods, in the
     /// component's unit; `f64::INFINITY` leaves a component (a pure quadrature) out of the error
@@ -107,53 +101,18 @@ const A: [[f64; 6]; 7] = [
     [0.2, 0.0, 0.0, 0.0, 0.0, 0.0],
     [3.0 / 40.0, 9.0 / 40.0, 0.0, 0.0, 0.0, 0.0],
     [44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0, 0.0, 0.0, 0.0],
-    [
-        19372.0 / 6561.0,
-        -25360.0 / 2187.0,
-        64448.0 / 6561.0,
-        -212.0 / 729.0,
-        0.0,
-        0.0,
-    ],
-    [
-        9017.0 / 3168.0,
-        -355.0 / 33.0,
-        46732.0 / 5247.0,
-        49.0 / 176.0,
-        -5103.0 / 18656.0,
-        0.0,
-    ],
-    [
-        35.0 / 384.0,
-        0.0,
-        500.0 / 1113.0,
-        125.0 / 192.0,
-        -2187.0 / 6784.0,
-        11.0 / 84.0,
-    ],
+    [19372.0 / 6561.0, -25360.0 / 2187.0, 64448.0 / 6561.0, -212.0 / 729.0, 0.0, 0.0],
+    [9017.0 / 3168.0, -355.0 / 33.0, 46732.0 / 5247.0, 49.0 / 176.0, -5103.0 / 18656.0, 0.0],
+    [35.0 / 384.0, 0.0, 500.0 / 1113.0, 125.0 / 192.0, -2187.0 / 6784.0, 11.0 / 84.0],
 ];
 /// Fifth-order weights minus fourth-order weights.
-const E: [f64; 7] = [
-    71.0 / 57600.0,
-    0.0,
-    -71.0 / 16695.0,
-    71.0 / 1920.0,
-    -17253.0 / 339200.0,
-    22.0 / 525.0,
-    -1.0 / 40.0,
-];
+const E: [f64; 7] =
+    [71.0 / 57600.0, 0.0, -71.0 / 16695.0, 71.0 / 1920.0, -17253.0 / 339200.0, 22.0 / 525.0, -1.0 / 40.0];
 
 impl<S: OdeSystem> DormandPrince<S> {
     /// A stepper for `sys` with relative tolerance `rtol`, default absolute tolerance
     /// `atol_default`, and step bounds.
-    pub fn new(
-        sys: &S,
-        y: &S::State,
-        rtol: f64,
-        atol_default: f64,
-        h_max: f64,
-        h_min: f64,
-    ) -> Self {
+    pub fn new(sys: &S, y: &S::State, rtol: f64, atol_default: f64, h_max: f64, h_min: f64) -> Self {
         let atol = sys.absolute_tolerances().unwrap_or_else(|| {
             let mut a = *y;
             a.as_mut().iter_mut().for_each(|v| *v = atol_default);
@@ -180,14 +139,7 @@ impl<S: OdeSystem> DormandPrince<S> {
 
     /// Advances `y` from `t` by one accepted step no longer than `limit` s. `probe` receives the
     /// signals at `(t, y)`, the start of the step.
-    pub fn step(
-        &mut self,
-        sys: &S,
-        t: f64,
-        y: &mut S::State,
-        limit: f64,
-        probe: &mut S::Probe,
-    ) -> Advance {
+    pub fn step(&mut self, sys: &S, t: f64, y: &mut S::State, limit: f64, probe: &mut S::Probe) -> Advance {
         if self.fsal {
             *probe = self.probe_next.clone();
         } else {
@@ -217,12 +169,7 @@ impl<S: OdeSystem> DormandPrince<S> {
                 let _ = head;
                 if s == 6 {
                     ynew = ytmp;
-                    sys.derivatives(
-                        t + C[s] * h,
-                        &ytmp,
-                        &mut tail[0],
-                        Some(&mut self.probe_next),
-                    );
+                    sys.derivatives(t + C[s] * h, &ytmp, &mut tail[0], Some(&mut self.probe_next));
                 } else {
                     sys.derivatives(t + C[s] * h, &ytmp, &mut tail[0], None);
                 }
@@ -247,11 +194,7 @@ impl<S: OdeSystem> DormandPrince<S> {
                 }
             }
             let err = if n > 0 { (sum / n as f64).sqrt() } else { 0.0 };
-            let err = if sys.is_admissible(&ynew) {
-                err
-            } else {
-                f64::INFINITY
-            };
+            let err = if sys.is_admissible(&ynew) { err } else { f64::INFINITY };
             if err <= 1.0 && err.is_finite() {
                 let fac = if err == 0.0 {
                     5.0
@@ -271,11 +214,7 @@ impl<S: OdeSystem> DormandPrince<S> {
                 self.fsal = false;
                 return Advance::Failed(h);
             }
-            let fac = if err.is_finite() {
-                (0.9 * err.powf(-0.2)).clamp(0.1, 0.9)
-            } else {
-                0.25
-            };
+            let fac = if err.is_finite() { (0.9 * err.powf(-0.2)).clamp(0.1, 0.9) } else { 0.25 };
             self.h = (h * fac).max(self.h_min);
         }
     }
@@ -332,11 +271,7 @@ mod tests {
             }
             let err = (y[0] - 20f64.cos()).abs();
             assert!(err < 200.0 * rtol, "rtol {rtol}: error {err}");
-            assert!(
-                dp.accepted < if rtol > 1e-7 { 400 } else { 2500 },
-                "{} steps",
-                dp.accepted
-            );
+            assert!(dp.accepted < if rtol > 1e-7 { 400 } else { 2500 }, "{} steps", dp.accepted);
             assert!((t - 10.0).abs() < 1e-12);
         }
     }

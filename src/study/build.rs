@@ -86,14 +86,8 @@ pub fn motor(m: &MotorSpec, extra_inertia: f64) -> Motor {
 
 /// Relief valves: cracking at the set pressure (default 1.15 p_s), rated flow at 10 % override.
 pub fn relief(s: &SupplySpec) -> Relief {
-    let set = s
-        .relief_pressure_bar
-        .unwrap_or(1.15 * s.supply_pressure_bar)
-        * 1e5;
-    Relief {
-        set_pressure_pa: set,
-        gradient_m3_s_per_pa: s.relief_rated_flow_lpm / 6e4 / (0.1 * set),
-    }
+    let set = s.relief_pressure_bar.unwrap_or(1.15 * s.supply_pressure_bar) * 1e5;
+    Relief { set_pressure_pa: set, gradient_m3_s_per_pa: s.relief_rated_flow_lpm / 6e4 / (0.1 * set) }
 }
 
 /// Cable.
@@ -204,8 +198,7 @@ pub fn operating_point(d: &Design, c: &Case) -> Result<OperatingPoint, String> {
         }
     };
     let top_moves = c.cable.top_half_mass == TopHalfMass::MovesWithCable;
-    let static_force =
-        ratio * (static_tension + if top_moves { half * cable_gravity } else { 0.0 });
+    let static_force = ratio * (static_tension + if top_moves { half * cable_gravity } else { 0.0 });
     Ok(OperatingPoint {
         ratio,
         span,
@@ -230,10 +223,7 @@ pub fn controller(c: &ControllerSpec) -> Controller {
         kd_v_s_per_m: c.kd_v_s_per_m,
         feedforward: c.feedforward,
         tension: if c.tension_feedback {
-            Some(TensionFeedback {
-                gain: c.tension_gain,
-                leak_time_s: c.tension_leak_time_s,
-            })
+            Some(TensionFeedback { gain: c.tension_gain, leak_time_s: c.tension_leak_time_s })
         } else {
             None
         },
@@ -248,11 +238,7 @@ pub fn vessel_motion(study: &Study) -> Box<dyn VesselMotion> {
     let seed = study.simulation.seed;
     let spectral = |kind: SeaKind, hs: f64, tp: f64| match kind {
         SeaKind::PiersonMoskowitz => Spectrum::PiersonMoskowitz { hs_m: hs, tp_s: tp },
-        _ => Spectrum::Jonswap {
-            hs_m: hs,
-            tp_s: tp,
-            gamma: sea.gamma,
-        },
+        _ => Spectrum::Jonswap { hs_m: hs, tp_s: tp, gamma: sea.gamma },
     };
     match sea.kind {
         SeaKind::Calm => Box::new(Calm),
@@ -264,21 +250,14 @@ pub fn vessel_motion(study: &Study) -> Box<dyn VesselMotion> {
                 omega_rad_s: vec![w],
                 phase_rad: vec![-0.5 * PI],
             };
-            Box::new(SpectralSea {
-                heave: h,
-                roll: Harmonics::none(),
-                pitch: Harmonics::none(),
-            })
+            Box::new(SpectralSea { heave: h, roll: Harmonics::none(), pitch: Harmonics::none() })
         }
         SeaKind::Jonswap | SeaKind::PiersonMoskowitz => {
             let (hs, tp) = (sea.hs_m.unwrap_or(1.0), sea.tp_s.unwrap_or(8.0));
             let n = sea.components as usize;
             let s = spectral(sea.kind, hs, tp);
             let (lo0, hi0) = s.default_band_rad_s();
-            let (lo, hi) = (
-                sea.omega_min_rad_s.unwrap_or(lo0),
-                sea.omega_max_rad_s.unwrap_or(hi0),
-            );
+            let (lo, hi) = (sea.omega_min_rad_s.unwrap_or(lo0), sea.omega_max_rad_s.unwrap_or(hi0));
             let heave = Harmonics::from_spectrum(&s, n, lo, hi, 1.0, seed);
             // roll and pitch: the wave spectrum shape at their own T_p, scaled so that twice the
             // standard deviation is the significant amplitude, independent phases
@@ -292,16 +271,8 @@ pub fn vessel_motion(study: &Study) -> Box<dyn VesselMotion> {
                 let scale = amp_deg.to_radians() / (2.0 * unit.variance().sqrt());
                 Harmonics::from_spectrum(&sp, n, lo, hi, scale, seed.wrapping_add(salt))
             };
-            let roll = angular(
-                sea.roll_significant_amplitude_deg,
-                sea.roll_tp_s,
-                0x5EED_0001,
-            );
-            let pitch = angular(
-                sea.pitch_significant_amplitude_deg,
-                sea.pitch_tp_s,
-                0x5EED_0002,
-            );
+            let roll = angular(sea.roll_significant_amplitude_deg, sea.roll_tp_s, 0x5EED_0001);
+            let pitch = angular(sea.pitch_significant_amplitude_deg, sea.pitch_tp_s, 0x5EED_0002);
             Box::new(SpectralSea { heave, roll, pitch })
         }
     }
@@ -310,12 +281,7 @@ pub fn vessel_motion(study: &Study) -> Box<dyn VesselMotion> {
 /// Crane-tip motion table of the study.
 pub fn tip_table(study: &Study, duration_s: f64) -> Arc<TipTable> {
     let motion = vessel_motion(study);
-    Arc::new(TipTable::new(
-        &crane(&study.crane),
-        motion.as_ref(),
-        duration_s,
-        study.simulation.tip_table_step_s,
-    ))
+    Arc::new(TipTable::new(&crane(&study.crane), motion.as_ref(), duration_s, study.simulation.tip_table_step_s))
 }
 
 /// Run settings of the study.
@@ -332,10 +298,9 @@ pub fn run_settings(study: &Study, duration_s: f64) -> RunSettings {
         },
         integrator: match s.integrator {
             IntegratorKind::Rk4 => Integrator::Rk4,
-            IntegratorKind::DormandPrince => Integrator::DormandPrince {
-                rtol: s.relative_tolerance,
-                max_step_s: s.max_step_s,
-            },
+            IntegratorKind::DormandPrince => {
+                Integrator::DormandPrince { rtol: s.relative_tolerance, max_step_s: s.max_step_s }
+            }
         },
     }
 }
@@ -357,20 +322,10 @@ fn assemble<A: crate::hydraulics::Actuator>(
 ) -> HeaveSystem<A> {
     let fl = fluid(&d.fluid);
     let va = valve(&d.valve, &fl);
-    let (ps, pt) = (
-        d.supply.supply_pressure_bar * 1e5,
-        d.supply.tank_pressure_bar * 1e5,
-    );
+    let (ps, pt) = (d.supply.supply_pressure_bar * 1e5, d.supply.tank_pressure_bar * 1e5);
     let (a1, a2) = (actuator.displacement_1(), actuator.displacement_2());
-    let inverse = InverseValve::new(
-        va.flow_coefficient,
-        a1,
-        a2,
-        ps,
-        pt,
-        op.static_force,
-        d.controller.volumetric_efficiency,
-    );
+    let inverse =
+        InverseValve::new(va.flow_coefficient, a1, a2, ps, pt, op.static_force, d.controller.volumetric_efficiency);
     let q0 = actuator.initial_position();
     HeaveSystem {
         kind,
@@ -435,17 +390,10 @@ pub enum AnyRig {
 fn signal(c: &RigControlSpec) -> Signal {
     match c.signal {
         SignalKind::Constant => Signal::Constant(c.initial),
-        SignalKind::Step => Signal::Step {
-            time_s: c.start_s,
-            initial: c.initial,
-            final_value: c.final_value,
-        },
-        SignalKind::Sine => Signal::Sine {
-            offset: c.initial,
-            amplitude: c.amplitude,
-            frequency_hz: c.frequency_hz,
-            start_s: c.start_s,
-        },
+        SignalKind::Step => Signal::Step { time_s: c.start_s, initial: c.initial, final_value: c.final_value },
+        SignalKind::Sine => {
+            Signal::Sine { offset: c.initial, amplitude: c.amplitude, frequency_hz: c.frequency_hz, start_s: c.start_s }
+        }
         SignalKind::Chirp => Signal::Chirp {
             offset: c.initial,
             amplitude: c.amplitude,
@@ -460,22 +408,12 @@ fn signal(c: &RigControlSpec) -> Signal {
 pub fn rig(r: &RigDef) -> AnyRig {
     let fl = fluid(&r.fluid);
     let va = valve(&r.valve, &fl);
-    let (ps, pt) = (
-        r.supply.supply_pressure_bar * 1e5,
-        r.supply.tank_pressure_bar * 1e5,
-    );
+    let (ps, pt) = (r.supply.supply_pressure_bar * 1e5, r.supply.tank_pressure_bar * 1e5);
     let s = signal(&r.control);
     let control = match r.control.mode {
         RigMode::OpenLoop => RigControl::OpenLoop(s),
-        RigMode::Position => RigControl::Position {
-            kp: r.control.kp,
-            kd: r.control.kd,
-            reference: s,
-        },
-        RigMode::Speed => RigControl::Speed {
-            kp: r.control.kp,
-            reference: s,
-        },
+        RigMode::Position => RigControl::Position { kp: r.control.kp, kd: r.control.kd, reference: s },
+        RigMode::Speed => RigControl::Speed { kp: r.control.kp, reference: s },
     };
     let l = &r.load;
     macro_rules! make {

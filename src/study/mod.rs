@@ -1,7 +1,9 @@
 //! Study files: schema, loading and checking, and assembly into systems.
 
 pub mod build;
+mod checks;
 pub mod load;
+mod merge;
 pub mod params;
 pub mod schema;
 
@@ -16,8 +18,5 @@ keeps it current. Pressures are absolute. A key without a default is required. `
 `[[case]]` and `[[rig]]` are arrays of tables; an entry may start from an earlier one with\n\
 `based_on = \"name\"` and override any key. Unknown keys are errors, so a misspelt key or a key\n\
 in the wrong unit (`stroke_mm` for `stroke_m`) is reported, never ignored.\n\n";
-    format!(
-        "{head}{}",
-        params::reference_markdown(&schema::all_tables())
-    )
+    format!("{head}{}", params::reference_markdown(&schema::all_tables()))
 }

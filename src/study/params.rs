@@ -51,11 +51,7 @@ pub trait Checkable {
 
 impl Checkable for f64 {
     fn check(&self, c: Check) -> Result<(), String> {
-        if c.admits(*self) {
-            Ok(())
-        } else {
-            Err(format!("{self} is not allowed; allowed: {c}"))
-        }
+        if c.admits(*self) { Ok(()) } else { Err(format!("{self} is not allowed; allowed: {c}")) }
     }
 }
 impl Checkable for Option<f64> {
@@ -72,6 +68,39 @@ impl Checkable for Vec<f64> {
     fn check(&self, c: Check) -> Result<(), String> {
         self.iter().try_for_each(|v| v.check(c))
     }
+}
+
+/// A raw table that resolves into checked values.
+pub trait Resolve: Default {
+    type Resolved;
+    /// Fills defaults and checks ranges; `path` is the table's key path.
+    fn resolve(&self, path: &str) -> Result<Self::Resolved, KeyError>;
+}
+
+/// Resolves a table that must be present; a missing one is an error at `path`.
+pub fn required<R: Resolve>(raw: &Option<R>, path: &str, errs: &mut Vec<KeyError>) -> Option<R::Resolved> {
+    match raw {
+        None => {
+            errs.push(KeyError::new(path, "missing table"));
+            None
+        }
+        Some(r) => r.resolve(path).map_err(|e| errs.push(e)).ok(),
+    }
+}
+
+/// Resolves a table that may be absent (then `None`).
+pub fn optional<R: Resolve>(raw: &Option<R>, path: &str, errs: &mut Vec<KeyError>) -> Option<R::Resolved> {
+    raw.as_ref().and_then(|r| r.resolve(path).map_err(|e| errs.push(e)).ok())
+}
+
+/// Resolves a table whose keys all have defaults, from its defaults when absent.
+pub fn defaulted<R: Resolve>(raw: &Option<R>, path: &str, errs: &mut Vec<KeyError>) -> Option<R::Resolved> {
+    match raw {
+        Some(r) => r.resolve(path),
+        None => R::default().resolve(path),
+    }
+    .map_err(|e| errs.push(e))
+    .ok()
 }
 
 /// Documentation of one key.
@@ -103,10 +132,7 @@ pub struct KeyError {
 
 impl KeyError {
     pub fn new(key: impl Into<String>, message: impl Into<String>) -> Self {
-        KeyError {
-            key: key.into(),
-            message: message.into(),
-        }
+        KeyError { key: key.into(), message: message.into() }
     }
 }
 
@@ -130,6 +156,13 @@ macro_rules! params {
         #[derive(Debug, Clone, PartialEq)]
         pub struct $name {
             $( $(#[doc = $fdoc])* #[doc = concat!("Unit: ", $unit, ".")] pub $field: $ty, )*
+        }
+
+        impl $crate::study::params::Resolve for $raw {
+            type Resolved = $name;
+            fn resolve(&self, path: &str) -> Result<$name, $crate::study::params::KeyError> {
+                $raw::resolve(self, path)
+            }
         }
 
         impl $raw {
@@ -180,14 +213,8 @@ fn pretty_default(d: &str) -> String {
         if i > 0 {
             out.push_str(", ");
         }
-        let (pre, rest) = part.split_at(
-            part.find(|c: char| c.is_alphanumeric() || c == '"' || c == '-')
-                .unwrap_or(0),
-        );
-        let (body, post) = rest.split_at(
-            rest.rfind(|c: char| c.is_alphanumeric() || c == '"')
-                .map_or(0, |k| k + 1),
-        );
+        let (pre, rest) = part.split_at(part.find(|c: char| c.is_alphanumeric() || c == '"' || c == '-').unwrap_or(0));
+        let (body, post) = rest.split_at(rest.rfind(|c: char| c.is_alphanumeric() || c == '"').map_or(0, |k| k + 1));
         out.push_str(pre);
         match body.rsplit_once("::") {
             Some((_, variant)) => {
@@ -212,9 +239,7 @@ pub fn reference_markdown(tables: &[TableDoc]) -> String {
     let mut s = String::new();
     for t in tables {
         s.push_str(&format!("### `[{}]`\n\n{}\n\n", t.table, t.doc.trim()));
-        s.push_str(
-            "| key | unit | default | allowed | meaning |\n| --- | --- | --- | --- | --- |\n",
-        );
+        s.push_str("| key | unit | default | allowed | meaning |\n| --- | --- | --- | --- | --- |\n");
         for p in t.params {
             let def = match p.default {
                 None => "required".to_string(),
@@ -264,19 +289,10 @@ mod tests {
         let r: RawDemo = toml::from_str("length_m = 1.0\nextra_bar = -2.0").unwrap();
         assert_eq!(r.resolve("x").unwrap_err().key, "x.extra_bar");
         assert_eq!(Demo::DOC.params.len(), 3);
-        assert_eq!(
-            super::pretty_default("vec![Task::Simulate, Task::Inspect]"),
-            "[\"simulate\", \"inspect\"]"
-        );
-        assert_eq!(
-            super::pretty_default("IntegratorKind::DormandPrince"),
-            "\"dormand-prince\""
-        );
+        assert_eq!(super::pretty_default("vec![Task::Simulate, Task::Inspect]"), "[\"simulate\", \"inspect\"]");
+        assert_eq!(super::pretty_default("IntegratorKind::DormandPrince"), "\"dormand-prince\"");
         assert_eq!(super::pretty_default("1u64"), "1");
         assert_eq!(super::pretty_default("\"\""), "\"\"");
-        assert!(
-            super::reference_markdown(&[Demo::DOC])
-                .contains("| `length_m` | m | required | > 0 | Needed. |")
-        );
+        assert!(super::reference_markdown(&[Demo::DOC]).contains("| `length_m` | m | required | > 0 | Needed. |"));
     }
 }

@@ -65,10 +65,6 @@ impl EnergyBreakdown {
             + self.leakage_j.abs()
             + self.friction_j.abs()
             + self.cable_damping_j.abs();
-        if gross > 0.0 {
-            self.residual_j().abs() / gross
-        } else {
-            0.0
-        }
+        if gross > 0.0 { self.residual_j().abs() / gross } else { 0.0 }
     }
 }

@@ -121,11 +121,7 @@ impl<A: Actuator> HeaveSystem<A> {
 
     /// Upper cable mass moving with the actuator, kg.
     fn top_mass_on_actuator(&self) -> f64 {
-        if self.top_moves_with_cable {
-            self.top_mass_kg
-        } else {
-            0.0
-        }
+        if self.top_moves_with_cable { self.top_mass_kg } else { 0.0 }
     }
 
     /// Inertia on the actuator coordinate including any reflected top cable mass.
@@ -153,10 +149,8 @@ impl<A: Actuator> HeaveSystem<A> {
             kinetic_j: 0.5 * self.actuator_inertia() * y[idx::QD].powi(2)
                 + 0.5 * self.top_mass_kg * v_top * v_top
                 + 0.5 * self.load_end_mass_kg * y[idx::VL].powi(2),
-            elastic_j: self.span.elastic_energy_j(stretch)
-                + self.actuator.end_stop(y[idx::Q], 0.0).energy_j,
-            potential_j: self.top_mass_kg * self.cable_gravity_m_s2 * z_top
-                + self.load_weight_n * y[idx::ZL],
+            elastic_j: self.span.elastic_energy_j(stretch) + self.actuator.end_stop(y[idx::Q], 0.0).energy_j,
+            potential_j: self.top_mass_kg * self.cable_gravity_m_s2 * z_top + self.load_weight_n * y[idx::ZL],
         }
     }
 }
@@ -185,13 +179,7 @@ impl<A: Actuator> OdeSystem for HeaveSystem<A> {
     }
 
     #[inline]
-    fn derivatives(
-        &self,
-        t: f64,
-        y: &[f64; idx::N],
-        dy: &mut [f64; idx::N],
-        probe: Option<&mut HeaveProbe>,
-    ) {
+    fn derivatives(&self, t: f64, y: &[f64; idx::N], dy: &mut [f64; idx::N], probe: Option<&mut HeaveProbe>) {
         use idx::*;
         let tip = self.tip.at(t);
         let (q, qd, p1, p2) = (y[Q], y[QD], y[P1], y[P2]);
@@ -215,28 +203,13 @@ impl<A: Actuator> OdeSystem for HeaveSystem<A> {
             tension_velocity: y[W],
         };
         let cmd = self.controller.command(&meas, i, &self.inverse);
-        let dw = self.controller.tension_rate(
-            y[W],
-            tension - self.static_tension_n,
-            i,
-            self.actuator_inertia(),
-        );
+        let dw = self.controller.tension_rate(y[W], tension - self.static_tension_n, i, self.actuator_inertia());
 
         // valve (3.2) and chambers (3.10–3.11, 3.25)
         let xsdd = self.valve.spool_acceleration(cmd.valve_v, y[XS], y[XSD]);
         let f = self.valve.flows(y[XS], ps, pt, p1, p2);
         let (r1, r2) = (self.relief.flow(p1), self.relief.flow(p2));
-        let ch = chamber_rates(
-            &self.actuator,
-            &self.fluid,
-            q,
-            qd,
-            p1,
-            p2,
-            pt,
-            f.q_a - r1,
-            f.q_b - r2,
-        );
+        let ch = chamber_rates(&self.actuator, &self.fluid, q, qd, p1, p2, pt, f.q_a - r1, f.q_b - r2);
 
         // actuator (3.12, 3.26)
         let fh = hydraulic_force(&self.actuator, p1, p2, pt);
@@ -271,11 +244,7 @@ impl<A: Actuator> OdeSystem for HeaveSystem<A> {
         dy[E_DRAG] = drag * vl;
         // the tip sheave pushes on the cable with the tension plus the upper half's weight and
         // inertia; when that half moves with the cable its acceleration is a_tip + i q̈
-        let a_top = if self.top_moves_with_cable {
-            tip.a_m_s2 + i * qdd
-        } else {
-            tip.a_m_s2
-        };
+        let a_top = if self.top_moves_with_cable { tip.a_m_s2 + i * qdd } else { tip.a_m_s2 };
         dy[E_VESSEL] = tip.v_m_s * (tension + self.top_mass_kg * (self.cable_gravity_m_s2 + a_top));
 
         if let Some(p) = probe {
@@ -329,9 +298,8 @@ impl<A: Actuator> Plant for HeaveSystem<A> {
         st.pressure.add(y[idx::P1].min(y[idx::P2]), 0.0);
         st.position.add(y[idx::Q], dt);
         st.pump_flow_max = st.pump_flow_max.max(p.pump_flow_m3_s);
-        st.pump_power_max = st
-            .pump_power_max
-            .max((self.supply_pa - self.tank_pa) * p.pump_flow_m3_s / self.pump_efficiency);
+        st.pump_power_max =
+            st.pump_power_max.max((self.supply_pa - self.tank_pa) * p.pump_flow_m3_s / self.pump_efficiency);
         st.q1_max = st.q1_max.max(p.q1_m3_s.abs());
         st.q2_max = st.q2_max.max(p.q2_m3_s.abs());
         if p.valve_v.abs() >= 10.0 {
@@ -355,11 +323,7 @@ impl<A: Actuator> Plant for HeaveSystem<A> {
 
     fn summarize(&self, st: &HeaveStats) -> Map<String, Value> {
         let mut m = Map::new();
-        let kn = |e: Extremes| Extremes {
-            min: e.min * 1e-3,
-            max: e.max * 1e-3,
-            rms: e.rms * 1e-3,
-        };
+        let kn = |e: Extremes| Extremes { min: e.min * 1e-3, max: e.max * 1e-3, rms: e.rms * 1e-3 };
         let p = st.pressure.finish();
         m.insert(
             "system".into(),
@@ -381,29 +345,19 @@ impl<A: Actuator> Plant for HeaveSystem<A> {
         match self.kind {
             SystemKind::Translational => {
                 m.insert("stroke_used_m".into(), json!(pos.max - pos.min));
-                m.insert(
-                    "piston_position_m".into(),
-                    json!({"min": pos.min, "max": pos.max}),
-                );
+                m.insert("piston_position_m".into(), json!({"min": pos.min, "max": pos.max}));
             }
             SystemKind::Rotational => {
                 m.insert("drum_angle_range_rad".into(), json!(pos.max - pos.min));
             }
         }
         m.insert("valve_saturated_s".into(), json!(st.saturated_s));
-        m.insert(
-            "end_stop".into(),
-            json!({"hits": st.end_stop_hits, "contact_s": st.end_stop_s}),
-        );
+        m.insert("end_stop".into(), json!({"hits": st.end_stop_hits, "contact_s": st.end_stop_s}));
         m.insert("slack_cable_s".into(), json!(st.slack_s));
         m.insert("relief_open_s".into(), json!(st.relief_s));
         let mut warnings = Vec::new();
         let frac = |x: f64| {
-            if st.duration_s > 0.0 {
-                100.0 * x / st.duration_s
-            } else {
-                0.0
-            }
+            if st.duration_s > 0.0 { 100.0 * x / st.duration_s } else { 0.0 }
         };
         if frac(st.saturated_s) > 5.0 {
             warnings.push(format!(
@@ -429,17 +383,9 @@ impl<A: Actuator> Plant for HeaveSystem<A> {
 
     fn initial_state(&self) -> [f64; idx::N] {
         let mut y = [0.0; idx::N];
-        let (a1, a2) = (
-            self.actuator.displacement_1(),
-            self.actuator.displacement_2(),
-        );
-        let (p1, p2) = InverseValve::centred_pressures(
-            a1,
-            a2,
-            self.supply_pa,
-            self.tank_pa,
-            self.static_actuator_force(),
-        );
+        let (a1, a2) = (self.actuator.displacement_1(), self.actuator.displacement_2());
+        let (p1, p2) =
+            InverseValve::centred_pressures(a1, a2, self.supply_pa, self.tank_pa, self.static_actuator_force());
         y[idx::Q] = self.q0;
         y[idx::P1] = p1;
         y[idx::P2] = p2;
@@ -492,26 +438,7 @@ impl<A: Actuator> Plant for HeaveSystem<A> {
     }
 
     fn check(&self, t: f64, y: &[f64; idx::N], limits: &StepCheck) -> Result<(), String> {
-        if let Some(k) = y.iter().position(|v| !v.is_finite()) {
-            return Err(format!(
-                "state {k} became non-finite at t = {t:.4} s (numerical divergence)"
-            ));
-        }
-        for (name, p) in [("p1", y[idx::P1]), ("p2", y[idx::P2])] {
-            if p > limits.max_pressure_pa {
-                return Err(format!(
-                    "runaway pressure: {name} = {:.1} bar at t = {t:.4} s exceeds {:.0} bar",
-                    p * 1e-5,
-                    limits.max_pressure_pa * 1e-5
-                ));
-            }
-            if p < 0.0 {
-                return Err(format!(
-                    "negative absolute pressure: {name} = {:.3} bar at t = {t:.4} s",
-                    p * 1e-5
-                ));
-            }
-        }
+        limits.state_and_pressures(t, y, [("p1", y[idx::P1]), ("p2", y[idx::P2])])?;
         if y[idx::ZL].abs() > limits.max_load_error_m {
             return Err(format!(
                 "load excursion {:.2} m at t = {t:.4} s exceeds {} m (growing oscillation)",

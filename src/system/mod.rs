@@ -23,6 +23,28 @@ pub struct StepCheck {
     pub max_cable_speed_m_s: f64,
 }
 
+impl StepCheck {
+    /// Err when a state is non-finite or a chamber pressure is negative or beyond the limit.
+    pub fn state_and_pressures(&self, t: f64, y: &[f64], pressures: [(&str, f64); 2]) -> Result<(), String> {
+        if let Some(k) = y.iter().position(|v| !v.is_finite()) {
+            return Err(format!("state {k} became non-finite at t = {t:.4} s (numerical divergence)"));
+        }
+        for (name, p) in pressures {
+            if p > self.max_pressure_pa {
+                return Err(format!(
+                    "runaway pressure: {name} = {:.1} bar at t = {t:.4} s exceeds {:.0} bar",
+                    p * 1e-5,
+                    self.max_pressure_pa * 1e-5
+                ));
+            }
+            if p < 0.0 {
+                return Err(format!("negative absolute pressure: {name} = {:.3} bar at t = {t:.4} s", p * 1e-5));
+            }
+        }
+        Ok(())
+    }
+}
+
 /// A simulated plant: a model with an initial state, outputs, divergence checks and an energy
 /// account.
 pub trait Plant: OdeSystem + Sync {

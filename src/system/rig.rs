@@ -46,17 +46,8 @@ impl Signal {
     pub fn at(&self, t: f64) -> (f64, f64) {
         match *self {
             Signal::Constant(v) => (v, 0.0),
-            Signal::Step {
-                time_s,
-                initial,
-                final_value,
-            } => (if t < time_s { initial } else { final_value }, 0.0),
-            Signal::Sine {
-                offset,
-                amplitude,
-                frequency_hz,
-                start_s,
-            } => {
+            Signal::Step { time_s, initial, final_value } => (if t < time_s { initial } else { final_value }, 0.0),
+            Signal::Sine { offset, amplitude, frequency_hz, start_s } => {
                 if t < start_s {
                     (offset, 0.0)
                 } else {
@@ -65,21 +56,12 @@ impl Signal {
                     (offset + amplitude * s, amplitude * w * c)
                 }
             }
-            Signal::Chirp {
-                offset,
-                amplitude,
-                f0_hz,
-                f1_hz,
-                duration_s,
-            } => {
+            Signal::Chirp { offset, amplitude, f0_hz, f1_hz, duration_s } => {
                 let tt = t.min(duration_s);
                 let k = (f1_hz - f0_hz) / duration_s;
                 let phase = TAU * (f0_hz * tt + 0.5 * k * tt * tt);
                 let f = f0_hz + k * tt;
-                (
-                    offset + amplitude * phase.sin(),
-                    amplitude * TAU * f * phase.cos(),
-                )
+                (offset + amplitude * phase.sin(), amplitude * TAU * f * phase.cos())
             }
         }
     }
@@ -161,12 +143,7 @@ pub struct RigStats {
 
 impl<A: Actuator> Rig<A> {
     /// Initial pressures of a critically centred valve holding the constant load force.
-    pub fn centred_pressures(
-        actuator: &A,
-        supply_pa: f64,
-        tank_pa: f64,
-        load_force: f64,
-    ) -> (f64, f64) {
+    pub fn centred_pressures(actuator: &A, supply_pa: f64, tank_pa: f64, load_force: f64) -> (f64, f64) {
         InverseValve::centred_pressures(
             actuator.displacement_1(),
             actuator.displacement_2(),
@@ -219,13 +196,7 @@ impl<A: Actuator> OdeSystem for Rig<A> {
     }
 
     #[inline]
-    fn derivatives(
-        &self,
-        t: f64,
-        y: &[f64; idx::N],
-        dy: &mut [f64; idx::N],
-        probe: Option<&mut RigProbe>,
-    ) {
+    fn derivatives(&self, t: f64, y: &[f64; idx::N], dy: &mut [f64; idx::N], probe: Option<&mut RigProbe>) {
         use idx::*;
         let (q, qd, p1, p2) = (y[Q], y[QD], y[P1], y[P2]);
         let (ps, pt) = (self.supply_pa, self.tank_pa);
@@ -233,17 +204,7 @@ impl<A: Actuator> OdeSystem for Rig<A> {
         let u = u.clamp(-10.0, 10.0);
         let f = self.valve.flows(y[XS], ps, pt, p1, p2);
         let (r1, r2) = (self.relief.flow(p1), self.relief.flow(p2));
-        let ch = chamber_rates(
-            &self.actuator,
-            &self.fluid,
-            q,
-            qd,
-            p1,
-            p2,
-            pt,
-            f.q_a - r1,
-            f.q_b - r2,
-        );
+        let ch = chamber_rates(&self.actuator, &self.fluid, q, qd, p1, p2, pt, f.q_a - r1, f.q_b - r2);
         let fh = hydraulic_force(&self.actuator, p1, p2, pt);
         let fric = self.actuator.friction(qd) + self.load_damping * qd;
         let stop = self.actuator.end_stop(q, qd);
@@ -263,13 +224,7 @@ impl<A: Actuator> OdeSystem for Rig<A> {
         dy[E_FRICTION] = fric * qd;
         dy[E_STOP] = stop.damping_power_w;
         if let Some(p) = probe {
-            *p = RigProbe {
-                reference,
-                q1_m3_s: f.q_a,
-                q2_m3_s: f.q_b,
-                pump_flow_m3_s: f.q_p,
-                valve_v: u,
-            };
+            *p = RigProbe { reference, q1_m3_s: f.q_a, q2_m3_s: f.q_b, pump_flow_m3_s: f.q_p, valve_v: u };
         }
     }
 }
@@ -346,25 +301,7 @@ impl<A: Actuator> Plant for Rig<A> {
     }
 
     fn check(&self, t: f64, y: &[f64; idx::N], limits: &StepCheck) -> Result<(), String> {
-        if let Some(k) = y.iter().position(|v| !v.is_finite()) {
-            return Err(format!(
-                "state {k} became non-finite at t = {t:.4} s (numerical divergence)"
-            ));
-        }
-        for (name, p) in [("p1", y[idx::P1]), ("p2", y[idx::P2])] {
-            if p > limits.max_pressure_pa {
-                return Err(format!(
-                    "runaway pressure: {name} = {:.1} bar at t = {t:.4} s",
-                    p * 1e-5
-                ));
-            }
-            if p < 0.0 {
-                return Err(format!(
-                    "negative absolute pressure: {name} = {:.3} bar at t = {t:.4} s",
-                    p * 1e-5
-                ));
-            }
-        }
+        limits.state_and_pressures(t, y, [("p1", y[idx::P1]), ("p2", y[idx::P2])])?;
         Ok(())
     }
 
@@ -375,8 +312,7 @@ impl<A: Actuator> Plant for Rig<A> {
         let inertia = self.actuator.inertia() + self.load_inertia;
         let kin = |y: &[f64; N]| 0.5 * inertia * y[QD] * y[QD];
         let el = |y: &[f64; N]| {
-            0.5 * self.load_stiffness * (y[Q] - self.q0()).powi(2)
-                + self.actuator.end_stop(y[Q], 0.0).energy_j
+            0.5 * self.load_stiffness * (y[Q] - self.q0()).powi(2) + self.actuator.end_stop(y[Q], 0.0).energy_j
         };
         let pot = |y: &[f64; N]| self.load_force * (y[Q] - self.q0());
         EnergyBreakdown {

@@ -45,20 +45,13 @@ impl RunResult {
     /// Values of one output column.
     pub fn column(&self, name: &str) -> Vec<f64> {
         let n = self.columns.len();
-        let k = self
-            .columns
-            .iter()
-            .position(|c| *c == name)
-            .unwrap_or_else(|| panic!("no column {name}"));
+        let k = self.columns.iter().position(|c| *c == name).unwrap_or_else(|| panic!("no column {name}"));
         self.rows.chunks(n).map(|r| r[k]).collect()
     }
 
     /// A summary number by key path, e.g. `["load_error_m", "rms"]`.
     pub fn summary_f64(&self, path: &[&str]) -> f64 {
-        let mut v = self
-            .summary
-            .get(path[0])
-            .unwrap_or_else(|| panic!("no summary key {}", path[0]));
+        let mut v = self.summary.get(path[0]).unwrap_or_else(|| panic!("no summary key {}", path[0]));
         for k in &path[1..] {
             v = &v[*k];
         }
@@ -117,11 +110,7 @@ pub fn run_from<P: Plant>(plant: &P, s: &RunSettings, y0: P::State) -> RunResult
                 while t < s.duration_s - eps {
                     let out_time = k_out as f64 * interval;
                     let at_output = (t - out_time).abs() <= eps;
-                    let next_out = if at_output {
-                        (k_out + 1) as f64 * interval
-                    } else {
-                        out_time
-                    };
+                    let next_out = if at_output { (k_out + 1) as f64 * interval } else { out_time };
                     let limit = next_out.min(s.duration_s) - t;
                     let y_start = y;
                     let h = match dp.step(plant, t, &mut y, limit, &mut probe) {
@@ -139,11 +128,7 @@ pub fn run_from<P: Plant>(plant: &P, s: &RunSettings, y0: P::State) -> RunResult
                         k_out += 1;
                     }
                     steps += 1;
-                    t = if (h - limit).abs() <= eps {
-                        next_out.min(s.duration_s)
-                    } else {
-                        t + h
-                    };
+                    t = if (h - limit).abs() <= eps { next_out.min(s.duration_s) } else { t + h };
                     if let Err(r) = plant.check(t, &y, &s.checks) {
                         reason = Some(r);
                         break;
@@ -178,18 +163,8 @@ pub fn run_from<P: Plant>(plant: &P, s: &RunSettings, y0: P::State) -> RunResult
     );
     let kwh = |j: f64| j / 3.6e6;
     summary.insert("pump_energy_kwh".into(), json!(kwh(energy.pump_shaft_j)));
-    summary.insert(
-        "pump_hydraulic_energy_kwh".into(),
-        json!(kwh(energy.pump_hydraulic_j)),
-    );
-    summary.insert(
-        "mean_pump_power_kw".into(),
-        json!(if t > 0.0 {
-            energy.pump_shaft_j / t * 1e-3
-        } else {
-            0.0
-        }),
-    );
+    summary.insert("pump_hydraulic_energy_kwh".into(), json!(kwh(energy.pump_hydraulic_j)));
+    summary.insert("mean_pump_power_kw".into(), json!(if t > 0.0 { energy.pump_shaft_j / t * 1e-3 } else { 0.0 }));
     let e = &energy;
     summary.insert(
         "energy_kwh".into(),
@@ -210,17 +185,6 @@ pub fn run_from<P: Plant>(plant: &P, s: &RunSettings, y0: P::State) -> RunResult
             "residual": kwh(e.residual_j()),
         }),
     );
-    summary.insert(
-        "energy_closure_error".into(),
-        json!(e.closure_error_fraction()),
-    );
-    RunResult {
-        columns,
-        rows,
-        summary,
-        stable,
-        reason,
-        energy,
-        steps,
-    }
+    summary.insert("energy_closure_error".into(), json!(e.closure_error_fraction()));
+    RunResult { columns, rows, summary, stable, reason, energy, steps }
 }

@@ -13,12 +13,7 @@ pub struct MinMaxRms {
 
 impl Default for MinMaxRms {
     fn default() -> Self {
-        MinMaxRms {
-            min: f64::INFINITY,
-            max: f64::NEG_INFINITY,
-            sum_sq: 0.0,
-            time: 0.0,
-        }
+        MinMaxRms { min: f64::INFINITY, max: f64::NEG_INFINITY, sum_sq: 0.0, time: 0.0 }
     }
 }
 
@@ -43,17 +38,9 @@ impl MinMaxRms {
     /// The statistic; zeros when nothing was added.
     pub fn finish(&self) -> Extremes {
         if self.time == 0.0 {
-            return Extremes {
-                min: 0.0,
-                max: 0.0,
-                rms: 0.0,
-            };
+            return Extremes { min: 0.0, max: 0.0, rms: 0.0 };
         }
-        Extremes {
-            min: self.min,
-            max: self.max,
-            rms: (self.sum_sq / self.time).sqrt(),
-        }
+        Extremes { min: self.min, max: self.max, rms: (self.sum_sq / self.time).sqrt() }
     }
 }
 
@@ -67,10 +54,7 @@ mod tests {
         let n = 100_000;
         for i in 0..n {
             let t = i as f64 / n as f64;
-            s.add(
-                (std::f64::consts::TAU * 5.0 * t).sin() * 2.0,
-                1.0 / n as f64,
-            );
+            s.add((std::f64::consts::TAU * 5.0 * t).sin() * 2.0, 1.0 / n as f64);
         }
         let e = s.finish();
         assert!((e.rms - 2.0 / 2f64.sqrt()).abs() < 1e-6);

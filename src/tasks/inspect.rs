@@ -63,33 +63,21 @@ pub fn mode<A: Actuator + ?Sized>(
     let k1 = fluid.bulk_modulus_at(p1) * a.displacement_1().powi(2) / v1;
     let k2 = fluid.bulk_modulus_at(p2) * a.displacement_2().powi(2) / v2;
     let dp = 1.0;
-    let kc1 = -(valve.flows(0.0, ps, pt, p1 + dp, p2).q_a
-        - valve.flows(0.0, ps, pt, p1 - dp, p2).q_a)
-        / (2.0 * dp);
-    let kc2 = -(valve.flows(0.0, ps, pt, p1, p2 + dp).q_b
-        - valve.flows(0.0, ps, pt, p1, p2 - dp).q_b)
-        / (2.0 * dp);
+    let kc1 = -(valve.flows(0.0, ps, pt, p1 + dp, p2).q_a - valve.flows(0.0, ps, pt, p1 - dp, p2).q_a) / (2.0 * dp);
+    let kc2 = -(valve.flows(0.0, ps, pt, p1, p2 + dp).q_b - valve.flows(0.0, ps, pt, p1, p2 - dp).q_b) / (2.0 * dp);
     let g1 = kc1 + a.external_leakage() + 2.0 * a.internal_leakage();
     let g2 = kc2 + a.external_leakage() + 2.0 * a.internal_leakage();
     let omega = (kh / inertia).sqrt();
-    let two_zeta_omega = b / inertia
-        + k1 / kh * fluid.bulk_modulus_at(p1) * g1 / v1
-        + k2 / kh * fluid.bulk_modulus_at(p2) * g2 / v2;
-    HydraulicMode {
-        stiffness: kh,
-        inertia,
-        omega_rad_s: omega,
-        damping_ratio: two_zeta_omega / (2.0 * omega),
-    }
+    let two_zeta_omega =
+        b / inertia + k1 / kh * fluid.bulk_modulus_at(p1) * g1 / v1 + k2 / kh * fluid.bulk_modulus_at(p2) * g2 / v2;
+    HydraulicMode { stiffness: kh, inertia, omega_rad_s: omega, damping_ratio: two_zeta_omega / (2.0 * omega) }
 }
 
 fn entry<A: Actuator>(d: &Design, c: &Case, op: &OperatingPoint, sys: &HeaveSystem<A>) -> Value {
     let m = hydraulic_mode(sys);
     let mass_tot = op.load_end_mass_kg;
     let wc = op.span.natural_frequency_rad_s(mass_tot);
-    let wc_full = op
-        .span
-        .natural_frequency_rad_s(op.load.mass_kg + op.load.added_mass_kg + op.span.mass_kg);
+    let wc_full = op.span.natural_frequency_rad_s(op.load.mass_kg + op.load.added_mass_kg + op.span.mass_kg);
     let vpo = sys.inverse.velocity_per_opening();
     let k_v = sys.controller.loop_gain_per_s(vpo, sys.ratio);
     let mut v = json!({
@@ -123,10 +111,7 @@ fn entry<A: Actuator>(d: &Design, c: &Case, op: &OperatingPoint, sys: &HeaveSyst
             o.insert("moving_inertia_kg_m2".into(), json!(m.inertia));
             if let Some(s) = op.drum {
                 o.insert("drum_layers".into(), json!(s.layers));
-                o.insert(
-                    "drum_effective_diameter_m".into(),
-                    json!(s.effective_diameter_m),
-                );
+                o.insert("drum_effective_diameter_m".into(), json!(s.effective_diameter_m));
                 o.insert("drum_wound_length_m".into(), json!(s.wound_length_m));
                 o.insert("drum_inertia_kg_m2".into(), json!(s.inertia_kg_m2));
             }

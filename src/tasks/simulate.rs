@@ -35,16 +35,8 @@ pub struct Selection {
 }
 
 enum Job<'a> {
-    Heave {
-        design: &'a str,
-        case: &'a str,
-        sys: AnySystem,
-    },
-    Rig {
-        name: &'a str,
-        rig: AnyRig,
-        duration_s: f64,
-    },
+    Heave { design: &'a str, case: &'a str, sys: AnySystem },
+    Rig { name: &'a str, rig: AnyRig, duration_s: f64 },
 }
 
 /// Runs the selected design × case combinations and rigs. Errors only for a bad selection.
@@ -60,11 +52,7 @@ pub fn simulate(study: &Study, sel: &Selection, progress: bool) -> Result<Vec<Fi
             if sel.case.as_ref().is_some_and(|n| n != &c.spec.name) {
                 continue;
             }
-            jobs.push(Job::Heave {
-                design: &d.head.name,
-                case: &c.spec.name,
-                sys: build::system(d, c, tip.clone())?,
-            });
+            jobs.push(Job::Heave { design: &d.head.name, case: &c.spec.name, sys: build::system(d, c, tip.clone())? });
         }
     }
     for r in &study.rigs {
@@ -80,25 +68,15 @@ pub fn simulate(study: &Study, sel: &Selection, progress: bool) -> Result<Vec<Fi
     if jobs.is_empty() {
         return Err(format!(
             "nothing selected: designs {:?}, cases {:?}, rigs {:?}",
-            study
-                .designs
-                .iter()
-                .map(|d| &d.head.name)
-                .collect::<Vec<_>>(),
+            study.designs.iter().map(|d| &d.head.name).collect::<Vec<_>>(),
             study.cases.iter().map(|c| &c.spec.name).collect::<Vec<_>>(),
             study.rigs.iter().map(|r| &r.head.name).collect::<Vec<_>>()
         ));
     }
-    let bar = if progress {
-        indicatif::ProgressBar::new(jobs.len() as u64)
-    } else {
-        indicatif::ProgressBar::hidden()
-    };
+    let bar = if progress { indicatif::ProgressBar::new(jobs.len() as u64) } else { indicatif::ProgressBar::hidden() };
     bar.set_style(
-        indicatif::ProgressStyle::with_template(
-            "{spinner} simulating {pos}/{len} runs [{elapsed_precise}] {wide_bar}",
-        )
-        .unwrap(),
+        indicatif::ProgressStyle::with_template("{spinner} simulating {pos}/{len} runs [{elapsed_precise}] {wide_bar}")
+            .unwrap(),
     );
     let out: Vec<Finished> = jobs
         .into_par_iter()
@@ -110,27 +88,15 @@ pub fn simulate(study: &Study, sel: &Selection, progress: bool) -> Result<Vec<Fi
                         AnySystem::Translational(p) => run(p, &s),
                         AnySystem::Rotational(p) => run(p, &s),
                     };
-                    Finished {
-                        design: design.into(),
-                        case: Some(case.into()),
-                        result,
-                    }
+                    Finished { design: design.into(), case: Some(case.into()), result }
                 }
-                Job::Rig {
-                    name,
-                    rig,
-                    duration_s,
-                } => {
+                Job::Rig { name, rig, duration_s } => {
                     let s = build::run_settings(study, duration_s);
                     let result = match &rig {
                         AnyRig::Cylinder(p) => run(p, &s),
                         AnyRig::Motor(p) => run(p, &s),
                     };
-                    Finished {
-                        design: name.into(),
-                        case: None,
-                        result,
-                    }
+                    Finished { design: name.into(), case: None, result }
                 }
             };
             bar.inc(1);
@@ -159,10 +125,7 @@ pub fn summary_value(f: &Finished) -> Value {
 pub fn write(out: &Path, runs: &[Finished]) -> std::io::Result<()> {
     for f in runs {
         let dir = out.join(f.folder());
-        write_atomic(
-            &dir.join("timeseries.csv"),
-            &csv_bytes(&f.result.columns, &f.result.rows),
-        )?;
+        write_atomic(&dir.join("timeseries.csv"), &csv_bytes(&f.result.columns, &f.result.rows))?;
         write_atomic(&dir.join("summary.json"), &json_bytes(&summary_value(f)))?;
     }
     let cols = [
@@ -186,10 +149,7 @@ pub fn write(out: &Path, runs: &[Finished]) -> std::io::Result<()> {
     for f in runs {
         let s = &f.result;
         let g = |p: &[&str]| {
-            s.summary
-                .get(p[0])
-                .map(|_| crate::output::format_number(s.summary_f64(p)))
-                .unwrap_or_default()
+            s.summary.get(p[0]).map(|_| crate::output::format_number(s.summary_f64(p))).unwrap_or_default()
         };
         w.write_record([
             f.design.clone(),

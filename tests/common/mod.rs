@@ -23,11 +23,7 @@ pub fn shipped(name: &str) -> Study {
 
 /// Runs design `design` on case `case`.
 pub fn run_design(s: &Study, design: &str, case: &str) -> RunResult {
-    let d = s
-        .designs
-        .iter()
-        .find(|d| d.head.name == design)
-        .expect("design");
+    let d = s.designs.iter().find(|d| d.head.name == design).expect("design");
     let c = s.cases.iter().find(|c| c.spec.name == case).expect("case");
     let tip = build::tip_table(s, s.simulation.duration_s);
     let settings = build::run_settings(s, s.simulation.duration_s);

@@ -1,0 +1,156 @@
+//! Rules across keys and tables, checked before any work.
+
+use super::load::{Case, Design};
+use super::params::KeyError;
+use super::schema::*;
+use std::path::Path;
+
+pub fn check_supply(p: &str, s: &SupplySpec, errs: &mut Vec<KeyError>) {
+    if s.tank_pressure_bar >= s.supply_pressure_bar {
+        errs.push(KeyError::new(format!("{p}.tank_pressure_bar"), "must be below the supply pressure"));
+    }
+    if let Some(r) = s.relief_pressure_bar
+        && r <= s.supply_pressure_bar
+    {
+        errs.push(KeyError::new(
+            format!("{p}.relief_pressure_bar"),
+            format!("{r} bar must be above the supply pressure {} bar", s.supply_pressure_bar),
+        ));
+    }
+}
+
+pub fn check_valve(p: &str, v: &ValveSpec, errs: &mut Vec<KeyError>) {
+    let rating = v.rated_flow_lpm.is_some() || v.rated_pressure_drop_bar.is_some();
+    let geometry = v.discharge_coefficient.is_some() || v.area_gradient_mm.is_some() || v.spool_stroke_mm.is_some();
+    if rating && geometry {
+        errs.push(KeyError::new(p, "give either the rating (rated_flow_lpm, rated_pressure_drop_bar) or the geometry (discharge_coefficient, area_gradient_mm, spool_stroke_mm), not both"));
+    } else if rating {
+        if v.rated_flow_lpm.is_none() || v.rated_pressure_drop_bar.is_none() {
+            errs.push(KeyError::new(p, "the rating needs both rated_flow_lpm and rated_pressure_drop_bar"));
+        }
+    } else if geometry {
+        if v.discharge_coefficient.is_none() || v.area_gradient_mm.is_none() || v.spool_stroke_mm.is_none() {
+            errs.push(KeyError::new(
+                p,
+                "the geometry needs discharge_coefficient, area_gradient_mm and spool_stroke_mm",
+            ));
+        }
+    } else {
+        errs.push(KeyError::new(format!("{p}.rated_flow_lpm"), "missing value: give the valve rating or its geometry"));
+    }
+}
+
+pub fn check_cylinder(p: &str, c: &CylinderSpec, errs: &mut Vec<KeyError>) {
+    if c.rod_mm >= c.bore_mm {
+        errs.push(KeyError::new(
+            format!("{p}.rod_mm"),
+            format!("{} mm rod does not fit a {} mm bore", c.rod_mm, c.bore_mm),
+        ));
+    }
+    if let Some(r2) = c.second_rod_mm
+        && r2 >= c.bore_mm
+    {
+        errs.push(KeyError::new(format!("{p}.second_rod_mm"), "does not fit the bore"));
+    }
+}
+
+pub fn check_sea(path: &Path, sea: &Sea, sim: &Simulation, errs: &mut Vec<KeyError>) -> Option<crate::sea::MruRecord> {
+    match sea.kind {
+        SeaKind::Jonswap | SeaKind::PiersonMoskowitz => {
+            for (k, v) in [("hs_m", sea.hs_m), ("tp_s", sea.tp_s)] {
+                if v.is_none() {
+                    errs.push(KeyError::new(format!("sea.{k}"), "missing value: a spectral sea needs hs_m and tp_s"));
+                }
+            }
+            if let (Some(lo), Some(hi)) = (sea.omega_min_rad_s, sea.omega_max_rad_s)
+                && lo >= hi
+            {
+                errs.push(KeyError::new("sea.omega_max_rad_s", "must be above omega_min_rad_s"));
+            }
+        }
+        SeaKind::Regular => {
+            for (k, v) in [("amplitude_m", sea.amplitude_m), ("period_s", sea.period_s)] {
+                if v.is_none() {
+                    errs.push(KeyError::new(
+                        format!("sea.{k}"),
+                        "missing value: a regular sea needs amplitude_m and period_s",
+                    ));
+                }
+            }
+        }
+        SeaKind::MruFile => match &sea.file {
+            None => errs.push(KeyError::new("sea.file", "missing value: path of the MRU record")),
+            Some(f) => {
+                let p = path.parent().unwrap_or(Path::new(".")).join(f);
+                match crate::sea::MruRecord::read(&p) {
+                    Err(e) => errs.push(KeyError::new("sea.file", e)),
+                    Ok(r) => {
+                        if r.end_time_s() < sim.duration_s {
+                            errs.push(KeyError::new(
+                                "sea.file",
+                                format!(
+                                    "the record ends at {} s, before the simulated {} s",
+                                    r.end_time_s(),
+                                    sim.duration_s
+                                ),
+                            ));
+                        }
+                        return Some(r);
+                    }
+                }
+            }
+        },
+        SeaKind::Calm => {}
+    }
+    None
+}
+
+pub fn check_design_case(di: usize, d: &Design, c: &Case, errs: &mut Vec<KeyError>) {
+    let p = format!("design[{di}]({})", d.head.name);
+    let derived = match super::build::operating_point(d, c) {
+        Ok(op) => op,
+        Err(e) => {
+            errs.push(KeyError::new(&p, format!("with case `{}`: {e}", c.spec.name)));
+            return;
+        }
+    };
+    let available = (d.supply.supply_pressure_bar - d.supply.tank_pressure_bar) * 1e5;
+    if derived.static_load_pressure_pa >= available {
+        errs.push(KeyError::new(
+            format!("{p}.supply.supply_pressure_bar"),
+            format!(
+                "case `{}` needs a static load pressure of {:.1} bar, at or above the available {:.1} bar (p_s − p_t): the actuator cannot hold the load",
+                c.spec.name,
+                derived.static_load_pressure_pa * 1e-5,
+                available * 1e-5
+            ),
+        ));
+    }
+}
+
+/// Rig-load keys of the other actuator kind are errors.
+pub fn check_rig_load(p: &str, cylinder: bool, l: &RawRigLoad, errs: &mut Vec<KeyError>) {
+    let wrong: &[(&str, Option<f64>)] = if cylinder {
+        &[
+            ("inertia_kg_m2", l.inertia_kg_m2),
+            ("damping_n_m_s_per_rad", l.damping_n_m_s_per_rad),
+            ("stiffness_n_m_per_rad", l.stiffness_n_m_per_rad),
+            ("torque_n_m", l.torque_n_m),
+        ]
+    } else {
+        &[
+            ("mass_kg", l.mass_kg),
+            ("damping_n_s_per_m", l.damping_n_s_per_m),
+            ("stiffness_n_per_m", l.stiffness_n_per_m),
+            ("force_n", l.force_n),
+        ]
+    };
+    for (k, v) in wrong {
+        if v.is_some() {
+            errs.push(KeyError::new(
+                format!("{p}.load.{k}"),
+                format!("does not apply to a {} rig", if cylinder { "cylinder" } else { "motor" }),
+            ));
+        }
+    }
+}
