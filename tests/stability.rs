@@ -43,3 +43,27 @@ fn a_limit_cycle_is_flagged() {
     );
     assert!(good.summary["warnings"].as_array().unwrap().is_empty());
 }
+
+#[test]
+fn end_stops_are_hit_counted_and_survived() {
+    // a 0.6 m stroke gives ±0.6 m of cable: the 1.5 m sea drives the piston into its stops
+    let text = std::fs::read_to_string(common::root().join("studies/compare_table6.toml"))
+        .unwrap()
+        .replace("stroke_m = 3.0", "stroke_m = 0.6")
+        .replace("duration_s = 300.0", "duration_s = 120.0");
+    let s = common::study("stops.toml", &text);
+    let r = common::run_design(&s, "cylinder", "lc1-3000m");
+    assert!(r.stable, "{:?}", r.reason);
+    let hits = r.summary["end_stop"]["hits"].as_u64().unwrap();
+    assert!(hits > 0);
+    let w = r.summary["warnings"].as_array().unwrap();
+    assert!(w.iter().any(|x| x.as_str().unwrap().contains("end stops")), "{w:?}");
+    // the piston stays within 2 cm of its stroke (1 MN on the 100 MN/m stops), and the energy
+    // still closes
+    let pos = &r.summary["piston_position_m"];
+    assert!(pos["min"].as_f64().unwrap() > -0.02 && pos["max"].as_f64().unwrap() < 0.62);
+    assert!(r.energy.end_stop_j > 0.0);
+    assert!(r.energy.closure_error_fraction() < 0.01);
+    // and the load error grows: the stops cut the compensation
+    assert!(r.summary_f64(&["load_error_m", "max"]) - r.summary_f64(&["load_error_m", "min"]) > 0.1);
+}

@@ -37,6 +37,9 @@ pub struct EnergyBreakdown {
     pub kinetic_change_j: f64,
     pub elastic_change_j: f64,
     pub potential_change_j: f64,
+    /// Work of the cable tension on the load, ∫F_c ẋ_l dt: a transfer inside the balance (it
+    /// reappears in the load's kinetic and potential energy and its drag), reported for insight.
+    pub work_on_load_j: f64,
 }
 
 impl EnergyBreakdown {

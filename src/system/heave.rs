@@ -46,7 +46,8 @@ pub mod idx {
     pub const E_CABLE: usize = 16;
     pub const E_DRAG: usize = 17;
     pub const E_VESSEL: usize = 18;
-    pub const N: usize = 19;
+    pub const E_LOAD: usize = 19;
+    pub const N: usize = 20;
 }
 
 /// Which physical system this is (names the outputs).
@@ -242,6 +243,7 @@ impl<A: Actuator> OdeSystem for HeaveSystem<A> {
         dy[E_STOP] = stop.damping_power_w;
         dy[E_CABLE] = self.span.damping_power_w(stretch, stretch_rate);
         dy[E_DRAG] = drag * vl;
+        dy[E_LOAD] = tension * vl;
         // the tip sheave pushes on the cable with the tension plus the upper half's weight and
         // inertia; when that half moves with the cable its acceleration is a_tip + i q̈
         let a_top = if self.top_moves_with_cable { tip.a_m_s2 + i * qdd } else { tip.a_m_s2 };
@@ -472,6 +474,7 @@ impl<A: Actuator> Plant for HeaveSystem<A> {
             cable_damping_j: d(E_CABLE),
             load_drag_j: d(E_DRAG),
             oil_compression_j: d(E_COMPRESS),
+            work_on_load_j: d(E_LOAD),
             kinetic_change_j: s1.kinetic_j - s0.kinetic_j,
             elastic_change_j: s1.elastic_j - s0.elastic_j,
             potential_change_j: s1.potential_j - s0.potential_j,

@@ -183,6 +183,7 @@ pub fn run_from<P: Plant>(plant: &P, s: &RunSettings, y0: P::State) -> RunResult
             "elastic_change": kwh(e.elastic_change_j),
             "potential_change": kwh(e.potential_change_j),
             "residual": kwh(e.residual_j()),
+            "work_on_load": kwh(e.work_on_load_j),
         }),
     );
     summary.insert("energy_closure_error".into(), json!(e.closure_error_fraction()));
