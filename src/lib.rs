@@ -6,6 +6,7 @@
 
 pub mod control;
 pub mod crane;
+pub mod gas;
 pub mod hydraulics;
 pub mod mechanics;
 pub mod output;

@@ -52,6 +52,23 @@ enum Command {
         #[arg(long = "omega-rad-s", value_delimiter = ',')]
         omega_rad_s: Vec<f64>,
     },
+    /// Nitrogen properties from a gas model, as one JSON object.
+    #[command(group(clap::ArgGroup::new("state").required(true).args(["pressure_bar", "density_kg_m3"])))]
+    Gas {
+        /// `bender-refit` (default, fitted to Span et al. 2000), `bender-report` (table 4 as
+        /// printed) or `ideal`.
+        #[arg(long, default_value = "bender-refit")]
+        model: String,
+        #[arg(long = "temperature-k")]
+        temperature_k: f64,
+        #[arg(long = "pressure-bar")]
+        pressure_bar: Option<f64>,
+        #[arg(long = "density-kg-m3")]
+        density_kg_m3: Option<f64>,
+        /// Print JSON (the only format).
+        #[arg(long)]
+        json: bool,
+    },
     /// Print the study-file reference (Markdown) generated from the parameter declarations.
     Reference,
 }
@@ -123,6 +140,34 @@ fn real_main() -> Result<(), String> {
             for w in grid {
                 println!("{w},{:e}", s.density(w));
             }
+        }
+        Command::Gas { model, temperature_k, pressure_bar, density_kg_m3, json: _ } => {
+            let g = heavecomp::gas::model(&model)?;
+            let t = temperature_k;
+            if !(t.is_finite() && t > 0.0) {
+                return Err(format!("--temperature-k {t} must be a positive temperature"));
+            }
+            let rho = match (pressure_bar, density_kg_m3) {
+                (Some(p), None) => {
+                    if !(p.is_finite() && p > 0.0) {
+                        return Err(format!("--pressure-bar {p} must be positive"));
+                    }
+                    g.density(t, p * 1e5)?
+                }
+                (None, Some(r)) if r.is_finite() && r > 0.0 => r,
+                (None, Some(r)) => return Err(format!("--density-kg-m3 {r} must be positive")),
+                _ => return Err("give one of --pressure-bar and --density-kg-m3".into()),
+            };
+            g.check_range(t, rho)?;
+            let v = serde_json::json!({
+                "model": g.name(),
+                "temperature_k": t,
+                "pressure_bar": g.pressure_pa(t, rho) * 1e-5,
+                "density_kg_m3": rho,
+                "dpdt_v_pa_per_k": g.dpdt_v(t, rho),
+                "cv_j_per_kg_k": g.cv(t, rho),
+            });
+            println!("{v}");
         }
         Command::Reference => {
             print!("{}", heavecomp::study::reference_document());
