@@ -2,6 +2,7 @@
 //! run), and the cost of one derivative evaluation.
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use heavecomp::gas::{AnyGas, GasModel};
 use heavecomp::solver::OdeSystem;
 use heavecomp::study::build::{self, AnySystem};
 use heavecomp::system::{Integrator, Plant, RunSettings, run};
@@ -42,5 +43,25 @@ fn bench(c: &mut Criterion) {
     c.bench_function("tip_table_build_600s", |b| b.iter(|| black_box(build::tip_table(&s, 600.0).z0_m)));
 }
 
-criterion_group!(benches, bench);
+/// The accurate gas model per call, and the accumulator's cost in a full run: the improved
+/// translational design (passive cylinder + accumulator) against the table 6 cylinder, 600 s.
+fn accumulator(c: &mut Criterion) {
+    let g = AnyGas::by_name("bender-refit").unwrap();
+    c.bench_function("gas_bender_refit_state", |b| b.iter(|| black_box(g.state(black_box(293.15), black_box(180.0)))));
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/improved_lc1.toml");
+    let text = std::fs::read_to_string(&path).unwrap().replace("duration_s = 300.0", "duration_s = 600.0");
+    let s = heavecomp::study::parse(&path, &text).unwrap();
+    let tip = build::tip_table(&s, 600.0);
+    let settings = build::run_settings(&s, 600.0);
+    let mut g = c.benchmark_group("improved_lc1_600s");
+    g.sample_size(10);
+    for name in ["cylinder", "improved-cylinder"] {
+        let d = s.designs.iter().find(|d| d.head.name == name).unwrap();
+        let AnySystem::Translational(p) = build::system(d, &s.cases[0], tip.clone()).unwrap() else { panic!() };
+        g.bench_function(name, |b| b.iter(|| black_box(run(&p, &settings).steps)));
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench, accumulator);
 criterion_main!(benches);

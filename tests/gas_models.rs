@@ -306,3 +306,19 @@ fn built_in_refit_coefficients_are_the_reference_file() {
         assert_eq!(*b, heavecomp::gas::bender::REFIT_SPAN2000[i], "B_{}", i + 1);
     }
 }
+
+#[test]
+fn combined_state_equals_the_separate_properties() {
+    for g in [
+        heavecomp::gas::AnyGas::by_name("bender-refit").unwrap(),
+        heavecomp::gas::AnyGas::by_name("bender-report").unwrap(),
+        heavecomp::gas::AnyGas::by_name("ideal").unwrap(),
+    ] {
+        for (t, rho) in [(250.0, 20.0), (293.15, 250.0), (400.0, 120.0)] {
+            let (p, d, c) = g.state(t, rho);
+            assert!((p - g.pressure_pa(t, rho)).abs() <= 1e-9 * p);
+            assert!((d - g.dpdt_v(t, rho)).abs() <= 1e-9 * d.abs());
+            assert!((c - g.cv(t, rho)).abs() <= 1e-9 * c);
+        }
+    }
+}

@@ -15,6 +15,18 @@ pub struct InverseValve {
     pub opening_per_velocity_pos: f64,
     /// Normalised opening per unit negative velocity.
     pub opening_per_velocity_neg: f64,
+    /// Velocity that makes up the actuator's static leakage (static leakage flow over A₁),
+    /// added to every demand; 0 without leakage compensation.
+    pub leakage_velocity: f64,
+    /// Inertia and viscous friction of the actuator when the inverse accounts for the force
+    /// the demanded motion needs (F = F₀ + J a + B v) instead of the static force alone.
+    pub dynamics: Option<(f64, f64)>,
+    k: f64,
+    a1: f64,
+    a2: f64,
+    ps: f64,
+    f0: f64,
+    eta_v: f64,
 }
 
 impl InverseValve {
@@ -28,7 +40,29 @@ impl InverseValve {
         InverseValve {
             opening_per_velocity_pos: 1.0 / (k * c_pos.sqrt() * eta_v),
             opening_per_velocity_neg: 1.0 / (k * c_neg.sqrt() * eta_v),
+            leakage_velocity: 0.0,
+            dynamics: None,
+            k,
+            a1,
+            a2,
+            ps,
+            f0,
+            eta_v,
         }
+    }
+
+    /// Makes the inverse use the force of the demanded motion, F₀ + J·a + B·v, with inertia
+    /// `inertia` and viscous friction `viscous` (same units as the actuator).
+    pub fn with_dynamics(mut self, inertia: f64, viscous: f64) -> Self {
+        self.dynamics = Some((inertia, viscous));
+        self
+    }
+
+    /// Adds the static leakage flow `q_leak_m3_s` out of chamber 1 (displacement `a1`) to the
+    /// demand: (5.6) with the flow the leakage takes besides A·v.
+    pub fn with_leakage(mut self, q_leak_m3_s: f64, a1: f64) -> Self {
+        self.leakage_velocity = q_leak_m3_s / a1;
+        self
     }
 
     /// Steady chamber pressures (p₁, p₂) of a critically centred valve holding `f0` at rest,
@@ -38,10 +72,26 @@ impl InverseValve {
         (p_s - a1 * a1 * c, p_t + a2 * a2 * c)
     }
 
-    /// Valve command in V for velocity `v` (actuator units/s).
+    /// Valve command in V for velocity `v` and acceleration `a` (actuator units/s, /s²), with
+    /// `extra_force` (N or N·m) of measured load beyond the static one (dynamic mode only).
     #[inline]
-    pub fn command_v(&self, v: f64) -> f64 {
-        let x = if v >= 0.0 { v * self.opening_per_velocity_pos } else { v * self.opening_per_velocity_neg };
+    pub fn command_v(&self, v: f64, a: f64, extra_force: f64) -> f64 {
+        let vl = v + self.leakage_velocity;
+        let x = match self.dynamics {
+            None => {
+                if vl >= 0.0 {
+                    vl * self.opening_per_velocity_pos
+                } else {
+                    vl * self.opening_per_velocity_neg
+                }
+            }
+            Some((j, b)) => {
+                let f = self.f0 + j * a + b * v + extra_force;
+                let den = self.a1.powi(3) + self.a2.powi(3);
+                let c = if vl >= 0.0 { (self.a1 * self.ps - f) / den } else { (f + self.a2 * self.ps) / den };
+                vl / (self.k * c.max(1e-3 * self.ps / den).sqrt() * self.eta_v)
+            }
+        };
         x * FULL_COMMAND_V
     }
 
@@ -68,9 +118,18 @@ mod tests {
             supply_check_valve: true,
         };
         let (a1, a2, ps, pt, f0) = (0.02835, 0.015, 3.5e7, 1e5, 4.0e5);
+        assert_eq!(
+            InverseValve::new(v.flow_coefficient, a1, a2, ps, pt, f0, 1.0).with_leakage(2.0 * a1, a1).leakage_velocity,
+            2.0
+        );
         let inv = InverseValve::new(v.flow_coefficient, a1, a2, ps, pt, f0, 1.0);
+        // at zero acceleration and friction the dynamic inverse is the static one; accelerating
+        // against the load needs a wider opening
+        let dynamic = InverseValve::new(v.flow_coefficient, a1, a2, ps, pt, f0, 1.0).with_dynamics(1000.0, 0.0);
+        assert!((dynamic.command_v(0.3, 0.0, 0.0) - inv.command_v(0.3, 0.0, 0.0)).abs() < 1e-12);
+        assert!(dynamic.command_v(0.3, 50.0, 0.0) > inv.command_v(0.3, 0.0, 0.0));
         for vel in [0.3, -0.4] {
-            let x = inv.command_v(vel) / 10.0;
+            let x = inv.command_v(vel, 0.0, 0.0) / 10.0;
             // pressures of the steady state
             let c = vel * vel / (v.flow_coefficient * x).powi(2);
             let (p1, p2) =
@@ -86,7 +145,7 @@ mod tests {
         let inv = InverseValve::new(1e-5, d, d, 3.2e7, 1e5, t, 1.0);
         let dp = (3.2e7 - 1e5 - t / d) / 2.0;
         let expect = 0.5 * d / (1e-5 * dp.sqrt()) * 10.0;
-        assert!((inv.command_v(0.5) - expect).abs() < 1e-9);
+        assert!((inv.command_v(0.5, 0.0, 0.0) - expect).abs() < 1e-9);
         let (p1, p2) = InverseValve::centred_pressures(d, d, 2e7, 1e5, 0.0);
         assert!((p1 - 1.005e7).abs() < 1e-3 && (p2 - 1.005e7).abs() < 1e-3);
     }

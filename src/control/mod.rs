@@ -41,6 +41,13 @@ pub struct Measurements {
     pub tip_velocity_m_s: f64,
     /// Velocity demand from the tension loop, in actuator units per s.
     pub tension_velocity: f64,
+    /// Crane-tip vertical acceleration from the MRU, m/s².
+    pub tip_acceleration_m_s2: f64,
+    /// Rate of the tension loop's velocity demand, actuator units per s².
+    pub tension_acceleration: f64,
+    /// Measured load on the actuator beyond the static one that the inverse valve should know
+    /// of (the passive cylinder's force change), N or N·m.
+    pub extra_force: f64,
 }
 
 /// Controller output.
@@ -58,14 +65,16 @@ impl Controller {
     #[inline]
     pub fn command(&self, m: &Measurements, ratio: f64, inv: &InverseValve) -> Command {
         let pd = -self.kp_v_per_m * m.tip_error_m - self.kd_v_s_per_m * m.tip_error_rate_m_s; // (5.1)
-        let mut v = 0.0;
+        let (mut v, mut a) = (0.0, 0.0);
         if self.feedforward {
             v -= m.tip_velocity_m_s / ratio; // (5.5)
+            a -= m.tip_acceleration_m_s2 / ratio;
         }
         if self.tension.is_some() {
             v += m.tension_velocity;
+            a += m.tension_acceleration;
         }
-        let ff = if v != 0.0 { inv.command_v(v) } else { 0.0 }; // (5.6)–(5.7)
+        let ff = if self.feedforward || self.tension.is_some() { inv.command_v(v, a, m.extra_force) } else { 0.0 }; // (5.6)–(5.7)
         Command { valve_v: (pd + ff).clamp(-10.0, 10.0), feedforward_velocity: v }
     }
 

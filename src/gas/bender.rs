@@ -184,6 +184,41 @@ impl GasModel for Bender {
         cp0_n2(t) - R_N2 - R_N2 * self.helmholtz_sum(t, rho, |m| (m * (m - 1)) as f64)
     }
 
+    #[inline]
+    fn state(&self, t: f64, rho: f64) -> (f64, f64, f64) {
+        // one pass over the terms with shared powers: p (4.8), (∂p/∂T)_v, c_v
+        let om = rho / self.rho_cr;
+        let tau = self.t_cr / t;
+        let a = self.alpha;
+        let x = a * om * om;
+        let e = x.exp();
+        let mut wp = [1.0; 6];
+        let mut tp = [1.0; 6];
+        for k in 1..6 {
+            wp[k] = wp[k - 1] * om;
+            tp[k] = tp[k - 1] * tau;
+        }
+        let i2 = (e - 1.0) / (2.0 * a);
+        let i4 = (e * (x - 1.0) + 1.0) / (2.0 * a * a);
+        let (mut sp, mut sd, mut sc) = (0.0, 0.0, 0.0);
+        for (k, &(n, m, ex)) in TERMS.iter().enumerate() {
+            let (n, m) = (n as usize, m as usize);
+            let bt = self.b[k] * tp[m];
+            let y = bt * wp[n] * if ex { e } else { 1.0 };
+            sp += y;
+            sd += y * (1.0 - m as f64);
+            let integral = if !ex {
+                wp[n] / n as f64
+            } else if n == 2 {
+                i2
+            } else {
+                i4
+            };
+            sc += bt * integral * (m * m.saturating_sub(1)) as f64;
+        }
+        (rho * R_N2 * t * (1.0 + sp), rho * R_N2 * (1.0 + sd), cp0_n2(t) - R_N2 - R_N2 * sc)
+    }
+
     fn internal_energy(&self, t: f64, rho: f64) -> f64 {
         u0_n2(t) + R_N2 * t * self.helmholtz_sum(t, rho, |m| m as f64)
     }

@@ -39,6 +39,12 @@ pub trait GasModel: Send + Sync {
     /// Err when (T, ρ) is outside the range the model is valid for.
     fn check_range(&self, t_k: f64, rho: f64) -> Result<(), String>;
 
+    /// (p, (∂p/∂T)_v, c_v) together; models override this to share the work.
+    #[inline]
+    fn state(&self, t_k: f64, rho: f64) -> (f64, f64, f64) {
+        (self.pressure_pa(t_k, rho), self.dpdt_v(t_k, rho), self.cv(t_k, rho))
+    }
+
     /// Density in kg/m³ at temperature `t_k` and pressure `p_pa` (Newton on p(T, ρ) from the
     /// ideal-gas guess, with bisection safeguards).
     fn density(&self, t_k: f64, p_pa: f64) -> Result<f64, String> {
@@ -65,14 +71,71 @@ pub trait GasModel: Send + Sync {
     }
 }
 
+/// One of the gas models, dispatched without a virtual call in the simulator's inner loop.
+/// Held by value (no box): it is read at every step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[allow(clippy::large_enum_variant)]
+pub enum AnyGas {
+    Ideal(Ideal),
+    Bender(Bender),
+}
+
+impl AnyGas {
+    /// A model by name (see [`model`]).
+    pub fn by_name(name: &str) -> Result<Self, String> {
+        match name {
+            "ideal" => Ok(AnyGas::Ideal(Ideal::nitrogen())),
+            "bender-report" => Ok(AnyGas::Bender(Bender::report())),
+            "bender-refit" | "accurate" => Ok(AnyGas::Bender(Bender::refit())),
+            other => Err(format!("unknown gas model `{other}`; allowed: ideal, bender-report, bender-refit")),
+        }
+    }
+}
+
+macro_rules! dispatch {
+    ($self:ident, $g:ident => $e:expr) => {
+        match $self {
+            AnyGas::Ideal($g) => $e,
+            AnyGas::Bender($g) => $e,
+        }
+    };
+}
+
+impl GasModel for AnyGas {
+    fn name(&self) -> &'static str {
+        dispatch!(self, g => g.name())
+    }
+    #[inline]
+    fn pressure_pa(&self, t: f64, rho: f64) -> f64 {
+        dispatch!(self, g => g.pressure_pa(t, rho))
+    }
+    #[inline]
+    fn dpdt_v(&self, t: f64, rho: f64) -> f64 {
+        dispatch!(self, g => g.dpdt_v(t, rho))
+    }
+    #[inline]
+    fn dpdrho_t(&self, t: f64, rho: f64) -> f64 {
+        dispatch!(self, g => g.dpdrho_t(t, rho))
+    }
+    #[inline]
+    fn cv(&self, t: f64, rho: f64) -> f64 {
+        dispatch!(self, g => g.cv(t, rho))
+    }
+    fn internal_energy(&self, t: f64, rho: f64) -> f64 {
+        dispatch!(self, g => g.internal_energy(t, rho))
+    }
+    fn check_range(&self, t: f64, rho: f64) -> Result<(), String> {
+        dispatch!(self, g => g.check_range(t, rho))
+    }
+    #[inline]
+    fn state(&self, t: f64, rho: f64) -> (f64, f64, f64) {
+        dispatch!(self, g => g.state(t, rho))
+    }
+}
+
 /// A model by name: `ideal`, `bender-report`, `bender-refit` (the default, also `accurate`).
 pub fn model(name: &str) -> Result<Box<dyn GasModel>, String> {
-    match name {
-        "ideal" => Ok(Box::new(Ideal::nitrogen())),
-        "bender-report" => Ok(Box::new(Bender::report())),
-        "bender-refit" | "accurate" => Ok(Box::new(Bender::refit())),
-        other => Err(format!("unknown gas model `{other}`; allowed: ideal, bender-report, bender-refit")),
-    }
+    AnyGas::by_name(name).map(|g| Box::new(g) as Box<dyn GasModel>)
 }
 
 /// Ideal-gas isobaric heat capacity of nitrogen c_p⁰ in J/(kg·K): NIST Chemistry WebBook Shomate

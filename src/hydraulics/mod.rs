@@ -1,5 +1,6 @@
 //! Hydraulic components (chapter 3): oil, orifice, valve, cylinder, motor, relief valve.
 
+pub mod accumulator;
 pub mod actuator;
 pub mod cylinder;
 pub mod fluid;

@@ -4,9 +4,12 @@ use super::load::{Case, Design, RigDef, Study};
 use super::schema::*;
 use crate::control::{Controller, InverseValve, TensionFeedback};
 use crate::crane::{Crane, tip_table::TipTable};
+use crate::gas::{AnyGas, GasModel};
+use crate::hydraulics::accumulator::{PassiveUnit, balancing_pressure_pa};
 use crate::hydraulics::{Cylinder, Fluid, Motor, Relief, Valve};
 use crate::mechanics::{Cable, CableSpan, Drum, DrumState, GRAVITY_M_S2, Load};
 use crate::sea::{Calm, Harmonics, SpectralSea, Spectrum, VesselMotion};
+use crate::system::heave::Passive;
 use crate::system::rig::{Rig, RigControl, Signal};
 use crate::system::{HeaveSystem, Integrator, RunSettings, StepCheck, SystemKind};
 use std::f64::consts::PI;
@@ -142,10 +145,15 @@ pub struct OperatingPoint {
     /// Static tension at the tip, N.
     pub static_tension_n: f64,
     pub static_stretch_m: f64,
-    /// Static actuator force (N) or torque (N·m).
+    /// Static force (N) or torque (N·m) on the active actuator (the load less the passive share).
     pub static_force: f64,
-    /// Static force over the chamber-1 displacement, Pa.
+    /// Static force on the active actuator over the chamber displacement it loads (negative
+    /// when the active cylinder must pull), Pa.
     pub static_load_pressure_pa: f64,
+    /// Displacement of the motor on this case (variable motors), m³/rad.
+    pub motor_displacement_m3_per_rad: Option<f64>,
+    /// Static force the passive cylinder carries, N.
+    pub passive_force_n: f64,
 }
 
 /// The operating point; Err when the case does not fit the design (depth beyond the cable on
@@ -168,10 +176,26 @@ pub fn operating_point(d: &Design, c: &Case) -> Result<OperatingPoint, String> {
     let half = 0.5 * span.mass_kg; // (2.7), n = 2
     let load_weight = load.submerged_weight_n() + half * cable_gravity;
     let static_tension = load_weight;
-    let (ratio, drum_state, displacement) = match d.head.kind {
+    let top_moves = c.cable.top_half_mass == TopHalfMass::MovesWithCable;
+    let block_force = |ratio: f64| ratio * (static_tension + if top_moves { half * cable_gravity } else { 0.0 });
+    let p_t = d.supply.tank_pressure_bar * 1e5;
+    let (ratio, drum_state, displacements, motor_displacement, passive) = match d.head.kind {
         DesignKind::Translational => {
-            let cy = d.cylinder.as_ref().ok_or("no cylinder")?;
-            (cy.sheave_ratio, None, cylinder(cy, 0.0).area_piston_m2)
+            let cy = cylinder(d.cylinder.as_ref().ok_or("no cylinder")?, 0.0);
+            let passive = match &d.accumulator {
+                None => None,
+                Some(a) => {
+                    let gas = AnyGas::by_name(&a.gas_model)?;
+                    let area = PI / 4.0 * (a.passive_bore_mm * 1e-3).powi(2);
+                    let f = block_force(d.cylinder.as_ref().unwrap().sheave_ratio);
+                    let p_mid = a.gas_pressure_mid_bar.map_or(balancing_pressure_pa(f, area, p_t), |b| b * 1e5);
+                    let rho = gas.density(a.ambient_temperature_k, p_mid)?;
+                    gas.check_range(a.ambient_temperature_k, rho)
+                        .map_err(|e| format!("accumulator at mid-stroke: {e}"))?;
+                    Some((gas, area, p_mid, rho))
+                }
+            };
+            (d.cylinder.as_ref().unwrap().sheave_ratio, None, (cy.area_piston_m2, cy.area_rod_side_m2), None, passive)
         }
         DesignKind::Rotational => {
             let ds = d.drum.as_ref().ok_or("no drum")?;
@@ -190,15 +214,35 @@ pub fn operating_point(d: &Design, c: &Case) -> Result<OperatingPoint, String> {
                 ));
             }
             let st = dr.state(&cab, ds.cable_capacity_m - depth);
-            (
-                0.5 * st.effective_diameter_m,
-                Some(st),
-                motor(d.motor.as_ref().ok_or("no motor")?, 0.0).displacement_m3_per_rad,
-            )
+            let ratio = 0.5 * st.effective_diameter_m;
+            let m = d.motor.as_ref().ok_or("no motor")?;
+            let d_max = m.displacement_l_per_rad * 1e-3;
+            // variable displacement (section 7.3): the case's own value, or the static torque at
+            // the target load pressure, within the motor's range
+            let d_eff = match c.spec.motor_displacement_l_per_rad {
+                Some(v) => v * 1e-3,
+                None if m.variable_displacement => {
+                    let d_min = m.min_displacement_l_per_rad.map_or(0.25 * d_max, |v| v * 1e-3);
+                    let target = m.target_load_pressure_fraction
+                        * (d.supply.supply_pressure_bar - d.supply.tank_pressure_bar)
+                        * 1e5;
+                    (block_force(ratio) / target).clamp(d_min, d_max)
+                }
+                None => d_max,
+            };
+            if d_eff > d_max * (1.0 + 1e-12) {
+                return Err(format!(
+                    "case displacement {} L/rad exceeds the motor's {} L/rad",
+                    d_eff * 1e3,
+                    m.displacement_l_per_rad
+                ));
+            }
+            (ratio, Some(st), (d_eff, d_eff), Some(d_eff), None)
         }
     };
-    let top_moves = c.cable.top_half_mass == TopHalfMass::MovesWithCable;
-    let static_force = ratio * (static_tension + if top_moves { half * cable_gravity } else { 0.0 });
+    let load_force = block_force(ratio);
+    let passive_force = passive.map_or(0.0, |(_, area, p_mid, _)| area * (p_mid - p_t));
+    let static_force = load_force - passive_force;
     Ok(OperatingPoint {
         ratio,
         span,
@@ -212,7 +256,13 @@ pub fn operating_point(d: &Design, c: &Case) -> Result<OperatingPoint, String> {
         static_tension_n: static_tension,
         static_stretch_m: static_tension / span.stiffness_n_per_m,
         static_force,
-        static_load_pressure_pa: static_force / displacement,
+        static_load_pressure_pa: if static_force >= 0.0 {
+            static_force / displacements.0
+        } else {
+            static_force / displacements.1
+        },
+        motor_displacement_m3_per_rad: motor_displacement,
+        passive_force_n: passive_force,
     })
 }
 
@@ -324,8 +374,20 @@ fn assemble<A: crate::hydraulics::Actuator>(
     let va = valve(&d.valve, &fl);
     let (ps, pt) = (d.supply.supply_pressure_bar * 1e5, d.supply.tank_pressure_bar * 1e5);
     let (a1, a2) = (actuator.displacement_1(), actuator.displacement_2());
-    let inverse =
+    let mut inverse =
         InverseValve::new(va.flow_coefficient, a1, a2, ps, pt, op.static_force, d.controller.volumetric_efficiency);
+    if d.controller.leakage_compensation {
+        // static leakage out of chamber 1 at the initial pressures (3.10)
+        let (p1, p2) = InverseValve::centred_pressures(a1, a2, ps, pt, op.static_force);
+        let q_leak = actuator.internal_leakage() * (p1 - p2) + actuator.external_leakage() * (p1 - pt);
+        inverse = inverse.with_leakage(q_leak, a1);
+    }
+    if d.controller.dynamic_feedforward {
+        let inertia = actuator.inertia()
+            + extra_inertia
+            + op.ratio.powi(2) * if op.top_moves_with_cable { op.top_mass_kg } else { 0.0 };
+        inverse = inverse.with_dynamics(inertia, actuator.friction(1.0) - actuator.friction(0.0));
+    }
     let q0 = actuator.initial_position();
     HeaveSystem {
         kind,
@@ -351,31 +413,57 @@ fn assemble<A: crate::hydraulics::Actuator>(
         static_stretch_m: op.static_stretch_m,
         q0,
         tip,
+        passive: None,
     }
+}
+
+/// The passive cylinder and accumulator of a translational design on one case.
+pub fn passive_unit(d: &Design, a: &AccumulatorSpec, op: &OperatingPoint) -> Result<Passive, String> {
+    let gas = AnyGas::by_name(&a.gas_model)?;
+    let p_t = d.supply.tank_pressure_bar * 1e5;
+    let area = PI / 4.0 * (a.passive_bore_mm * 1e-3).powi(2);
+    let p_mid = p_t + op.passive_force_n / area;
+    let t = a.ambient_temperature_k;
+    let rho = gas.density(t, p_mid)?;
+    let v = a.gas_volume_l * 1e-3;
+    let mass = rho * v;
+    let conductance = match a.thermal {
+        Thermal::Adiabatic => 0.0,
+        Thermal::Isothermal => f64::INFINITY,
+        Thermal::TimeConstant => mass * gas.cv(t, rho) / a.thermal_time_constant_s, // (4.22)
+    };
+    let (dp, q) = (a.line_pressure_drop_bar * 1e5, a.line_rated_flow_lpm / 6e4);
+    let unit = PassiveUnit {
+        gas,
+        gas_mass_kg: mass,
+        ambient_k: t,
+        conductance_w_per_k: conductance,
+        area_m2: area,
+        dead_volume_m3: a.passive_dead_volume_l * 1e-3,
+        line_laminar: 0.5 * dp / q,
+        line_turbulent: 0.5 * dp / (q * q),
+        moving_mass_kg: a.passive_moving_mass_kg,
+    };
+    Ok(Passive { unit, initial_pressure_pa: p_mid, initial_gas_volume_m3: v })
 }
 
 /// The system of design `d` on case `c`.
 pub fn system(d: &Design, c: &Case, tip: Arc<TipTable>) -> Result<AnySystem, String> {
     let op = operating_point(d, c)?;
     Ok(match d.head.kind {
-        DesignKind::Translational => AnySystem::Translational(assemble(
-            SystemKind::Translational,
-            cylinder(d.cylinder.as_ref().unwrap(), 0.0),
-            d,
-            &op,
-            tip,
-            0.0,
-        )),
+        DesignKind::Translational => {
+            let passive = d.accumulator.as_ref().map(|a| passive_unit(d, a, &op)).transpose()?;
+            let extra = passive.map_or(0.0, |p| p.unit.moving_mass_kg);
+            let mut sys =
+                assemble(SystemKind::Translational, cylinder(d.cylinder.as_ref().unwrap(), 0.0), d, &op, tip, extra);
+            sys.passive = passive;
+            AnySystem::Translational(sys)
+        }
         DesignKind::Rotational => {
             let drum_inertia = op.drum.map_or(0.0, |s| s.inertia_kg_m2);
-            AnySystem::Rotational(assemble(
-                SystemKind::Rotational,
-                motor(d.motor.as_ref().unwrap(), 0.0),
-                d,
-                &op,
-                tip,
-                drum_inertia,
-            ))
+            let mut m = motor(d.motor.as_ref().unwrap(), 0.0);
+            m.displacement_m3_per_rad = op.motor_displacement_m3_per_rad.unwrap_or(m.displacement_m3_per_rad);
+            AnySystem::Rotational(assemble(SystemKind::Rotational, m, d, &op, tip, drum_inertia))
         }
     })
 }

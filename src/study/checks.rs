@@ -115,7 +115,7 @@ pub fn check_design_case(di: usize, d: &Design, c: &Case, errs: &mut Vec<KeyErro
         }
     };
     let available = (d.supply.supply_pressure_bar - d.supply.tank_pressure_bar) * 1e5;
-    if derived.static_load_pressure_pa >= available {
+    if derived.static_load_pressure_pa.abs() >= available {
         errs.push(KeyError::new(
             format!("{p}.supply.supply_pressure_bar"),
             format!(

@@ -43,6 +43,7 @@ pub struct Design {
     pub cylinder: Option<CylinderSpec>,
     pub motor: Option<MotorSpec>,
     pub drum: Option<DrumSpec>,
+    pub accumulator: Option<AccumulatorSpec>,
     pub controller: ControllerSpec,
 }
 
@@ -187,11 +188,20 @@ fn resolve(path: &Path, raw: &RawStudy, errs: &mut Vec<KeyError>) -> Option<Stud
         let h = hydraulics(&p, (&d.supply, &d.fluid, &d.valve), (&d.cylinder, &d.motor), errs);
         let controller = required(&d.controller, &format!("{p}.controller"), errs);
         let drum = optional(&d.drum, &format!("{p}.drum"), errs);
+        let accumulator = optional(&d.accumulator, &format!("{p}.accumulator"), errs);
+        if let Some(a) = &accumulator
+            && let Err(e) = crate::gas::AnyGas::by_name(&a.gas_model)
+        {
+            errs.push(KeyError::new(format!("{p}.accumulator.gas_model"), e));
+        }
         if let Some(head) = &head {
             check_name(&format!("{p}.name"), &head.name, errs);
             let rotational = head.kind == DesignKind::Rotational;
             let kind = if rotational { "rotational design" } else { "translational design" };
             one_actuator(&p, kind, !rotational, (d.cylinder.is_some(), d.motor.is_some()), errs);
+            if rotational && d.accumulator.is_some() {
+                errs.push(KeyError::new(format!("{p}.accumulator"), "an accumulator and passive cylinder belong to a translational design (section 7.3); a rotational design uses variable_displacement"));
+            }
             if rotational && d.drum.is_none() {
                 errs.push(KeyError::new(format!("{p}.drum"), "a rotational design needs a [drum] table"));
             }
@@ -199,14 +209,31 @@ fn resolve(path: &Path, raw: &RawStudy, errs: &mut Vec<KeyError>) -> Option<Stud
         if let (Some(head), Some(supply), Some(fluid), Some(valve), Some(controller)) =
             (head, h.supply, h.fluid, h.valve, controller)
         {
-            designs.push(Design { head, supply, fluid, valve, cylinder: h.cylinder, motor: h.motor, drum, controller });
+            designs.push(Design {
+                head,
+                supply,
+                fluid,
+                valve,
+                cylinder: h.cylinder,
+                motor: h.motor,
+                drum,
+                accumulator,
+                controller,
+            });
         }
     }
 
     let mut cases = Vec::new();
     for (i, c) in raw.case.iter().enumerate() {
         let p = label("case", i, &c.name);
-        let spec = RawCaseHead { name: c.name.clone(), depth_m: c.depth_m }.resolve(&p).map_err(|e| errs.push(e)).ok();
+        let spec = RawCaseHead {
+            name: c.name.clone(),
+            depth_m: c.depth_m,
+            motor_displacement_l_per_rad: Some(c.motor_displacement_l_per_rad),
+        }
+        .resolve(&p)
+        .map_err(|e| errs.push(e))
+        .ok();
         let load = required(&c.load, &format!("{p}.load"), errs);
         let cable = match (&c.cable, &study_cable) {
             (Some(_), _) => optional(&c.cable, &format!("{p}.cable"), errs),

@@ -45,6 +45,18 @@ pub enum TopHalfMass {
     MovesWithCable,
 }
 
+/// Heat exchange of the accumulator gas (4.10–4.22).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Thermal {
+    /// Heat exchange with the time constant `thermal_time_constant_s` (4.22).
+    TimeConstant,
+    /// No heat exchange (τ → ∞, isentropic).
+    Adiabatic,
+    /// Gas held at ambient temperature (τ → 0).
+    Isothermal,
+}
+
 /// Rig actuator.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
 #[serde(rename_all = "kebab-case")]
@@ -226,6 +238,8 @@ params! {
         name: String ["-"];
         /// Operating depth: unstretched cable length below the crane tip L_c.
         depth_m: f64 ["m"], check Positive;
+        /// Displacement of a variable motor for this case, overriding its schedule.
+        motor_displacement_l_per_rad: Option<f64> ["L/rad"] = None, check Positive;
     }
 }
 
@@ -340,6 +354,45 @@ params! {
         coulomb_friction_knm: f64 ["kN·m"] = 0.0, check NonNegative;
         /// Motor rotors and gearing, referred to the drum shaft.
         inertia_kg_m2: f64 ["kg·m²"] = 0.0, check NonNegative;
+        /// Variable displacement (section 7.3): per load case D_m = T_static/(f·(p_s − p_t)),
+        /// limited to [min_displacement_l_per_rad, displacement_l_per_rad].
+        variable_displacement: bool ["-"] = false;
+        /// f: static load pressure aimed at, as a fraction of p_s − p_t.
+        target_load_pressure_fraction: f64 ["-"] = 0.85, check AboveUpTo(0.0, 1.0);
+        /// Smallest displacement of a variable motor (default: a quarter of the largest).
+        min_displacement_l_per_rad: Option<f64> ["L/rad"] = None, check Positive;
+    }
+}
+
+params! {
+    /// Passive cylinder fed by a nitrogen accumulator, on the same sheave block as the active
+    /// cylinder (chapter 4, figure 15; translational designs). The rod side is vented to tank.
+    pub struct AccumulatorSpec / RawAccumulator ("design.accumulator") {
+        /// `bender-refit` (default; fitted to Span et al. 2000), `bender-report` (table 4 as
+        /// printed, reads 4–5 % high at 350 bar) or `ideal`.
+        gas_model: String ["-"] = "bender-refit";
+        /// Gas volume at mid-stroke V_N2 (the report's example: 5 × the swept volume).
+        gas_volume_l: f64 ["L"], check Positive;
+        /// Gas pressure at mid-stroke (absolute); unset: the pressure at which the passive
+        /// cylinder carries the static load of each case.
+        gas_pressure_mid_bar: Option<f64> ["bar"] = None, check Positive;
+        /// Ambient and initial gas temperature T_a.
+        ambient_temperature_k: f64 ["K"] = 293.15, check Range(200.0, 400.0);
+        /// `time-constant`, `adiabatic` or `isothermal`.
+        thermal: Thermal ["-"] = Thermal::TimeConstant;
+        /// τ = m c_v/(hA) at the initial state (4.22).
+        thermal_time_constant_s: f64 ["s"] = 60.0, check Positive;
+        /// Passive cylinder piston diameter.
+        passive_bore_mm: f64 ["mm"], check Positive;
+        /// Oil volume of the passive chamber at full retraction, line included.
+        passive_dead_volume_l: f64 ["L"] = 10.0, check Positive;
+        /// Passive piston and rod mass.
+        passive_moving_mass_kg: f64 ["kg"] = 500.0, check NonNegative;
+        /// Line loss between accumulator and passive cylinder at `line_rated_flow_lpm` (half
+        /// laminar, half turbulent there).
+        line_pressure_drop_bar: f64 ["bar"] = 2.0, check Positive;
+        /// Flow at which `line_pressure_drop_bar` is given.
+        line_rated_flow_lpm: f64 ["L/min"] = 1000.0, check Positive;
     }
 }
 
@@ -374,6 +427,12 @@ params! {
         tension_gain: f64 ["-"] = 1.0, check NonNegative;
         /// Leak time constant of the tension loop's velocity integrator.
         tension_leak_time_s: f64 ["s"] = 20.0, check Positive;
+        /// Feed the actuator's static leakage flow forward with the velocity demand (needs
+        /// `feedforward` or `tension_feedback`).
+        leakage_compensation: bool ["-"] = true;
+        /// Evaluate the inverse valve (5.7) at the force the demanded motion needs,
+        /// F₀ + J·a + B·v, rather than at the static force F₀.
+        dynamic_feedforward: bool ["-"] = true;
         /// Volumetric efficiency η_v of (5.6).
         volumetric_efficiency: f64 ["-"] = 1.0, check AboveUpTo(0.0, 1.0);
     }
@@ -471,6 +530,7 @@ pub struct RawDesign {
     pub cylinder: Option<RawCylinder>,
     pub motor: Option<RawMotor>,
     pub drum: Option<RawDrum>,
+    pub accumulator: Option<RawAccumulator>,
     pub controller: Option<RawController>,
 }
 
@@ -480,6 +540,7 @@ pub struct RawDesign {
 pub struct RawCase {
     pub name: Option<String>,
     pub depth_m: Option<f64>,
+    pub motor_displacement_l_per_rad: Option<f64>,
     #[serde(default, skip_serializing)]
     pub based_on: Option<String>,
     pub load: Option<RawLoad>,
@@ -540,6 +601,7 @@ pub fn all_tables() -> Vec<super::params::TableDoc> {
         CylinderSpec::DOC,
         MotorSpec::DOC,
         DrumSpec::DOC,
+        AccumulatorSpec::DOC,
         ControllerSpec::DOC,
         RigHead::DOC,
         RigLoadSpec::DOC,

@@ -14,6 +14,8 @@ pub struct Stored {
     pub kinetic_j: f64,
     pub elastic_j: f64,
     pub potential_j: f64,
+    /// Gas internal energy plus p_t·V_g of an accumulator, J.
+    pub gas_j: f64,
 }
 
 /// Energy over a run, J.
@@ -40,6 +42,12 @@ pub struct EnergyBreakdown {
     /// Work of the cable tension on the load, ∫F_c ẋ_l dt: a transfer inside the balance (it
     /// reappears in the load's kinetic and potential energy and its drag), reported for insight.
     pub work_on_load_j: f64,
+    /// Heat the accumulator gas gave to ambient.
+    pub gas_heat_loss_j: f64,
+    /// Loss in the line between accumulator and passive cylinder.
+    pub line_loss_j: f64,
+    /// Change of the gas's internal energy (plus p_t·V_g).
+    pub gas_stored_change_j: f64,
 }
 
 impl EnergyBreakdown {
@@ -56,7 +64,10 @@ impl EnergyBreakdown {
                 + self.oil_compression_j
                 + self.kinetic_change_j
                 + self.elastic_change_j
-                + self.potential_change_j)
+                + self.potential_change_j
+                + self.gas_heat_loss_j
+                + self.line_loss_j
+                + self.gas_stored_change_j)
     }
 
     /// Residual relative to the gross energy flow (pump energy plus the magnitude of the vessel

@@ -18,6 +18,8 @@ use super::stats::{Extremes, MinMaxRms};
 use super::{Plant, StepCheck};
 use crate::control::{Controller, InverseValve, Measurements};
 use crate::crane::tip_table::TipTable;
+use crate::gas::GasModel;
+use crate::hydraulics::accumulator::{PassiveRates, PassiveUnit};
 use crate::hydraulics::actuator::{chamber_rates, hydraulic_force};
 use crate::hydraulics::{Actuator, Fluid, Relief, Valve};
 use crate::mechanics::{CableSpan, Load};
@@ -47,7 +49,13 @@ pub mod idx {
     pub const E_DRAG: usize = 17;
     pub const E_VESSEL: usize = 18;
     pub const E_LOAD: usize = 19;
-    pub const N: usize = 20;
+    /// Passive unit: chamber pressure, gas volume, gas temperature, heat lost, line loss.
+    pub const PD: usize = 20;
+    pub const VG: usize = 21;
+    pub const TG: usize = 22;
+    pub const E_HEAT: usize = 23;
+    pub const E_LINE: usize = 24;
+    pub const N: usize = 25;
 }
 
 /// Which physical system this is (names the outputs).
@@ -96,6 +104,18 @@ pub struct HeaveSystem<A: Actuator> {
     /// Initial actuator position q₀.
     pub q0: f64,
     pub tip: Arc<TipTable>,
+    /// Passive cylinder with accumulator on the same sheave block (translational, section 7.3).
+    pub passive: Option<Passive>,
+}
+
+/// A passive unit and its initial state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Passive {
+    pub unit: PassiveUnit,
+    /// Gas pressure (= chamber pressure) at the start, Pa.
+    pub initial_pressure_pa: f64,
+    /// Gas volume at the start (mid-stroke), m³.
+    pub initial_gas_volume_m3: f64,
 }
 
 /// Signals at one evaluation point.
@@ -112,6 +132,8 @@ pub struct HeaveProbe {
     pub valve_v: f64,
     pub end_stop_contact: bool,
     pub slack: bool,
+    pub gas_pressure_pa: f64,
+    pub passive_force_n: f64,
 }
 
 impl<A: Actuator> HeaveSystem<A> {
@@ -130,9 +152,19 @@ impl<A: Actuator> HeaveSystem<A> {
         self.actuator_inertia() + self.ratio * self.ratio * self.top_mass_on_actuator()
     }
 
-    /// Static force (N or N·m) the actuator holds.
-    pub fn static_actuator_force(&self) -> f64 {
+    /// Static force (N or N·m) on the sheave block or drum.
+    pub fn static_load_force(&self) -> f64 {
         self.ratio * (self.static_tension_n + self.top_mass_on_actuator() * self.cable_gravity_m_s2)
+    }
+
+    /// Static force of the passive unit at the start, N.
+    pub fn static_passive_force(&self) -> f64 {
+        self.passive.map_or(0.0, |p| p.unit.area_m2 * (p.initial_pressure_pa - self.tank_pa))
+    }
+
+    /// Static force (N or N·m) the active actuator holds: the load less the passive unit's share.
+    pub fn static_actuator_force(&self) -> f64 {
+        self.static_load_force() - self.static_passive_force()
     }
 
     /// Stored energies at (t, y).
@@ -152,6 +184,7 @@ impl<A: Actuator> HeaveSystem<A> {
                 + 0.5 * self.load_end_mass_kg * y[idx::VL].powi(2),
             elastic_j: self.span.elastic_energy_j(stretch) + self.actuator.end_stop(y[idx::Q], 0.0).energy_j,
             potential_j: self.top_mass_kg * self.cable_gravity_m_s2 * z_top + self.load_weight_n * y[idx::ZL],
+            gas_j: self.passive.map_or(0.0, |p| p.unit.stored_energy_j(y[idx::VG], y[idx::TG], self.tank_pa)),
         }
     }
 }
@@ -161,7 +194,7 @@ impl<A: Actuator> OdeSystem for HeaveSystem<A> {
     type Probe = HeaveProbe;
 
     fn is_admissible(&self, y: &[f64; idx::N]) -> bool {
-        y[idx::P1] >= 0.0 && y[idx::P2] >= 0.0
+        y[idx::P1] >= 0.0 && y[idx::P2] >= 0.0 && y[idx::PD] >= 0.0 && y[idx::VG] >= 0.0
     }
 
     fn absolute_tolerances(&self) -> Option<[f64; idx::N]> {
@@ -171,6 +204,9 @@ impl<A: Actuator> OdeSystem for HeaveSystem<A> {
         a[QD] = 1e-6;
         a[P1] = 1e2; // Pa
         a[P2] = 1e2;
+        a[PD] = 1e2; // Pa
+        a[VG] = 1e-9; // m³
+        a[TG] = 1e-4; // K
         a[ZL] = 1e-6; // m
         a[VL] = 1e-6;
         a[XS] = 1e-6; // normalised spool
@@ -197,14 +233,24 @@ impl<A: Actuator> OdeSystem for HeaveSystem<A> {
         let al = (tension - self.load_weight_n - drag) / self.load_end_mass_kg;
 
         // controller (5.1–5.9)
+        // passive cylinder and accumulator (4.1, 4.21)
+        let pr = match &self.passive {
+            Some(p) => p.unit.rates(&self.fluid, q, qd, y[PD], y[VG], y[TG], pt),
+            None => PassiveRates::default(),
+        };
+
+        let dw = self.controller.tension_rate(y[W], tension - self.static_tension_n, i, self.actuator_inertia());
         let meas = Measurements {
             tip_error_m: tip.z_m + i * dq,
             tip_error_rate_m_s: tip.v_m_s + i * qd,
             tip_velocity_m_s: tip.v_m_s,
             tension_velocity: y[W],
+            tip_acceleration_m_s2: tip.a_m_s2,
+            tension_acceleration: dw,
+            // the active cylinder carries what the passive one no longer does
+            extra_force: if self.passive.is_some() { self.static_passive_force() - pr.force_n } else { 0.0 },
         };
         let cmd = self.controller.command(&meas, i, &self.inverse);
-        let dw = self.controller.tension_rate(y[W], tension - self.static_tension_n, i, self.actuator_inertia());
 
         // valve (3.2) and chambers (3.10–3.11, 3.25)
         let xsdd = self.valve.spool_acceleration(cmd.valve_v, y[XS], y[XSD]);
@@ -223,7 +269,7 @@ impl<A: Actuator> OdeSystem for HeaveSystem<A> {
         } else {
             tension
         };
-        let qdd = (fh - fric + stop.force - i * on_actuator) / self.effective_inertia();
+        let qdd = (fh + pr.force_n - fric + stop.force - i * on_actuator) / self.effective_inertia();
 
         dy[Q] = qd;
         dy[QD] = qdd;
@@ -238,7 +284,12 @@ impl<A: Actuator> OdeSystem for HeaveSystem<A> {
         dy[E_THROTTLE] = f.throttle_power_w;
         dy[E_LEAK] = ch.leakage_power_w;
         dy[E_RELIEF] = r1 * (p1 - pt) + r2 * (p2 - pt);
-        dy[E_COMPRESS] = ch.compression_power_w;
+        dy[E_COMPRESS] = ch.compression_power_w + pr.compression_power_w;
+        dy[PD] = pr.dp_chamber_pa_s;
+        dy[VG] = pr.dv_gas_m3_s;
+        dy[TG] = pr.dt_gas_k_s;
+        dy[E_HEAT] = pr.heat_loss_w;
+        dy[E_LINE] = pr.line_power_w;
         dy[E_FRICTION] = fric * qd;
         dy[E_STOP] = stop.damping_power_w;
         dy[E_CABLE] = self.span.damping_power_w(stretch, stretch_rate);
@@ -262,6 +313,8 @@ impl<A: Actuator> OdeSystem for HeaveSystem<A> {
                 valve_v: cmd.valve_v,
                 end_stop_contact: stop.contact,
                 slack: stretch <= 0.0,
+                gas_pressure_pa: pr.gas_pressure_pa,
+                passive_force_n: pr.force_n,
             };
         }
     }
@@ -286,6 +339,10 @@ pub struct HeaveStats {
     end_stop_hits: u64,
     in_contact: bool,
     slack_s: f64,
+    gas_pressure: MinMaxRms,
+    gas_temperature: MinMaxRms,
+    gas_out_of_range_s: f64,
+    gas_range_message: Option<String>,
 }
 
 impl<A: Actuator> Plant for HeaveSystem<A> {
@@ -316,6 +373,14 @@ impl<A: Actuator> Plant for HeaveSystem<A> {
         st.in_contact = p.end_stop_contact;
         if p.slack {
             st.slack_s += dt;
+        }
+        if let Some(pa) = &self.passive {
+            st.gas_pressure.add(p.gas_pressure_pa, dt);
+            st.gas_temperature.add(y[idx::TG], dt);
+            if let Err(e) = pa.unit.gas.check_range(y[idx::TG], pa.unit.gas_mass_kg / y[idx::VG]) {
+                st.gas_out_of_range_s += dt;
+                st.gas_range_message.get_or_insert(e);
+            }
         }
         if y[idx::P1].max(y[idx::P2]) > self.relief.set_pressure_pa {
             st.relief_s += dt;
@@ -379,6 +444,14 @@ impl<A: Actuator> Plant for HeaveSystem<A> {
         if st.slack_s > 0.0 {
             warnings.push(format!("cable slack for {:.2} s", st.slack_s));
         }
+        if let Some(msg) = &st.gas_range_message {
+            warnings.push(format!("gas model outside its range for {:.2} s: {msg}", st.gas_out_of_range_s));
+        }
+        if self.passive.is_some() {
+            let (gp, gt) = (st.gas_pressure.finish(), st.gas_temperature.finish());
+            m.insert("gas_pressure_bar".into(), json!({"min": gp.min * 1e-5, "max": gp.max * 1e-5}));
+            m.insert("gas_temperature_k".into(), json!({"min": gt.min, "max": gt.max}));
+        }
         m.insert("warnings".into(), json!(warnings));
         m
     }
@@ -391,6 +464,11 @@ impl<A: Actuator> Plant for HeaveSystem<A> {
         y[idx::Q] = self.q0;
         y[idx::P1] = p1;
         y[idx::P2] = p2;
+        if let Some(p) = &self.passive {
+            y[idx::PD] = p.initial_pressure_pa;
+            y[idx::VG] = p.initial_gas_volume_m3;
+            y[idx::TG] = p.unit.ambient_k;
+        }
         y
     }
 
@@ -399,7 +477,7 @@ impl<A: Actuator> Plant for HeaveSystem<A> {
             SystemKind::Translational => ("piston_position_m", "piston_velocity_m_s"),
             SystemKind::Rotational => ("drum_angle_rad", "drum_speed_rad_s"),
         };
-        vec![
+        let mut c = vec![
             "time_s",
             "heave_m",
             "tip_position_m",
@@ -415,7 +493,11 @@ impl<A: Actuator> Plant for HeaveSystem<A> {
             "q2_lpm",
             "valve_command_v",
             "pump_power_kw",
-        ]
+        ];
+        if self.passive.is_some() {
+            c.extend_from_slice(&["gas_pressure_bar", "gas_temperature_k", "passive_force_kn"]);
+        }
+        c
     }
 
     fn row(&self, t: f64, y: &[f64; idx::N], p: &HeaveProbe, out: &mut Vec<f64>) {
@@ -437,10 +519,16 @@ impl<A: Actuator> Plant for HeaveSystem<A> {
             p.valve_v,
             (self.supply_pa - self.tank_pa) * p.pump_flow_m3_s / self.pump_efficiency * 1e-3,
         ]);
+        if self.passive.is_some() {
+            out.extend_from_slice(&[p.gas_pressure_pa * 1e-5, y[idx::TG], p.passive_force_n * 1e-3]);
+        }
     }
 
     fn check(&self, t: f64, y: &[f64; idx::N], limits: &StepCheck) -> Result<(), String> {
         limits.state_and_pressures(t, y, [("p1", y[idx::P1]), ("p2", y[idx::P2])])?;
+        if self.passive.is_some() {
+            limits.state_and_pressures(t, &[], [("passive chamber", y[idx::PD]), ("passive chamber", y[idx::PD])])?;
+        }
         if y[idx::ZL].abs() > limits.max_load_error_m {
             return Err(format!(
                 "load excursion {:.2} m at t = {t:.4} s exceeds {} m (growing oscillation)",
@@ -478,6 +566,9 @@ impl<A: Actuator> Plant for HeaveSystem<A> {
             kinetic_change_j: s1.kinetic_j - s0.kinetic_j,
             elastic_change_j: s1.elastic_j - s0.elastic_j,
             potential_change_j: s1.potential_j - s0.potential_j,
+            gas_heat_loss_j: d(E_HEAT),
+            line_loss_j: d(E_LINE),
+            gas_stored_change_j: s1.gas_j - s0.gas_j,
         }
     }
 

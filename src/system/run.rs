@@ -184,6 +184,9 @@ pub fn run_from<P: Plant>(plant: &P, s: &RunSettings, y0: P::State) -> RunResult
             "potential_change": kwh(e.potential_change_j),
             "residual": kwh(e.residual_j()),
             "work_on_load": kwh(e.work_on_load_j),
+            "gas_heat_loss": kwh(e.gas_heat_loss_j),
+            "accumulator_line": kwh(e.line_loss_j),
+            "gas_stored_change": kwh(e.gas_stored_change_j),
         }),
     );
     summary.insert("energy_closure_error".into(), json!(e.closure_error_fraction()));

@@ -103,6 +103,15 @@ fn entry<A: Actuator>(d: &Design, c: &Case, op: &OperatingPoint, sys: &HeaveSyst
         "max_cable_speed_full_opening_m_s": sys.ratio / sys.inverse.opening_per_velocity_pos.max(sys.inverse.opening_per_velocity_neg),
     });
     let o = v.as_object_mut().unwrap();
+    if let Some(p) = &sys.passive {
+        o.insert("passive_force_kn".into(), json!(op.passive_force_n * 1e-3));
+        o.insert("gas_pressure_mid_bar".into(), json!(p.initial_pressure_pa * 1e-5));
+        o.insert("gas_mass_kg".into(), json!(p.unit.gas_mass_kg));
+        o.insert("gas_volume_mid_l".into(), json!(p.initial_gas_volume_m3 * 1e3));
+    }
+    if let Some(dm) = op.motor_displacement_m3_per_rad {
+        o.insert("motor_displacement_l_per_rad".into(), json!(dm * 1e3));
+    }
     match d.head.kind {
         crate::study::schema::DesignKind::Translational => {
             o.insert("moving_mass_kg".into(), json!(m.inertia));

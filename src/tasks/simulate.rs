@@ -34,6 +34,7 @@ pub struct Selection {
     pub case: Option<String>,
 }
 
+#[allow(clippy::large_enum_variant)] // a few jobs per study, moved once
 enum Job<'a> {
     Heave { design: &'a str, case: &'a str, sys: AnySystem },
     Rig { name: &'a str, rig: AnyRig, duration_s: f64 },

@@ -1,0 +1,243 @@
+//! Passive heave compensation (chapter 4, figure 15): a passive cylinder on the same sheave
+//! block as the active one, fed through a line from a nitrogen accumulator.
+//!
+//! The accumulator is a piston accumulator with a massless, frictionless piston, so its oil
+//! side is at the gas pressure. The line carries q_l from the accumulator to the passive
+//! cylinder with a laminar–turbulent loss Δp = R_l q_l + R_t q_l|q_l|. The passive chamber
+//! obeys (4.1): (V_D/β) ṗ_D = q_l − A_s q̇; the gas volume grows with the oil that leaves,
+//! V̇_g = q_l, and its temperature follows (4.21). The rod side of the passive cylinder is
+//! vented to tank, so the force on the block is A_s (p_D − p_t).
+
+use super::Fluid;
+use crate::gas::{AnyGas, GasModel};
+
+/// A passive cylinder with its accumulator.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PassiveUnit {
+    pub gas: AnyGas,
+    /// Gas mass in kg.
+    pub gas_mass_kg: f64,
+    /// Ambient temperature in K.
+    pub ambient_k: f64,
+    /// Heat-transfer conductance h·A in W/K (0: adiabatic; ∞: isothermal).
+    pub conductance_w_per_k: f64,
+    /// Passive cylinder piston area A_s in m².
+    pub area_m2: f64,
+    /// Oil volume of the passive chamber at q = 0, line included, m³.
+    pub dead_volume_m3: f64,
+    /// Laminar line resistance R_l in Pa·s/m³.
+    pub line_laminar: f64,
+    /// Turbulent line resistance R_t in Pa·s²/m⁶.
+    pub line_turbulent: f64,
+    /// Passive piston and rod mass in kg.
+    pub moving_mass_kg: f64,
+}
+
+/// Rates and flows of the passive unit at one state.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct PassiveRates {
+    /// Force on the sheave block, N (positive extends).
+    pub force_n: f64,
+    pub dp_chamber_pa_s: f64,
+    pub dv_gas_m3_s: f64,
+    pub dt_gas_k_s: f64,
+    /// Gas pressure in Pa.
+    pub gas_pressure_pa: f64,
+    /// Line flow towards the cylinder, m³/s.
+    pub line_flow_m3_s: f64,
+    /// Power lost in the line, W.
+    pub line_power_w: f64,
+    /// Heat flowing out of the gas to ambient, W.
+    pub heat_loss_w: f64,
+    /// Power into oil compression in the passive chamber, (p_D − p_t)(V_D/β)ṗ_D, W.
+    pub compression_power_w: f64,
+}
+
+impl PassiveUnit {
+    /// Line flow for a pressure drop `dp` (accumulator minus cylinder), m³/s.
+    #[inline]
+    pub fn line_flow(&self, dp: f64) -> f64 {
+        let (rl, rt) = (self.line_laminar, self.line_turbulent);
+        if rt <= 0.0 {
+            return dp / rl;
+        }
+        // R_t q² + R_l q − |Δp| = 0
+        let q = (-rl + (rl * rl + 4.0 * rt * dp.abs()).sqrt()) / (2.0 * rt);
+        q * dp.signum()
+    }
+
+    /// Rates at block position q (m), speed q̇, chamber pressure p_D, gas volume V_g, gas
+    /// temperature T_g, with tank pressure p_t.
+    #[inline]
+    #[allow(clippy::too_many_arguments)]
+    pub fn rates(&self, fluid: &Fluid, q: f64, qdot: f64, p_d: f64, v_g: f64, t_g: f64, p_t: f64) -> PassiveRates {
+        let rho = self.gas_mass_kg / v_g;
+        let (p_g, dpdt, cv) = self.gas.state(t_g, rho);
+        let dp = p_g - p_d;
+        let ql = self.line_flow(dp);
+        let v_d = (self.dead_volume_m3 + self.area_m2 * q).max(0.1 * self.dead_volume_m3);
+        let net = ql - self.area_m2 * qdot; // (4.1)
+        let (heat_in, dt) = if self.conductance_w_per_k.is_infinite() {
+            (t_g * dpdt * ql, 0.0)
+        } else {
+            let h = self.conductance_w_per_k * (self.ambient_k - t_g); // (4.11)
+            (h, h / (self.gas_mass_kg * cv) - t_g / cv * dpdt * ql / self.gas_mass_kg) // (4.21)
+        };
+        PassiveRates {
+            force_n: self.area_m2 * (p_d - p_t),
+            dp_chamber_pa_s: fluid.bulk_modulus_at(p_d) / v_d * net,
+            dv_gas_m3_s: ql,
+            dt_gas_k_s: dt,
+            gas_pressure_pa: p_g,
+            line_flow_m3_s: ql,
+            line_power_w: ql * dp,
+            heat_loss_w: -heat_in,
+            compression_power_w: (p_d - p_t) * net,
+        }
+    }
+
+    /// Gas internal energy plus the work against the tank pressure p_t on the vented side,
+    /// m·u + p_t V_g, J.
+    pub fn stored_energy_j(&self, v_g: f64, t_g: f64, p_t: f64) -> f64 {
+        self.gas_mass_kg * self.gas.internal_energy(t_g, self.gas_mass_kg / v_g) + p_t * v_g
+    }
+
+    /// Passive force at position q with the gas following a quasi-static process from the
+    /// mid-stroke state (q_mid, V_mid, T): isothermal when `isothermal`, else isentropic.
+    pub fn static_force_curve(&self, q: f64, q_mid: f64, v_mid: f64, t_k: f64, p_t: f64, isothermal: bool) -> f64 {
+        let v = v_mid + self.area_m2 * (q - q_mid);
+        let t = if isothermal { t_k } else { isentropic_temperature(&self.gas, self.gas_mass_kg, v_mid, t_k, v) };
+        self.area_m2 * (self.gas.pressure_pa(t, self.gas_mass_kg / v) - p_t)
+    }
+}
+
+/// Temperature after an isentropic change of a gas charge of `mass` from (V₀, T₀) to V₁
+/// (4.21 with τ → ∞, integrated by RK4 in the volume).
+pub fn isentropic_temperature(gas: &AnyGas, mass: f64, v0: f64, t0: f64, v1: f64) -> f64 {
+    let n = 200;
+    let h = (v1 - v0) / n as f64;
+    // dT/dV = −(T/c_v)(∂p/∂T)_v / m
+    let f = |v: f64, t: f64| {
+        let (_, dpdt, cv) = gas.state(t, mass / v);
+        -t / cv * dpdt / mass
+    };
+    let (mut v, mut t) = (v0, t0);
+    for _ in 0..n {
+        let k1 = f(v, t);
+        let k2 = f(v + h / 2.0, t + h / 2.0 * k1);
+        let k3 = f(v + h / 2.0, t + h / 2.0 * k2);
+        let k4 = f(v + h, t + h * k3);
+        t += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+        v += h;
+    }
+    t
+}
+
+/// Sizing: the gas volume at mid-stroke for which the gas pressure varies by the factor
+/// `ratio` = p_max/p_min over the swept volume `swept_m3`, starting from (p_mid, T) at mid
+/// stroke, isothermal or isentropic. Bisection on the real-gas model.
+pub fn gas_volume_for_pressure_ratio(
+    gas: &AnyGas,
+    swept_m3: f64,
+    ratio: f64,
+    p_mid_pa: f64,
+    t_k: f64,
+    isothermal: bool,
+) -> Result<f64, String> {
+    if !(ratio > 1.0 && swept_m3 > 0.0) {
+        return Err(format!("a pressure ratio {ratio} > 1 and a swept volume {swept_m3} m³ > 0 are needed"));
+    }
+    let rho_mid = gas.density(t_k, p_mid_pa)?;
+    let ratio_at = |v_mid: f64| {
+        let m = rho_mid * v_mid;
+        let (vmin, vmax) = (v_mid - 0.5 * swept_m3, v_mid + 0.5 * swept_m3);
+        let (tmin, tmax) = if isothermal {
+            (t_k, t_k)
+        } else {
+            (isentropic_temperature(gas, m, v_mid, t_k, vmin), isentropic_temperature(gas, m, v_mid, t_k, vmax))
+        };
+        gas.pressure_pa(tmin, m / vmin) / gas.pressure_pa(tmax, m / vmax)
+    };
+    let (mut lo, mut hi) = (0.5 * swept_m3 * 1.0001, 1e4 * swept_m3);
+    if ratio_at(hi) > ratio {
+        return Err(format!("pressure ratio {ratio} needs more than {hi} m³ of gas"));
+    }
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if ratio_at(mid) > ratio { lo = mid } else { hi = mid }
+    }
+    Ok(0.5 * (lo + hi))
+}
+
+/// Sizing: the gas pressure at mid-stroke that makes the passive cylinder carry `force_n` on
+/// area `area_m2` against the tank pressure p_t (Pa).
+pub fn balancing_pressure_pa(force_n: f64, area_m2: f64, p_t: f64) -> f64 {
+    p_t + force_n / area_m2
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::gas::{Bender, Ideal};
+
+    fn unit(gas: AnyGas) -> PassiveUnit {
+        let rho = gas.density(293.15, 200e5).unwrap();
+        PassiveUnit {
+            gas,
+            gas_mass_kg: rho * 0.2,
+            ambient_k: 293.15,
+            conductance_w_per_k: 0.0,
+            area_m2: 0.0133,
+            dead_volume_m3: 0.005,
+            line_laminar: 1e8,
+            line_turbulent: 1e9,
+            moving_mass_kg: 300.0,
+        }
+    }
+
+    #[test]
+    fn line_flow_inverts_the_loss_law() {
+        let u = unit(AnyGas::Ideal(Ideal::nitrogen()));
+        for dp in [-3e5, -10.0, 0.0, 50.0, 2e6] {
+            let q = u.line_flow(dp);
+            assert!((u.line_laminar * q + u.line_turbulent * q * q.abs() - dp).abs() < 1e-6 * dp.abs().max(1.0));
+        }
+    }
+
+    #[test]
+    fn at_rest_and_balanced_nothing_moves() {
+        let u = unit(AnyGas::Bender(Bender::refit()));
+        let f = Fluid { bulk_modulus_pa: 1.4e9, density_kg_m3: 870.0, air_release_pressure_pa: 3e5 };
+        let r = u.rates(&f, 1.5, 0.0, 200e5, 0.2, 293.15, 1e5);
+        assert!(r.line_flow_m3_s.abs() < 1e-12 && r.dp_chamber_pa_s.abs() < 1e-3 && r.dt_gas_k_s.abs() < 1e-9);
+        assert!((r.force_n - 0.0133 * (200e5 - 1e5)).abs() < 1e-6);
+        // extending draws oil from the accumulator: the chamber pressure falls first
+        let r = u.rates(&f, 1.5, 0.1, 200e5, 0.2, 293.15, 1e5);
+        assert!(r.dp_chamber_pa_s < 0.0);
+    }
+
+    #[test]
+    fn sizing_helpers_invert_each_other() {
+        let g = AnyGas::Bender(Bender::refit());
+        // figure 17: 3 m stroke, V_c ≈ 0.04 m³; V_N2 = 5 V_c gives a mild pressure ratio
+        let swept = 0.04;
+        let v = gas_volume_for_pressure_ratio(&g, swept, 1.3, 150e5, 293.15, false).unwrap();
+        let m = g.density(293.15, 150e5).unwrap() * v;
+        let t_min = isentropic_temperature(&g, m, v, 293.15, v - swept / 2.0);
+        let t_max = isentropic_temperature(&g, m, v, 293.15, v + swept / 2.0);
+        let r = g.pressure_pa(t_min, m / (v - swept / 2.0)) / g.pressure_pa(t_max, m / (v + swept / 2.0));
+        assert!((r - 1.3).abs() < 1e-6);
+        // isothermal ideal gas: (V + ΔV/2)/(V − ΔV/2) = r  →  V = ΔV (r + 1)/(2 (r − 1))
+        let vi =
+            gas_volume_for_pressure_ratio(&AnyGas::Ideal(Ideal::nitrogen()), swept, 1.3, 150e5, 293.15, true).unwrap();
+        assert!((vi - swept * 2.3 / 0.6).abs() < 1e-6);
+        assert!((balancing_pressure_pa(6.08e5, 0.0304, 1e5) - (1e5 + 6.08e5 / 0.0304)).abs() < 1e-6);
+    }
+
+    #[test]
+    fn isentropic_ideal_gas_follows_pv_kappa() {
+        let g = AnyGas::Ideal(Ideal::nitrogen());
+        let t = isentropic_temperature(&g, 10.0, 0.1, 293.15, 0.08);
+        assert!((t - 293.15 * (0.1f64 / 0.08).powf(0.4)).abs() < 1e-6);
+    }
+}
