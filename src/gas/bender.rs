@@ -186,36 +186,40 @@ impl GasModel for Bender {
 
     #[inline]
     fn state(&self, t: f64, rho: f64) -> (f64, f64, f64) {
-        // one pass over the terms with shared powers: p (4.8), (∂p/∂T)_v, c_v
-        let om = rho / self.rho_cr;
-        let tau = self.t_cr / t;
-        let a = self.alpha;
-        let x = a * om * om;
+        // the simulator's inner-loop call: p (4.8), (∂p/∂T)_v and c_v in one straight pass over
+        // the 19 terms of table 4 (exponents written out; see `TERMS`)
+        let b = &self.b;
+        let w1 = rho / self.rho_cr;
+        let t1 = self.t_cr / t;
+        let (w2, t2) = (w1 * w1, t1 * t1);
+        let (w3, t3) = (w2 * w1, t2 * t1);
+        let (w4, t4) = (w3 * w1, t3 * t1);
+        let (w5, t5) = (w4 * w1, t4 * t1);
+        let x = self.alpha * w2;
         let e = x.exp();
-        let mut wp = [1.0; 6];
-        let mut tp = [1.0; 6];
-        for k in 1..6 {
-            wp[k] = wp[k - 1] * om;
-            tp[k] = tp[k - 1] * tau;
-        }
-        let i2 = (e - 1.0) / (2.0 * a);
-        let i4 = (e * (x - 1.0) + 1.0) / (2.0 * a * a);
-        let (mut sp, mut sd, mut sc) = (0.0, 0.0, 0.0);
-        for (k, &(n, m, ex)) in TERMS.iter().enumerate() {
-            let (n, m) = (n as usize, m as usize);
-            let bt = self.b[k] * tp[m];
-            let y = bt * wp[n] * if ex { e } else { 1.0 };
-            sp += y;
-            sd += y * (1.0 - m as f64);
-            let integral = if !ex {
-                wp[n] / n as f64
-            } else if n == 2 {
-                i2
-            } else {
-                i4
-            };
-            sc += bt * integral * (m * m.saturating_sub(1)) as f64;
-        }
+        // polynomial terms 1–13 grouped by the exponent m of τ
+        let m0 = b[0] * w1 + b[5] * w2 + b[8] * w3 + b[10] * w4;
+        let m1 = (b[1] * w1 + b[6] * w2 + b[9] * w3 + b[11] * w4 + b[12] * w5) * t1;
+        let m2 = (b[2] * w1 + b[7] * w2) * t2;
+        let m3 = b[3] * w1 * t3;
+        let m4 = b[4] * w1 * t4;
+        // exponential terms 14–19: ω² and ω⁴ parts for m = 3, 4, 5
+        let (e3, e4, e5) = (
+            (b[13] * w2 + b[16] * w4) * t3 * e,
+            (b[14] * w2 + b[17] * w4) * t4 * e,
+            (b[15] * w2 + b[18] * w4) * t5 * e,
+        );
+        let sp = m0 + m1 + m2 + m3 + m4 + e3 + e4 + e5;
+        // (1 − m) weights for (∂p/∂T)_v
+        let sd = m0 - m2 - 2.0 * m3 - 3.0 * m4 - 2.0 * e3 - 3.0 * e4 - 4.0 * e5;
+        // m(m − 1) Bᵢ τ^m Iᵢ(ω) for c_v; I = ωⁿ/n, or the integrals of ω e^{αω²} and ω³ e^{αω²}
+        let i2 = (e - 1.0) / (2.0 * self.alpha);
+        let i4 = (e * (x - 1.0) + 1.0) / (2.0 * self.alpha * self.alpha);
+        let sc = 2.0 * (b[2] * w1 + b[7] * 0.5 * w2) * t2
+            + 6.0 * b[3] * w1 * t3
+            + 12.0 * b[4] * w1 * t4
+            + (6.0 * b[13] * t3 + 12.0 * b[14] * t4 + 20.0 * b[15] * t5) * i2
+            + (6.0 * b[16] * t3 + 12.0 * b[17] * t4 + 20.0 * b[18] * t5) * i4;
         (rho * R_N2 * t * (1.0 + sp), rho * R_N2 * (1.0 + sd), cp0_n2(t) - R_N2 - R_N2 * sc)
     }
 

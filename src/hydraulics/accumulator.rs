@@ -3,10 +3,15 @@
 //!
 //! The accumulator is a piston accumulator with a massless, frictionless piston, so its oil
 //! side is at the gas pressure. The line carries q_l from the accumulator to the passive
-//! cylinder with a laminar–turbulent loss Δp = R_l q_l + R_t q_l|q_l|. The passive chamber
+//! cylinder; its oil has inertance L = ρ l/A_line and a laminar–turbulent loss, so
+//! L q̇_l = p_g − p_D − R_l q_l − R_t q_l|q_l| (a lumped hydraulic line). The passive chamber
 //! obeys (4.1): (V_D/β) ṗ_D = q_l − A_s q̇; the gas volume grows with the oil that leaves,
 //! V̇_g = q_l, and its temperature follows (4.21). The rod side of the passive cylinder is
 //! vented to tank, so the force on the block is A_s (p_D − p_t).
+//!
+//! The inertance matters numerically as well as physically: without it the chamber compliance
+//! behind the line resistance is a sub-millisecond time constant that an explicit integrator
+//! must resolve; with it the line is the accumulator's ordinary line resonance (tens of rad/s).
 
 use super::Fluid;
 use crate::gas::{AnyGas, GasModel};
@@ -29,6 +34,8 @@ pub struct PassiveUnit {
     pub line_laminar: f64,
     /// Turbulent line resistance R_t in Pa·s²/m⁶.
     pub line_turbulent: f64,
+    /// Line inertance L = ρ l/A in Pa·s²/m³.
+    pub line_inertance: f64,
     /// Passive piston and rod mass in kg.
     pub moving_mass_kg: f64,
 }
@@ -43,8 +50,8 @@ pub struct PassiveRates {
     pub dt_gas_k_s: f64,
     /// Gas pressure in Pa.
     pub gas_pressure_pa: f64,
-    /// Line flow towards the cylinder, m³/s.
-    pub line_flow_m3_s: f64,
+    /// Rate of the line flow towards the cylinder, m³/s².
+    pub dq_line_m3_s2: f64,
     /// Power lost in the line, W.
     pub line_power_w: f64,
     /// Heat flowing out of the gas to ambient, W.
@@ -54,27 +61,31 @@ pub struct PassiveRates {
 }
 
 impl PassiveUnit {
-    /// Line flow for a pressure drop `dp` (accumulator minus cylinder), m³/s.
+    /// Pressure loss of the line at flow `q` (towards the cylinder), Pa.
     #[inline]
-    pub fn line_flow(&self, dp: f64) -> f64 {
-        let (rl, rt) = (self.line_laminar, self.line_turbulent);
-        if rt <= 0.0 {
-            return dp / rl;
-        }
-        // R_t q² + R_l q − |Δp| = 0
-        let q = (-rl + (rl * rl + 4.0 * rt * dp.abs()).sqrt()) / (2.0 * rt);
-        q * dp.signum()
+    pub fn line_loss(&self, q: f64) -> f64 {
+        self.line_laminar * q + self.line_turbulent * q * q.abs()
     }
 
     /// Rates at block position q (m), speed q̇, chamber pressure p_D, gas volume V_g, gas
-    /// temperature T_g, with tank pressure p_t.
+    /// temperature T_g, line flow q_l, with tank pressure p_t.
     #[inline]
     #[allow(clippy::too_many_arguments)]
-    pub fn rates(&self, fluid: &Fluid, q: f64, qdot: f64, p_d: f64, v_g: f64, t_g: f64, p_t: f64) -> PassiveRates {
+    pub fn rates(
+        &self,
+        fluid: &Fluid,
+        q: f64,
+        qdot: f64,
+        p_d: f64,
+        v_g: f64,
+        t_g: f64,
+        ql: f64,
+        p_t: f64,
+    ) -> PassiveRates {
         let rho = self.gas_mass_kg / v_g;
         let (p_g, dpdt, cv) = self.gas.state(t_g, rho);
-        let dp = p_g - p_d;
-        let ql = self.line_flow(dp);
+        let loss = self.line_loss(ql);
+        let dql = (p_g - p_d - loss) / self.line_inertance;
         let v_d = (self.dead_volume_m3 + self.area_m2 * q).max(0.1 * self.dead_volume_m3);
         let net = ql - self.area_m2 * qdot; // (4.1)
         let (heat_in, dt) = if self.conductance_w_per_k.is_infinite() {
@@ -89,17 +100,19 @@ impl PassiveUnit {
             dv_gas_m3_s: ql,
             dt_gas_k_s: dt,
             gas_pressure_pa: p_g,
-            line_flow_m3_s: ql,
-            line_power_w: ql * dp,
+            dq_line_m3_s2: dql,
+            line_power_w: ql * loss,
             heat_loss_w: -heat_in,
             compression_power_w: (p_d - p_t) * net,
         }
     }
 
-    /// Gas internal energy plus the work against the tank pressure p_t on the vented side,
-    /// m·u + p_t V_g, J.
-    pub fn stored_energy_j(&self, v_g: f64, t_g: f64, p_t: f64) -> f64 {
-        self.gas_mass_kg * self.gas.internal_energy(t_g, self.gas_mass_kg / v_g) + p_t * v_g
+    /// Gas internal energy, the work against the tank pressure p_t on the vented side and the
+    /// kinetic energy of the line oil, m·u + p_t V_g + ½ L q_l², J.
+    pub fn stored_energy_j(&self, v_g: f64, t_g: f64, ql: f64, p_t: f64) -> f64 {
+        self.gas_mass_kg * self.gas.internal_energy(t_g, self.gas_mass_kg / v_g)
+            + p_t * v_g
+            + 0.5 * self.line_inertance * ql * ql
     }
 
     /// Passive force at position q with the gas following a quasi-static process from the
@@ -191,28 +204,33 @@ mod tests {
             dead_volume_m3: 0.005,
             line_laminar: 1e8,
             line_turbulent: 1e9,
+            line_inertance: 4.4e6,
             moving_mass_kg: 300.0,
         }
     }
 
     #[test]
-    fn line_flow_inverts_the_loss_law() {
+    fn line_flow_accelerates_with_the_pressure_difference_less_the_loss() {
         let u = unit(AnyGas::Ideal(Ideal::nitrogen()));
-        for dp in [-3e5, -10.0, 0.0, 50.0, 2e6] {
-            let q = u.line_flow(dp);
-            assert!((u.line_laminar * q + u.line_turbulent * q * q.abs() - dp).abs() < 1e-6 * dp.abs().max(1.0));
-        }
+        let f = Fluid { bulk_modulus_pa: 1.4e9, density_kg_m3: 870.0, air_release_pressure_pa: 3e5 };
+        let p_g = u.gas.pressure_pa(293.15, u.gas_mass_kg / 0.2);
+        let r = u.rates(&f, 1.5, 0.0, p_g - 1e5, 0.2, 293.15, 0.0, 1e5);
+        assert!((r.dq_line_m3_s2 - 1e5 / 4.4e6).abs() < 1e-9);
+        let q = 0.01;
+        let r = u.rates(&f, 1.5, 0.0, p_g, 0.2, 293.15, q, 1e5);
+        assert!((r.dq_line_m3_s2 + (1e8 * q + 1e9 * q * q) / 4.4e6).abs() < 1e-9);
+        assert!((r.line_power_w - q * (1e8 * q + 1e9 * q * q)).abs() < 1e-6);
     }
 
     #[test]
     fn at_rest_and_balanced_nothing_moves() {
         let u = unit(AnyGas::Bender(Bender::refit()));
         let f = Fluid { bulk_modulus_pa: 1.4e9, density_kg_m3: 870.0, air_release_pressure_pa: 3e5 };
-        let r = u.rates(&f, 1.5, 0.0, 200e5, 0.2, 293.15, 1e5);
-        assert!(r.line_flow_m3_s.abs() < 1e-12 && r.dp_chamber_pa_s.abs() < 1e-3 && r.dt_gas_k_s.abs() < 1e-9);
+        let r = u.rates(&f, 1.5, 0.0, 200e5, 0.2, 293.15, 0.0, 1e5);
+        assert!(r.dq_line_m3_s2.abs() < 1e-6 && r.dp_chamber_pa_s.abs() < 1e-3 && r.dt_gas_k_s.abs() < 1e-9);
         assert!((r.force_n - 0.0133 * (200e5 - 1e5)).abs() < 1e-6);
         // extending draws oil from the accumulator: the chamber pressure falls first
-        let r = u.rates(&f, 1.5, 0.1, 200e5, 0.2, 293.15, 1e5);
+        let r = u.rates(&f, 1.5, 0.1, 200e5, 0.2, 293.15, 0.0, 1e5);
         assert!(r.dp_chamber_pa_s < 0.0);
     }
 

@@ -442,6 +442,7 @@ pub fn passive_unit(d: &Design, a: &AccumulatorSpec, op: &OperatingPoint) -> Res
         dead_volume_m3: a.passive_dead_volume_l * 1e-3,
         line_laminar: 0.5 * dp / q,
         line_turbulent: 0.5 * dp / (q * q),
+        line_inertance: d.fluid.density_kg_m3 * a.line_length_m / (PI / 4.0 * (a.line_diameter_mm * 1e-3).powi(2)),
         moving_mass_kg: a.passive_moving_mass_kg,
     };
     Ok(Passive { unit, initial_pressure_pa: p_mid, initial_gas_volume_m3: v })

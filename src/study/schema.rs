@@ -393,6 +393,10 @@ params! {
         line_pressure_drop_bar: f64 ["bar"] = 2.0, check Positive;
         /// Flow at which `line_pressure_drop_bar` is given.
         line_rated_flow_lpm: f64 ["L/min"] = 1000.0, check Positive;
+        /// Length of the line (its oil inertance ρ l/A).
+        line_length_m: f64 ["m"] = 10.0, check Positive;
+        /// Inner diameter of the line.
+        line_diameter_mm: f64 ["mm"] = 50.0, check Positive;
     }
 }
 

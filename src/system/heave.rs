@@ -55,7 +55,9 @@ pub mod idx {
     pub const TG: usize = 22;
     pub const E_HEAT: usize = 23;
     pub const E_LINE: usize = 24;
-    pub const N: usize = 25;
+    /// Line flow from the accumulator to the passive cylinder.
+    pub const QL: usize = 25;
+    pub const N: usize = 26;
 }
 
 /// Which physical system this is (names the outputs).
@@ -184,7 +186,9 @@ impl<A: Actuator> HeaveSystem<A> {
                 + 0.5 * self.load_end_mass_kg * y[idx::VL].powi(2),
             elastic_j: self.span.elastic_energy_j(stretch) + self.actuator.end_stop(y[idx::Q], 0.0).energy_j,
             potential_j: self.top_mass_kg * self.cable_gravity_m_s2 * z_top + self.load_weight_n * y[idx::ZL],
-            gas_j: self.passive.map_or(0.0, |p| p.unit.stored_energy_j(y[idx::VG], y[idx::TG], self.tank_pa)),
+            gas_j: self
+                .passive
+                .map_or(0.0, |p| p.unit.stored_energy_j(y[idx::VG], y[idx::TG], y[idx::QL], self.tank_pa)),
         }
     }
 }
@@ -207,6 +211,7 @@ impl<A: Actuator> OdeSystem for HeaveSystem<A> {
         a[PD] = 1e2; // Pa
         a[VG] = 1e-9; // m³
         a[TG] = 1e-4; // K
+        a[QL] = 1e-7; // m³/s
         a[ZL] = 1e-6; // m
         a[VL] = 1e-6;
         a[XS] = 1e-6; // normalised spool
@@ -235,7 +240,7 @@ impl<A: Actuator> OdeSystem for HeaveSystem<A> {
         // controller (5.1–5.9)
         // passive cylinder and accumulator (4.1, 4.21)
         let pr = match &self.passive {
-            Some(p) => p.unit.rates(&self.fluid, q, qd, y[PD], y[VG], y[TG], pt),
+            Some(p) => p.unit.rates(&self.fluid, q, qd, y[PD], y[VG], y[TG], y[QL], pt),
             None => PassiveRates::default(),
         };
 
@@ -290,6 +295,7 @@ impl<A: Actuator> OdeSystem for HeaveSystem<A> {
         dy[TG] = pr.dt_gas_k_s;
         dy[E_HEAT] = pr.heat_loss_w;
         dy[E_LINE] = pr.line_power_w;
+        dy[QL] = pr.dq_line_m3_s2;
         dy[E_FRICTION] = fric * qd;
         dy[E_STOP] = stop.damping_power_w;
         dy[E_CABLE] = self.span.damping_power_w(stretch, stretch_rate);
