@@ -6,6 +6,7 @@
 mod common;
 use heavecomp::hydraulics::Actuator;
 use heavecomp::study::build::{self, AnyRig};
+use heavecomp::system::rig::Rig;
 use heavecomp::system::{Plant, run};
 use heavecomp::tasks::inspect::mode;
 
@@ -58,6 +59,18 @@ frequency_hz = {f}
     )
 }
 
+/// Runs a rig and returns the result with ω_h, ζ_h (3.19/3.29) and K_q/A of its actuator.
+fn run_rig<A: Actuator>(
+    p: &Rig<A>,
+    settings: &heavecomp::system::RunSettings,
+) -> (heavecomp::system::RunResult, f64, f64, f64) {
+    let y = p.initial_state();
+    let inertia = p.actuator.inertia() + p.load_inertia;
+    let m = mode(&p.actuator, &p.fluid, &p.valve, p.supply_pa, p.tank_pa, y[0], y[2], y[3], inertia, p.load_damping);
+    let kq = p.valve.flow_gain(p.supply_pa, p.tank_pa, 0.0);
+    (run(p, settings), m.omega_rad_s, m.damping_ratio, kq / p.actuator.displacement_1())
+}
+
 /// Measured x_p/x_v (per unit normalised spool opening) and the analytic (3.18) at `omega`,
 /// with ω_h and ζ_h of the rig.
 fn response(kind: &str, omega: f64) -> ((f64, f64), (f64, f64), f64, f64) {
@@ -65,40 +78,8 @@ fn response(kind: &str, omega: f64) -> ((f64, f64), (f64, f64), f64, f64) {
     let def = &s.rigs[0];
     let settings = build::run_settings(&s, s.simulation.duration_s);
     let (r, wh, zh, kq_over_a) = match build::rig(def) {
-        AnyRig::Cylinder(p) => {
-            let y = p.initial_state();
-            let m = mode(
-                &p.actuator,
-                &p.fluid,
-                &p.valve,
-                p.supply_pa,
-                p.tank_pa,
-                y[0],
-                y[2],
-                y[3],
-                p.actuator.inertia() + p.load_inertia,
-                p.load_damping,
-            );
-            let kq = p.valve.flow_gain(p.supply_pa, p.tank_pa, 0.0);
-            (run(&p, &settings), m.omega_rad_s, m.damping_ratio, kq / p.actuator.displacement_1())
-        }
-        AnyRig::Motor(p) => {
-            let y = p.initial_state();
-            let m = mode(
-                &p.actuator,
-                &p.fluid,
-                &p.valve,
-                p.supply_pa,
-                p.tank_pa,
-                y[0],
-                y[2],
-                y[3],
-                p.actuator.inertia() + p.load_inertia,
-                p.load_damping,
-            );
-            let kq = p.valve.flow_gain(p.supply_pa, p.tank_pa, 0.0);
-            (run(&p, &settings), m.omega_rad_s, m.damping_ratio, kq / p.actuator.displacement_1())
-        }
+        AnyRig::Cylinder(p) => run_rig(&p, &settings),
+        AnyRig::Motor(p) => run_rig(&p, &settings),
     };
     assert!(r.stable);
     let t = r.column("time_s");

@@ -369,7 +369,7 @@ params! {
     /// cylinder (chapter 4, figure 15; translational designs). The rod side is vented to tank.
     pub struct AccumulatorSpec / RawAccumulator ("design.accumulator") {
         /// `bender-refit` (default; fitted to Span et al. 2000), `bender-report` (table 4 as
-        /// printed, reads 4–5 % high at 350 bar) or `ideal`.
+        /// printed: it reads high, +4.99 % at 350 bar and 250 K against Span et al. 2000) or `ideal`.
         gas_model: String ["-"] = "bender-refit";
         /// Gas volume at mid-stroke V_N2 (the report's example: 5 × the swept volume).
         gas_volume_l: f64 ["L"], check Positive;
