@@ -103,3 +103,44 @@ pub fn friction(viscous: f64, coulomb: f64, coulomb_speed: f64, speed: f64) -> f
     let c = if coulomb > 0.0 { coulomb * (speed / coulomb_speed).tanh() } else { 0.0 };
     viscous * speed + c
 }
+
+/// The valve-controlled actuator at one state: valve flows (3.2), relief flows, chamber rates
+/// (3.10–3.11, 3.25) and the oil force (3.12, 3.26), shared by every system with a valve drive.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Drive {
+    pub flows: super::ValveFlows,
+    pub chambers: ChamberRates,
+    /// Force (N) or torque (N·m) of the oil on the actuator.
+    pub force: f64,
+    /// Power through the relief valves, W.
+    pub relief_power_w: f64,
+    /// Hydraulic power drawn from the supply, (p_s − p_t) q_P, W.
+    pub pump_power_w: f64,
+}
+
+/// Evaluates the valve drive of actuator `a` with normalised spool position `spool`.
+#[inline]
+#[allow(clippy::too_many_arguments)]
+pub fn drive<A: Actuator + ?Sized>(
+    a: &A,
+    fluid: &super::Fluid,
+    valve: &super::Valve,
+    relief: &super::Relief,
+    p_s: f64,
+    p_t: f64,
+    spool: f64,
+    q: f64,
+    qdot: f64,
+    p1: f64,
+    p2: f64,
+) -> Drive {
+    let flows = valve.flows(spool, p_s, p_t, p1, p2);
+    let (r1, r2) = (relief.flow(p1), relief.flow(p2));
+    Drive {
+        flows,
+        chambers: chamber_rates(a, fluid, q, qdot, p1, p2, p_t, flows.q_a - r1, flows.q_b - r2),
+        force: hydraulic_force(a, p1, p2, p_t),
+        relief_power_w: r1 * (p1 - p_t) + r2 * (p2 - p_t),
+        pump_power_w: (p_s - p_t) * flows.q_p,
+    }
+}

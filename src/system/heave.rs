@@ -20,7 +20,7 @@ use crate::control::{Controller, InverseValve, Measurements};
 use crate::crane::tip_table::TipTable;
 use crate::gas::GasModel;
 use crate::hydraulics::accumulator::{PassiveRates, PassiveUnit};
-use crate::hydraulics::actuator::{chamber_rates, hydraulic_force};
+use crate::hydraulics::actuator::drive;
 use crate::hydraulics::{Actuator, Fluid, Relief, Valve};
 use crate::mechanics::{CableSpan, Load};
 use crate::solver::OdeSystem;
@@ -259,12 +259,11 @@ impl<A: Actuator> OdeSystem for HeaveSystem<A> {
 
         // valve (3.2) and chambers (3.10–3.11, 3.25)
         let xsdd = self.valve.spool_acceleration(cmd.valve_v, y[XS], y[XSD]);
-        let f = self.valve.flows(y[XS], ps, pt, p1, p2);
-        let (r1, r2) = (self.relief.flow(p1), self.relief.flow(p2));
-        let ch = chamber_rates(&self.actuator, &self.fluid, q, qd, p1, p2, pt, f.q_a - r1, f.q_b - r2);
+        let dr = drive(&self.actuator, &self.fluid, &self.valve, &self.relief, ps, pt, y[XS], q, qd, p1, p2);
+        let (f, ch) = (dr.flows, dr.chambers);
 
         // actuator (3.12, 3.26)
-        let fh = hydraulic_force(&self.actuator, p1, p2, pt);
+        let fh = dr.force;
         let fric = self.actuator.friction(qd);
         let stop = self.actuator.end_stop(q, qd);
         // the actuator carries the tension, and the upper half's weight and tip-driven inertia
@@ -285,10 +284,10 @@ impl<A: Actuator> OdeSystem for HeaveSystem<A> {
         dy[XS] = y[XSD];
         dy[XSD] = xsdd;
         dy[W] = dw;
-        dy[E_PUMP] = (ps - pt) * f.q_p;
+        dy[E_PUMP] = dr.pump_power_w;
         dy[E_THROTTLE] = f.throttle_power_w;
         dy[E_LEAK] = ch.leakage_power_w;
-        dy[E_RELIEF] = r1 * (p1 - pt) + r2 * (p2 - pt);
+        dy[E_RELIEF] = dr.relief_power_w;
         dy[E_COMPRESS] = ch.compression_power_w + pr.compression_power_w;
         dy[PD] = pr.dp_chamber_pa_s;
         dy[VG] = pr.dv_gas_m3_s;
