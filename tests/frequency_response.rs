@@ -66,8 +66,9 @@ fn run_rig<A: Actuator>(
 ) -> (heavecomp::system::RunResult, f64, f64, f64) {
     let y = p.initial_state();
     let inertia = p.actuator.inertia() + p.load_inertia;
-    let m = mode(&p.actuator, &p.fluid, &p.valve, p.supply_pa, p.tank_pa, y[0], y[2], y[3], inertia, p.load_damping);
-    let kq = p.valve.flow_gain(p.supply_pa, p.tank_pa, 0.0);
+    let u = &p.power;
+    let m = mode(&p.actuator, &u.fluid, &u.valve, u.supply_pa, u.tank_pa, y[0], y[2], y[3], inertia, p.load_damping);
+    let kq = u.valve.flow_gain(u.supply_pa, u.tank_pa, 0.0);
     (run(p, settings), m.omega_rad_s, m.damping_ratio, kq / p.actuator.displacement_1())
 }
 

@@ -6,6 +6,7 @@ pub mod cylinder;
 pub mod fluid;
 pub mod motor;
 pub mod orifice;
+pub mod power;
 pub mod relief;
 pub mod valve;
 
@@ -13,5 +14,6 @@ pub use actuator::{Actuator, EndStop};
 pub use cylinder::Cylinder;
 pub use fluid::Fluid;
 pub use motor::Motor;
+pub use power::PowerUnit;
 pub use relief::Relief;
 pub use valve::{Valve, ValveFlows};

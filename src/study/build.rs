@@ -6,7 +6,7 @@ use crate::control::{Controller, InverseValve, TensionFeedback};
 use crate::crane::{Crane, tip_table::TipTable};
 use crate::gas::{AnyGas, GasModel};
 use crate::hydraulics::accumulator::{PassiveUnit, balancing_pressure_pa};
-use crate::hydraulics::{Cylinder, Fluid, Motor, Relief, Valve};
+use crate::hydraulics::{Cylinder, Fluid, Motor, PowerUnit, Relief, Valve};
 use crate::mechanics::{Cable, CableSpan, Drum, DrumState, GRAVITY_M_S2, Load};
 use crate::sea::{Calm, Harmonics, SpectralSea, Spectrum, VesselMotion};
 use crate::system::heave::Passive;
@@ -47,6 +47,19 @@ pub fn valve(v: &ValveSpec, fluid: &Fluid) -> Valve {
         spool_damping: v.spool_damping_ratio,
         transition_pa: v.laminar_transition_bar * 1e5,
         supply_check_valve: v.supply_check_valve,
+    }
+}
+
+/// The power unit: supply and tank pressure, pump efficiency, oil, valve, relief valves.
+pub fn power_unit(supply: &SupplySpec, f: &FluidSpec, v: &ValveSpec) -> PowerUnit {
+    let fl = fluid(f);
+    PowerUnit {
+        valve: valve(v, &fl),
+        fluid: fl,
+        supply_pa: supply.supply_pressure_bar * 1e5,
+        tank_pa: supply.tank_pressure_bar * 1e5,
+        pump_efficiency: supply.pump_efficiency,
+        relief: relief(supply),
     }
 }
 
@@ -370,12 +383,18 @@ fn assemble<A: crate::hydraulics::Actuator>(
     tip: Arc<TipTable>,
     extra_inertia: f64,
 ) -> HeaveSystem<A> {
-    let fl = fluid(&d.fluid);
-    let va = valve(&d.valve, &fl);
-    let (ps, pt) = (d.supply.supply_pressure_bar * 1e5, d.supply.tank_pressure_bar * 1e5);
+    let power = power_unit(&d.supply, &d.fluid, &d.valve);
+    let (ps, pt) = (power.supply_pa, power.tank_pa);
     let (a1, a2) = (actuator.displacement_1(), actuator.displacement_2());
-    let mut inverse =
-        InverseValve::new(va.flow_coefficient, a1, a2, ps, pt, op.static_force, d.controller.volumetric_efficiency);
+    let mut inverse = InverseValve::new(
+        power.valve.flow_coefficient,
+        a1,
+        a2,
+        ps,
+        pt,
+        op.static_force,
+        d.controller.volumetric_efficiency,
+    );
     if d.controller.leakage_compensation {
         // static leakage out of chamber 1 at the initial pressures (3.10)
         let (p1, p2) = InverseValve::centred_pressures(a1, a2, ps, pt, op.static_force);
@@ -392,12 +411,7 @@ fn assemble<A: crate::hydraulics::Actuator>(
     HeaveSystem {
         kind,
         actuator,
-        valve: va,
-        fluid: fl,
-        supply_pa: ps,
-        tank_pa: pt,
-        pump_efficiency: d.supply.pump_efficiency,
-        relief: relief(&d.supply),
+        power,
         controller: controller(&d.controller),
         inverse,
         ratio: op.ratio,
@@ -495,9 +509,8 @@ fn signal(c: &RigControlSpec) -> Signal {
 
 /// The rig `r`.
 pub fn rig(r: &RigDef) -> AnyRig {
-    let fl = fluid(&r.fluid);
-    let va = valve(&r.valve, &fl);
-    let (ps, pt) = (r.supply.supply_pressure_bar * 1e5, r.supply.tank_pressure_bar * 1e5);
+    let power = power_unit(&r.supply, &r.fluid, &r.valve);
+    let (ps, pt) = (power.supply_pa, power.tank_pa);
     let s = signal(&r.control);
     let control = match r.control.mode {
         RigMode::OpenLoop => RigControl::OpenLoop(s),
@@ -514,12 +527,7 @@ pub fn rig(r: &RigDef) -> AnyRig {
             };
             Rig {
                 actuator: act,
-                valve: va,
-                fluid: fl,
-                supply_pa: ps,
-                tank_pa: pt,
-                pump_efficiency: r.supply.pump_efficiency,
-                relief: relief(&r.supply),
+                power,
                 load_inertia: $inertia,
                 load_damping: $damp,
                 load_stiffness: $stiff,

@@ -20,8 +20,7 @@ use crate::control::{Controller, InverseValve, Measurements};
 use crate::crane::tip_table::TipTable;
 use crate::gas::GasModel;
 use crate::hydraulics::accumulator::{PassiveRates, PassiveUnit};
-use crate::hydraulics::actuator::drive;
-use crate::hydraulics::{Actuator, Fluid, Relief, Valve};
+use crate::hydraulics::{Actuator, PowerUnit};
 use crate::mechanics::{CableSpan, Load};
 use crate::solver::OdeSystem;
 use serde_json::{Map, Value, json};
@@ -72,15 +71,8 @@ pub enum SystemKind {
 pub struct HeaveSystem<A: Actuator> {
     pub kind: SystemKind,
     pub actuator: A,
-    pub valve: Valve,
-    pub fluid: Fluid,
-    /// Supply pressure (absolute) in Pa.
-    pub supply_pa: f64,
-    /// Tank pressure (absolute) in Pa.
-    pub tank_pa: f64,
-    /// Pump overall efficiency η (shaft power = (p_s − p_t) q_P / η).
-    pub pump_efficiency: f64,
-    pub relief: Relief,
+    /// Supply, oil, valve and relief valves.
+    pub power: PowerUnit,
     pub controller: Controller,
     pub inverse: InverseValve,
     /// Cable metres per actuator unit, i (5.5).
@@ -161,7 +153,7 @@ impl<A: Actuator> HeaveSystem<A> {
 
     /// Static force of the passive unit at the start, N.
     pub fn static_passive_force(&self) -> f64 {
-        self.passive.map_or(0.0, |p| p.unit.area_m2 * (p.initial_pressure_pa - self.tank_pa))
+        self.passive.map_or(0.0, |p| p.unit.area_m2 * (p.initial_pressure_pa - self.power.tank_pa))
     }
 
     /// Static force (N or N·m) the active actuator holds: the load less the passive unit's share.
@@ -188,7 +180,7 @@ impl<A: Actuator> HeaveSystem<A> {
             potential_j: self.top_mass_kg * self.cable_gravity_m_s2 * z_top + self.load_weight_n * y[idx::ZL],
             gas_j: self
                 .passive
-                .map_or(0.0, |p| p.unit.stored_energy_j(y[idx::VG], y[idx::TG], y[idx::QL], self.tank_pa)),
+                .map_or(0.0, |p| p.unit.stored_energy_j(y[idx::VG], y[idx::TG], y[idx::QL], self.power.tank_pa)),
         }
     }
 }
@@ -227,7 +219,7 @@ impl<A: Actuator> OdeSystem for HeaveSystem<A> {
         let (q, qd, p1, p2) = (y[Q], y[QD], y[P1], y[P2]);
         let (zl, vl) = (y[ZL], y[VL]);
         let i = self.ratio;
-        let (ps, pt) = (self.supply_pa, self.tank_pa);
+        let pt = self.power.tank_pa;
         let dq = q - self.q0;
 
         // cable and load (2.1–2.8)
@@ -240,7 +232,7 @@ impl<A: Actuator> OdeSystem for HeaveSystem<A> {
         // controller (5.1–5.9)
         // passive cylinder and accumulator (4.1, 4.21)
         let pr = match &self.passive {
-            Some(p) => p.unit.rates(&self.fluid, q, qd, y[PD], y[VG], y[TG], y[QL], pt),
+            Some(p) => p.unit.rates(&self.power.fluid, q, qd, y[PD], y[VG], y[TG], y[QL], pt),
             None => PassiveRates::default(),
         };
 
@@ -258,8 +250,8 @@ impl<A: Actuator> OdeSystem for HeaveSystem<A> {
         let cmd = self.controller.command(&meas, i, &self.inverse);
 
         // valve (3.2) and chambers (3.10–3.11, 3.25)
-        let xsdd = self.valve.spool_acceleration(cmd.valve_v, y[XS], y[XSD]);
-        let dr = drive(&self.actuator, &self.fluid, &self.valve, &self.relief, ps, pt, y[XS], q, qd, p1, p2);
+        let xsdd = self.power.valve.spool_acceleration(cmd.valve_v, y[XS], y[XSD]);
+        let dr = self.power.drive(&self.actuator, y[XS], q, qd, p1, p2);
         let (f, ch) = (dr.flows, dr.chambers);
 
         // actuator (3.12, 3.26)
@@ -362,8 +354,7 @@ impl<A: Actuator> Plant for HeaveSystem<A> {
         st.pressure.add(y[idx::P1].min(y[idx::P2]), 0.0);
         st.position.add(y[idx::Q], dt);
         st.pump_flow_max = st.pump_flow_max.max(p.pump_flow_m3_s);
-        st.pump_power_max =
-            st.pump_power_max.max((self.supply_pa - self.tank_pa) * p.pump_flow_m3_s / self.pump_efficiency);
+        st.pump_power_max = st.pump_power_max.max(self.power.shaft_power_w(p.pump_flow_m3_s));
         st.q1_max = st.q1_max.max(p.q1_m3_s.abs());
         st.q2_max = st.q2_max.max(p.q2_m3_s.abs());
         if p.valve_v.abs() >= 10.0 {
@@ -387,7 +378,7 @@ impl<A: Actuator> Plant for HeaveSystem<A> {
                 st.gas_range_message.get_or_insert(e);
             }
         }
-        if y[idx::P1].max(y[idx::P2]) > self.relief.set_pressure_pa {
+        if y[idx::P1].max(y[idx::P2]) > self.power.relief.set_pressure_pa {
             st.relief_s += dt;
         }
         st.duration_s += dt;
@@ -464,8 +455,13 @@ impl<A: Actuator> Plant for HeaveSystem<A> {
     fn initial_state(&self) -> [f64; idx::N] {
         let mut y = [0.0; idx::N];
         let (a1, a2) = (self.actuator.displacement_1(), self.actuator.displacement_2());
-        let (p1, p2) =
-            InverseValve::centred_pressures(a1, a2, self.supply_pa, self.tank_pa, self.static_actuator_force());
+        let (p1, p2) = InverseValve::centred_pressures(
+            a1,
+            a2,
+            self.power.supply_pa,
+            self.power.tank_pa,
+            self.static_actuator_force(),
+        );
         y[idx::Q] = self.q0;
         y[idx::P1] = p1;
         y[idx::P2] = p2;
@@ -522,7 +518,7 @@ impl<A: Actuator> Plant for HeaveSystem<A> {
             p.q1_m3_s * 6e4,
             p.q2_m3_s * 6e4,
             p.valve_v,
-            (self.supply_pa - self.tank_pa) * p.pump_flow_m3_s / self.pump_efficiency * 1e-3,
+            self.power.shaft_power_w(p.pump_flow_m3_s) * 1e-3,
         ]);
         if self.passive.is_some() {
             out.extend_from_slice(&[p.gas_pressure_pa * 1e-5, y[idx::TG], p.passive_force_n * 1e-3]);
@@ -557,7 +553,7 @@ impl<A: Actuator> Plant for HeaveSystem<A> {
         let (s0, s1) = (self.stored(t0, y0), self.stored(t1, y1));
         EnergyBreakdown {
             pump_hydraulic_j: d(E_PUMP),
-            pump_shaft_j: d(E_PUMP) / self.pump_efficiency,
+            pump_shaft_j: d(E_PUMP) / self.power.pump_efficiency,
             vessel_work_j: d(E_VESSEL),
             valve_throttling_j: d(E_THROTTLE),
             leakage_j: d(E_LEAK),

@@ -7,8 +7,7 @@ use super::energy::EnergyBreakdown;
 use super::stats::MinMaxRms;
 use super::{Plant, StepCheck};
 use crate::control::InverseValve;
-use crate::hydraulics::actuator::drive;
-use crate::hydraulics::{Actuator, Fluid, Relief, Valve};
+use crate::hydraulics::{Actuator, PowerUnit};
 use crate::solver::OdeSystem;
 use serde_json::{Map, Value, json};
 use std::f64::consts::TAU;
@@ -100,12 +99,8 @@ pub mod idx {
 #[derive(Debug, Clone)]
 pub struct Rig<A: Actuator> {
     pub actuator: A,
-    pub valve: Valve,
-    pub fluid: Fluid,
-    pub supply_pa: f64,
-    pub tank_pa: f64,
-    pub pump_efficiency: f64,
-    pub relief: Relief,
+    /// Supply, oil, valve and relief valves.
+    pub power: PowerUnit,
     /// Load inertia added to the actuator's own (kg or kg·m²).
     pub load_inertia: f64,
     /// Load viscous damping (N·s/m or N·m·s/rad).
@@ -199,10 +194,9 @@ impl<A: Actuator> OdeSystem for Rig<A> {
     fn derivatives(&self, t: f64, y: &[f64; idx::N], dy: &mut [f64; idx::N], probe: Option<&mut RigProbe>) {
         use idx::*;
         let (q, qd, p1, p2) = (y[Q], y[QD], y[P1], y[P2]);
-        let (ps, pt) = (self.supply_pa, self.tank_pa);
         let (u, reference) = self.command(t, q, qd);
         let u = u.clamp(-10.0, 10.0);
-        let dr = drive(&self.actuator, &self.fluid, &self.valve, &self.relief, ps, pt, y[XS], q, qd, p1, p2);
+        let dr = self.power.drive(&self.actuator, y[XS], q, qd, p1, p2);
         let (f, ch) = (dr.flows, dr.chambers);
         let fh = dr.force;
         let fric = self.actuator.friction(qd) + self.load_damping * qd;
@@ -214,7 +208,7 @@ impl<A: Actuator> OdeSystem for Rig<A> {
         dy[P1] = ch.dp1_pa_s;
         dy[P2] = ch.dp2_pa_s;
         dy[XS] = y[XSD];
-        dy[XSD] = self.valve.spool_acceleration(u, y[XS], y[XSD]);
+        dy[XSD] = self.power.valve.spool_acceleration(u, y[XS], y[XSD]);
         dy[E_PUMP] = dr.pump_power_w;
         dy[E_THROTTLE] = f.throttle_power_w;
         dy[E_LEAK] = ch.leakage_power_w;
@@ -295,7 +289,7 @@ impl<A: Actuator> Plant for Rig<A> {
             p.q2_m3_s * 6e4,
             p.valve_v,
             y[idx::XS].clamp(-1.0, 1.0),
-            (self.supply_pa - self.tank_pa) * p.pump_flow_m3_s / self.pump_efficiency * 1e-3,
+            self.power.shaft_power_w(p.pump_flow_m3_s) * 1e-3,
         ]);
     }
 
@@ -316,7 +310,7 @@ impl<A: Actuator> Plant for Rig<A> {
         let pot = |y: &[f64; N]| self.load_force * (y[Q] - self.q0());
         EnergyBreakdown {
             pump_hydraulic_j: d(E_PUMP),
-            pump_shaft_j: d(E_PUMP) / self.pump_efficiency,
+            pump_shaft_j: d(E_PUMP) / self.power.pump_efficiency,
             valve_throttling_j: d(E_THROTTLE),
             leakage_j: d(E_LEAK),
             relief_j: d(E_RELIEF),

@@ -32,10 +32,10 @@ pub fn hydraulic_mode<A: Actuator>(sys: &HeaveSystem<A>) -> HydraulicMode {
     let a = &sys.actuator;
     mode(
         a,
-        &sys.fluid,
-        &sys.valve,
-        sys.supply_pa,
-        sys.tank_pa,
+        &sys.power.fluid,
+        &sys.power.valve,
+        sys.power.supply_pa,
+        sys.power.tank_pa,
         q,
         p1,
         p2,
@@ -99,7 +99,7 @@ fn entry<A: Actuator>(d: &Design, c: &Case, op: &OperatingPoint, sys: &HeaveSyst
         "hydraulic_damping_ratio": m.damping_ratio,
         "stability_limit_per_s": 2.0 * m.damping_ratio * m.omega_rad_s,
         "loop_gain_per_s": k_v,
-        "valve_flow_coefficient_m3_s_sqrt_pa": sys.valve.flow_coefficient,
+        "valve_flow_coefficient_m3_s_sqrt_pa": sys.power.valve.flow_coefficient,
         "max_cable_speed_full_opening_m_s": sys.ratio / sys.inverse.opening_per_velocity_pos.max(sys.inverse.opening_per_velocity_neg),
     });
     let o = v.as_object_mut().unwrap();

@@ -1,0 +1,57 @@
+//! The hydraulic power unit of a valve drive: constant-pressure supply, tank, pump efficiency,
+//! oil, the four-way valve and the relief valves, shared by every valve-driven system.
+
+use super::actuator::{Actuator, ChamberRates, chamber_rates, hydraulic_force};
+use super::{Fluid, Relief, Valve, ValveFlows};
+
+/// Supply, oil, valve and relief valves of one drive.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PowerUnit {
+    pub valve: Valve,
+    pub fluid: Fluid,
+    /// Supply pressure (absolute) in Pa.
+    pub supply_pa: f64,
+    /// Tank pressure (absolute) in Pa.
+    pub tank_pa: f64,
+    /// Pump overall efficiency η (shaft power = (p_s − p_t) q_P / η).
+    pub pump_efficiency: f64,
+    pub relief: Relief,
+}
+
+/// The valve-controlled actuator at one state: valve flows (3.2), relief flows, chamber rates
+/// (3.10–3.11, 3.25) and the oil force (3.12, 3.26).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Drive {
+    pub flows: ValveFlows,
+    pub chambers: ChamberRates,
+    /// Force (N) or torque (N·m) of the oil on the actuator.
+    pub force: f64,
+    /// Power through the relief valves, W.
+    pub relief_power_w: f64,
+    /// Hydraulic power drawn from the supply, (p_s − p_t) q_P, W.
+    pub pump_power_w: f64,
+}
+
+impl PowerUnit {
+    /// Evaluates the drive of actuator `a` with normalised spool position `spool`.
+    #[inline]
+    #[allow(clippy::too_many_arguments)]
+    pub fn drive<A: Actuator + ?Sized>(&self, a: &A, spool: f64, q: f64, qdot: f64, p1: f64, p2: f64) -> Drive {
+        let (p_s, p_t) = (self.supply_pa, self.tank_pa);
+        let flows = self.valve.flows(spool, p_s, p_t, p1, p2);
+        let (r1, r2) = (self.relief.flow(p1), self.relief.flow(p2));
+        Drive {
+            flows,
+            chambers: chamber_rates(a, &self.fluid, q, qdot, p1, p2, p_t, flows.q_a - r1, flows.q_b - r2),
+            force: hydraulic_force(a, p1, p2, p_t),
+            relief_power_w: r1 * (p1 - p_t) + r2 * (p2 - p_t),
+            pump_power_w: (p_s - p_t) * flows.q_p,
+        }
+    }
+
+    /// Pump shaft power in W for pump flow `q_p` m³/s.
+    #[inline]
+    pub fn shaft_power_w(&self, q_p: f64) -> f64 {
+        (self.supply_pa - self.tank_pa) * q_p / self.pump_efficiency
+    }
+}
