@@ -1,7 +1,8 @@
 //! heavecomp: design, sizing and time-domain simulation of offshore hydraulic heave compensation.
 //!
 //! Layers, from the bottom: [`solver`] (integration, no physics), the components ([`sea`],
-//! [`crane`], [`mechanics`], [`hydraulics`], [`control`]), the assembled [`system`]s, and the
+//! [`crane`], [`mechanics`], [`hydraulics`], [`control`]), the assembled [`system`]s, the static
+//! [`sizing`], and the
 //! [`study`] files with their [`output`]s.
 
 pub mod control;
@@ -11,6 +12,7 @@ pub mod hydraulics;
 pub mod mechanics;
 pub mod output;
 pub mod sea;
+pub mod sizing;
 pub mod solver;
 pub mod study;
 pub mod system;

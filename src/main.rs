@@ -38,6 +38,16 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Size every design with a [design.sizing] table: a table per design, sizing.json and
+    /// sized_study.toml (default output: reports/<study file stem>/).
+    Size {
+        study: PathBuf,
+        /// Print sizing.json to stdout instead of the tables.
+        #[arg(long)]
+        json: bool,
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Print a wave spectrum as CSV: omega_rad_s,s_m2s_per_rad.
     Spectrum {
         #[arg(long, value_enum)]
@@ -119,6 +129,20 @@ fn real_main() -> Result<(), String> {
             let s = heavecomp::study::load(&study).map_err(|e| e.to_string())?;
             let v = inspect::inspect(&s)?;
             println!("{}", serde_json::to_string_pretty(&v).map_err(|e| e.to_string())?);
+        }
+        Command::Size { study, json, out } => {
+            let s = heavecomp::study::load(&study).map_err(|e| e.to_string())?;
+            let out = out.unwrap_or_else(|| default_out(&study, &s.stem));
+            let sized = heavecomp::sizing::size_study(&s)?;
+            let lines = tasks::size::write(&out, &s, &sized)?;
+            if json {
+                print!("{}", String::from_utf8_lossy(&heavecomp::output::json_bytes(&tasks::size::to_json(&sized))));
+            } else {
+                print!("{}", tasks::size::report_text(&sized));
+                for l in lines {
+                    eprintln!("{l}");
+                }
+            }
         }
         Command::Spectrum { kind, hs_m, tp_s, gamma, omega_rad_s } => {
             if !(hs_m > 0.0 && tp_s > 0.0 && hs_m.is_finite() && tp_s.is_finite()) {

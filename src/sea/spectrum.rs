@@ -56,12 +56,19 @@ impl Spectrum {
 
     /// Zeroth spectral moment m0 = ∫S dω in m² over [lo, hi] (composite Simpson, 4000 panels).
     pub fn moment0_m2(&self, lo: f64, hi: f64) -> f64 {
+        self.moment(0, lo, hi)
+    }
+
+    /// Spectral moment m_k = ∫ω^k S dω over [lo, hi] (m²·s⁻ᵏ; composite Simpson, 4000 panels).
+    /// m2 and m4 are the variances of heave velocity and acceleration.
+    pub fn moment(&self, k: i32, lo: f64, hi: f64) -> f64 {
         let n = 4000;
         let h = (hi - lo) / n as f64;
-        let mut s = self.density(lo) + self.density(hi);
+        let f = |w: f64| w.powi(k) * self.density(w);
+        let mut s = f(lo) + f(hi);
         for i in 1..n {
             let w = if i % 2 == 1 { 4.0 } else { 2.0 };
-            s += w * self.density(lo + i as f64 * h);
+            s += w * f(lo + i as f64 * h);
         }
         s * h / 3.0
     }

@@ -171,10 +171,24 @@ pub struct OperatingPoint {
 
 /// The operating point; Err when the case does not fit the design (depth beyond the cable on
 /// the drum, too many layers).
-pub fn operating_point(d: &Design, c: &Case) -> Result<OperatingPoint, String> {
+/// What a load case hangs on the crane tip, independent of the design.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CaseStatics {
+    pub cable: Cable,
+    pub span: CableSpan,
+    pub load: Load,
+    /// Half the paid-out cable mass (2.7, n = 2), kg.
+    pub half_cable_kg: f64,
+    /// Gravity less buoyancy on the cable material, m/s².
+    pub cable_gravity_m_s2: f64,
+    /// Static tension at the tip: submerged load plus the lower cable half, N.
+    pub static_tension_n: f64,
+}
+
+/// The case's cable span, load and static tension (2.6–2.7).
+pub fn case_statics(c: &Case) -> CaseStatics {
     let cab = cable(&c.cable);
-    let depth = c.spec.depth_m;
-    let span = cab.span(depth);
+    let span = cab.span(c.spec.depth_m);
     let water = 1025.0;
     let l = &c.load;
     let load = Load {
@@ -187,6 +201,20 @@ pub fn operating_point(d: &Design, c: &Case) -> Result<OperatingPoint, String> {
     };
     let cable_gravity = GRAVITY_M_S2 * (1.0 - water / cab.material_density_kg_m3);
     let half = 0.5 * span.mass_kg; // (2.7), n = 2
+    CaseStatics {
+        cable: cab,
+        span,
+        load,
+        half_cable_kg: half,
+        cable_gravity_m_s2: cable_gravity,
+        static_tension_n: load.submerged_weight_n() + half * cable_gravity,
+    }
+}
+
+pub fn operating_point(d: &Design, c: &Case) -> Result<OperatingPoint, String> {
+    let CaseStatics { cable: cab, span, load, half_cable_kg: half, cable_gravity_m_s2: cable_gravity, .. } =
+        case_statics(c);
+    let depth = c.spec.depth_m;
     let load_weight = load.submerged_weight_n() + half * cable_gravity;
     let static_tension = load_weight;
     let top_moves = c.cable.top_half_mass == TopHalfMass::MovesWithCable;

@@ -154,3 +154,39 @@ pub fn check_rig_load(p: &str, cylinder: bool, l: &RawRigLoad, errs: &mut Vec<Ke
         }
     }
 }
+
+/// Pairs and ordering in `[design.sizing]`.
+pub fn check_sizing(p: &str, s: &SizingSpec, errs: &mut Vec<KeyError>) {
+    for (k, v) in
+        [("bore_range_mm", &s.bore_range_mm), ("displacement_range_l_per_rad", &s.displacement_range_l_per_rad)]
+    {
+        if let Some(r) = v
+            && (r.len() != 2 || r[0] >= r[1])
+        {
+            errs.push(KeyError::new(format!("{p}.{k}"), "needs [min, max] with min < max"));
+        }
+    }
+    if let (Some(lo), Some(hi)) = (s.min_supply_pressure_bar, s.max_supply_pressure_bar)
+        && lo >= hi
+    {
+        errs.push(KeyError::new(format!("{p}.max_supply_pressure_bar"), "must be above min_supply_pressure_bar"));
+    }
+    if s.min_supply_pressure_bar.is_some() != s.max_supply_pressure_bar.is_some() {
+        errs.push(KeyError::new(
+            format!("{p}.max_supply_pressure_bar"),
+            "give both min_supply_pressure_bar and max_supply_pressure_bar (a free supply pressure), or neither (p_s fixed)",
+        ));
+    }
+    for (k, v) in [
+        ("catalogue_bores_mm", &s.catalogue_bores_mm),
+        ("catalogue_rods_mm", &s.catalogue_rods_mm),
+        ("catalogue_displacements_l_per_rad", &s.catalogue_displacements_l_per_rad),
+        ("catalogue_valve_flows_lpm", &s.catalogue_valve_flows_lpm),
+    ] {
+        if let Some(c) = v
+            && (c.is_empty() || c.windows(2).any(|w| w[0] >= w[1]))
+        {
+            errs.push(KeyError::new(format!("{p}.{k}"), "needs at least one size, in increasing order"));
+        }
+    }
+}

@@ -45,6 +45,8 @@ pub struct Design {
     pub drum: Option<DrumSpec>,
     pub accumulator: Option<AccumulatorSpec>,
     pub controller: ControllerSpec,
+    /// How the design is sized (`heavecomp size`).
+    pub sizing: Option<SizingSpec>,
 }
 
 /// A resolved load case.
@@ -78,6 +80,8 @@ pub struct Study {
     pub simulation: Simulation,
     pub sea: Option<Sea>,
     pub crane: CraneSpec,
+    /// Design requirements from the sea for sizing.
+    pub requirements: Requirements,
     pub designs: Vec<Design>,
     pub cases: Vec<Case>,
     pub rigs: Vec<RigDef>,
@@ -90,6 +94,15 @@ pub fn load(path: &Path) -> Result<Study, StudyError> {
     let fail = |key: &str, msg: String| StudyError { file: path.to_path_buf(), errors: vec![KeyError::new(key, msg)] };
     let text = std::fs::read_to_string(path).map_err(|e| fail("", format!("cannot read study file: {e}")))?;
     parse(path, &text)
+}
+
+/// The study file as a TOML table with `based_on` entries merged (what `parse` deserialises).
+pub fn merged_document(path: &Path) -> Result<toml::Table, StudyError> {
+    let fail = |msg: String| StudyError { file: path.to_path_buf(), errors: vec![KeyError::new("", msg)] };
+    let text = std::fs::read_to_string(path).map_err(|e| fail(format!("cannot read study file: {e}")))?;
+    let mut doc: toml::Table = toml::from_str(&text).map_err(|e| fail(format!("not valid TOML: {e}")))?;
+    super::merge::merge_based_on(&mut doc).map_err(|e| StudyError { file: path.to_path_buf(), errors: vec![e] })?;
+    Ok(doc)
 }
 
 /// Parses and checks study text; `path` names the file in errors and anchors relative paths.
@@ -180,6 +193,7 @@ fn resolve(path: &Path, raw: &RawStudy, errs: &mut Vec<KeyError>) -> Option<Stud
     let crane = defaulted(&raw.crane, "crane", errs);
     let sea = optional(&raw.sea, "sea", errs);
     let study_cable = optional(&raw.cable, "cable", errs);
+    let requirements = defaulted(&raw.sizing, "sizing", errs);
 
     let mut designs = Vec::new();
     for (i, d) in raw.design.iter().enumerate() {
@@ -189,6 +203,10 @@ fn resolve(path: &Path, raw: &RawStudy, errs: &mut Vec<KeyError>) -> Option<Stud
         let controller = required(&d.controller, &format!("{p}.controller"), errs);
         let drum = optional(&d.drum, &format!("{p}.drum"), errs);
         let accumulator = optional(&d.accumulator, &format!("{p}.accumulator"), errs);
+        let sizing = optional(&d.sizing, &format!("{p}.sizing"), errs);
+        if let Some(s) = &sizing {
+            check_sizing(&format!("{p}.sizing"), s, errs);
+        }
         if let Some(a) = &accumulator
             && let Err(e) = crate::gas::AnyGas::by_name(&a.gas_model)
         {
@@ -219,6 +237,7 @@ fn resolve(path: &Path, raw: &RawStudy, errs: &mut Vec<KeyError>) -> Option<Stud
                 drum,
                 accumulator,
                 controller,
+                sizing,
             });
         }
     }
@@ -351,6 +370,7 @@ fn resolve(path: &Path, raw: &RawStudy, errs: &mut Vec<KeyError>) -> Option<Stud
         simulation: simulation?,
         sea,
         crane: crane?,
+        requirements: requirements?,
         designs,
         cases,
         rigs,

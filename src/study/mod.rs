@@ -6,8 +6,9 @@ pub mod load;
 mod merge;
 pub mod params;
 pub mod schema;
+pub mod schema_sizing;
 
-pub use load::{Case, Design, RigDef, Study, StudyError, load, parse};
+pub use load::{Case, Design, RigDef, Study, StudyError, load, merged_document, parse};
 
 /// The study-file reference (Markdown), generated from the parameter declarations; it is
 /// `docs/study-reference.md` (regenerate with `heavecomp reference > docs/study-reference.md`).

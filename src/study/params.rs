@@ -70,6 +70,12 @@ impl Checkable for Vec<f64> {
     }
 }
 
+impl Checkable for Option<Vec<f64>> {
+    fn check(&self, c: Check) -> Result<(), String> {
+        self.as_ref().map_or(Ok(()), |v| v.check(c))
+    }
+}
+
 /// A raw table that resolves into checked values.
 pub trait Resolve: Default {
     type Resolved;

@@ -2,6 +2,7 @@
 //! ranges. Cross-table rules live in `validate`.
 
 use super::params::Check::*;
+pub use super::schema_sizing::*;
 use crate::params;
 use serde::{Deserialize, Serialize};
 
@@ -100,6 +101,8 @@ pub enum IntegratorKind {
 pub enum Task {
     Simulate,
     Inspect,
+    /// Static and convex sizing of every design with a `[design.sizing]` table.
+    Size,
 }
 
 params! {
@@ -109,7 +112,7 @@ params! {
         name: String ["-"];
         /// What the study is for, and where its numbers come from.
         description: String ["-"] = "";
-        /// Tasks run by `heavecomp run`: `simulate`, `inspect`.
+        /// Tasks run by `heavecomp run`: `simulate`, `inspect`, `size`.
         tasks: Vec<Task> ["-"] = vec![Task::Simulate, Task::Inspect];
     }
 }
@@ -536,6 +539,7 @@ pub struct RawDesign {
     pub drum: Option<RawDrum>,
     pub accumulator: Option<RawAccumulator>,
     pub controller: Option<RawController>,
+    pub sizing: Option<RawSizing>,
 }
 
 /// A load-case entry.
@@ -580,6 +584,7 @@ pub struct RawStudy {
     pub sea: Option<RawSea>,
     pub crane: Option<RawCrane>,
     pub cable: Option<RawCable>,
+    pub sizing: Option<RawRequirements>,
     #[serde(default)]
     pub design: Vec<RawDesign>,
     #[serde(default)]
@@ -607,6 +612,8 @@ pub fn all_tables() -> Vec<super::params::TableDoc> {
         DrumSpec::DOC,
         AccumulatorSpec::DOC,
         ControllerSpec::DOC,
+        SizingSpec::DOC,
+        Requirements::DOC,
         RigHead::DOC,
         RigLoadSpec::DOC,
         RigControlSpec::DOC,

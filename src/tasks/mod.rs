@@ -2,6 +2,7 @@
 
 pub mod inspect;
 pub mod simulate;
+pub mod size;
 
 use crate::output::{json_bytes, write_atomic};
 use crate::study::Study;
@@ -18,6 +19,10 @@ pub fn run_all(study: &Study, out: &Path, progress: bool) -> Result<Vec<String>,
                 write_atomic(&out.join("inspect.json"), &json_bytes(&v))
                     .map_err(|e| format!("{}: {e}", out.display()))?;
                 lines.push(format!("inspect: {}", out.join("inspect.json").display()));
+            }
+            Task::Size => {
+                let sized = crate::sizing::size_study(study)?;
+                lines.extend(size::write(out, study, &sized)?);
             }
             Task::Simulate => {
                 let runs = simulate::simulate(study, &simulate::Selection::default(), progress)?;
