@@ -159,3 +159,32 @@ fn missing_study_file() {
     assert!(!o.status.success());
     assert!(String::from_utf8_lossy(&o.stderr).contains("does/not/exist.toml"));
 }
+
+const SIZING: &str = include_str!("../studies/sizing_table6.toml");
+
+#[test]
+fn sizing_range_upside_down() {
+    check(
+        "sizing_range",
+        &SIZING.replace("rod_ratio = 0.684\n", "rod_ratio = 0.684\nbore_range_mm = [250.0, 100.0]\n"),
+        &["design[0](cylinder).sizing.bore_range_mm", "min < max"],
+    );
+}
+
+#[test]
+fn sizing_efficiency_above_one() {
+    check(
+        "sizing_efficiency",
+        &SIZING.replacen("mechanical_efficiency = 0.95", "mechanical_efficiency = 1.05", 1),
+        &["design[0](cylinder).sizing.mechanical_efficiency", "1.05", "≤ 1"],
+    );
+}
+
+#[test]
+fn sizing_unknown_key() {
+    check(
+        "sizing_unknown",
+        &SIZING.replacen("volumetric_efficiency = 0.95", "volumetric_efficency = 0.95", 1),
+        &["design[0].sizing", "volumetric_efficency", "expected one of"],
+    );
+}

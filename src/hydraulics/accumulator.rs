@@ -175,7 +175,7 @@ pub fn gas_volume_for_pressure_ratio(
     if ratio_at(hi) > ratio {
         return Err(format!("pressure ratio {ratio} needs more than {hi} m³ of gas"));
     }
-    for _ in 0..200 {
+    while hi - lo > 1e-12 * hi {
         let mid = 0.5 * (lo + hi);
         if ratio_at(mid) > ratio { lo = mid } else { hi = mid }
     }

@@ -87,10 +87,9 @@ impl std::fmt::Display for ConvexError {
         match self {
             ConvexError::Infeasible { conflicting, relax } => {
                 write!(f, "no design meets every requirement; these are in conflict: {}", conflicting.join("; "))?;
-                if !relax.is_empty() {
-                    let r: Vec<String> =
-                        relax.iter().map(|(n, x)| format!("{n} by {:.1} %", (x - 1.0) * 100.0)).collect();
-                    write!(f, ". The smallest change that makes it feasible relaxes {}", r.join(" and "))?;
+                let short: f64 = relax.iter().map(|(_, x)| x).product();
+                if short > 1.0 {
+                    write!(f, " (between them they fall short by {:.1} %)", (short - 1.0) * 100.0)?;
                 }
                 Ok(())
             }
@@ -195,11 +194,29 @@ fn build(inp: &ConvexInput) -> Built {
     Built { problem: g, cap, pl, ps, q, p }
 }
 
-/// Solves the convex sizing.
+/// Solves the convex sizing. Where several designs need the same least power (p_s and p_L
+/// free together under the authority constraint), a second solve picks the one with the least
+/// flow (the highest pressure: the smallest actuator, valve and lines); prices and
+/// sensitivities are those of the power.
 pub fn solve(inp: &ConvexInput) -> Result<ConvexResult, ConvexError> {
     let b = build(inp);
     match b.problem.solve() {
-        Ok(s) => Ok(result(inp, &b, &s)),
+        Ok(s) => {
+            let mut out = result(inp, &b, &s);
+            let mut tie = b.problem.clone();
+            let k = tie.add_param("least power", s.objective * (1.0 + 1e-7));
+            tie.at_most_one("power at its least", vec![Term::constant(1.0).var(b.p, 1.0).param(k, -1.0)]);
+            tie.objective = Some(Term::constant(1.0).var(b.q, 1.0));
+            if let Ok(t) = tie.solve() {
+                let x = result(inp, &b, &t);
+                out.capacity = x.capacity;
+                out.load_pressure_pa = x.load_pressure_pa;
+                out.supply_pressure_pa = x.supply_pressure_pa;
+                out.flow_m3_s = x.flow_m3_s;
+                out.valve_area_m2 = x.valve_area_m2;
+            }
+            Ok(out)
+        }
         Err(Failure::Infeasible) => Err(diagnose(&b.problem)),
         Err(Failure::Unbounded) => Err(ConvexError::Solver("unbounded: a requirement is missing".into())),
         Err(Failure::Numerical(m)) => Err(ConvexError::Solver(m)),

@@ -318,7 +318,8 @@ mod tests {
         // w = d = √10, h = 100/(4√10): volume = 25√10
         let vol = 1.0 / s.objective;
         assert!((vol - 25.0 * 10f64.sqrt()).abs() / vol < 1e-6, "{vol}");
-        assert!((s.x[1] - 10f64.sqrt()).abs() < 1e-5 && (s.x[2] - 10f64.sqrt()).abs() < 1e-5);
+        // w/d is flat to second order at the optimum: the shape is known to √(tolerance)
+        assert!((s.x[1] - 10f64.sqrt()).abs() < 1e-3 && (s.x[2] - 10f64.sqrt()).abs() < 1e-3, "{:?}", s.x);
         // volume ∝ A_wall·A_flr^½ → d log(1/V)/d log A_wall = −1, A_flr: −½
         assert!((s.sensitivity[0] + 1.0).abs() < 1e-6, "{:?}", s.sensitivity);
         assert!((s.sensitivity[1] + 0.5).abs() < 1e-6, "{:?}", s.sensitivity);
