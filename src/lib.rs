@@ -10,6 +10,7 @@ pub mod crane;
 pub mod gas;
 pub mod hydraulics;
 pub mod mechanics;
+pub mod optimise;
 pub mod output;
 pub mod sea;
 pub mod sizing;

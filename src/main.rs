@@ -5,6 +5,8 @@ use heavecomp::sea::Spectrum;
 use heavecomp::tasks::{self, inspect, simulate};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 #[derive(Parser)]
 #[command(name = "heavecomp", version, about = "Design, sizing and simulation of hydraulic heave compensation")]
@@ -47,6 +49,22 @@ enum Command {
         json: bool,
         #[arg(long)]
         out: Option<PathBuf>,
+    },
+    /// Optimise a design over its load cases and seas ([optimise], [[variable]]): writes
+    /// evaluations.csv, pareto.csv, convergence.csv, optimise.json and best.toml.
+    Optimise {
+        study: PathBuf,
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Worker threads (default: all cores). The results do not depend on it.
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Go on from the checkpoint of an interrupted run in the output folder.
+        #[arg(long)]
+        resume: bool,
+        /// Stop after this many new evaluations, as Ctrl-C would (for checking resume).
+        #[arg(long)]
+        stop_after: Option<usize>,
     },
     /// Print a wave spectrum as CSV: omega_rad_s,s_m2s_per_rad.
     Spectrum {
@@ -142,6 +160,40 @@ fn real_main() -> Result<(), String> {
                 for l in lines {
                     eprintln!("{l}");
                 }
+            }
+        }
+        Command::Optimise { study, out, threads, resume, stop_after } => {
+            let s = heavecomp::study::load(&study).map_err(|e| e.to_string())?;
+            let out = out.unwrap_or_else(|| default_out(&study, &s.stem));
+            let stop = Arc::new(AtomicBool::new(false));
+            let flag = stop.clone();
+            // Ctrl-C stops between evaluations; the checkpoint keeps every finished one
+            ctrlc::set_handler(move || flag.store(true, Ordering::SeqCst)).map_err(|e| e.to_string())?;
+            let opts = heavecomp::optimise::RunOptions {
+                resume,
+                stop_after,
+                stop: Some(stop),
+                progress: true,
+                ..Default::default()
+            };
+            let pool =
+                rayon::ThreadPoolBuilder::new().num_threads(threads.unwrap_or(0)).build().map_err(|e| e.to_string())?;
+            let t0 = std::time::Instant::now();
+            let (o, lines) = pool.install(|| tasks::optimise::optimise_study(&s, &out, &opts))?;
+            let dt = t0.elapsed().as_secs_f64();
+            for l in lines {
+                println!("{l}");
+            }
+            eprintln!(
+                "{} evaluations ({} new, {} runs each) in {dt:.1} s on {} threads: {:.2} new evaluations/s",
+                o.rows.len(),
+                o.fresh_evaluations,
+                o.runs_per_evaluation,
+                pool.current_num_threads(),
+                o.fresh_evaluations as f64 / dt
+            );
+            if o.interrupted {
+                return Err("interrupted".into());
             }
         }
         Command::Spectrum { kind, hs_m, tp_s, gamma, omega_rad_s } => {

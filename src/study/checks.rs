@@ -190,3 +190,18 @@ pub fn check_sizing(p: &str, s: &SizingSpec, errs: &mut Vec<KeyError>) {
         }
     }
 }
+
+/// Bounds and catalogue of one `[[variable]]`.
+pub fn check_variable(p: &str, v: &VariableSpec, errs: &mut Vec<KeyError>) {
+    if !(v.min.is_finite() && v.max.is_finite() && v.min < v.max) {
+        errs.push(KeyError::new(format!("{p}.max"), format!("needs min < max (min {}, max {})", v.min, v.max)));
+    }
+    if v.step.is_some() && v.values.is_some() {
+        errs.push(KeyError::new(format!("{p}.values"), "give either step or values, not both"));
+    }
+    if let Some(vals) = &v.values
+        && (vals.is_empty() || vals.windows(2).any(|w| w[0] >= w[1]) || vals.iter().any(|x| *x < v.min || *x > v.max))
+    {
+        errs.push(KeyError::new(format!("{p}.values"), "needs at least one value, increasing, within [min, max]"));
+    }
+}

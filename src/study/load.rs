@@ -82,6 +82,9 @@ pub struct Study {
     pub crane: CraneSpec,
     /// Design requirements from the sea for sizing.
     pub requirements: Requirements,
+    /// The optimiser's settings and variables.
+    pub optimise: Option<OptimiseSpec>,
+    pub variables: Vec<VariableSpec>,
     pub designs: Vec<Design>,
     pub cases: Vec<Case>,
     pub rigs: Vec<RigDef>,
@@ -187,6 +190,10 @@ fn one_actuator(p: &str, kind: &str, wants_cylinder: bool, has: (bool, bool), er
     }
 }
 
+fn optimise(raw: &Option<RawOptimise>, errs: &mut Vec<KeyError>) -> Option<OptimiseSpec> {
+    optional(raw, "optimise", errs)
+}
+
 fn resolve(path: &Path, raw: &RawStudy, errs: &mut Vec<KeyError>) -> Option<Study> {
     let meta = required(&raw.study, "study", errs);
     let simulation = required(&raw.simulation, "simulation", errs);
@@ -194,6 +201,18 @@ fn resolve(path: &Path, raw: &RawStudy, errs: &mut Vec<KeyError>) -> Option<Stud
     let sea = optional(&raw.sea, "sea", errs);
     let study_cable = optional(&raw.cable, "cable", errs);
     let requirements = defaulted(&raw.sizing, "sizing", errs);
+    let optimise = optimise(&raw.optimise, errs);
+    let variables: Vec<VariableSpec> = raw
+        .variable
+        .iter()
+        .enumerate()
+        .filter_map(|(i, v)| {
+            let p = format!("variable[{i}]");
+            let r = v.resolve(&p).map_err(|e| errs.push(e)).ok()?;
+            check_variable(&p, &r, errs);
+            Some(r)
+        })
+        .collect();
 
     let mut designs = Vec::new();
     for (i, d) in raw.design.iter().enumerate() {
@@ -371,6 +390,8 @@ fn resolve(path: &Path, raw: &RawStudy, errs: &mut Vec<KeyError>) -> Option<Stud
         sea,
         crane: crane?,
         requirements: requirements?,
+        optimise,
+        variables,
         designs,
         cases,
         rigs,

@@ -6,6 +6,7 @@ pub mod load;
 mod merge;
 pub mod params;
 pub mod schema;
+pub mod schema_optimise;
 pub mod schema_sizing;
 
 pub use load::{Case, Design, RigDef, Study, StudyError, load, merged_document, parse};

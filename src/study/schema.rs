@@ -2,6 +2,7 @@
 //! ranges. Cross-table rules live in `validate`.
 
 use super::params::Check::*;
+pub use super::schema_optimise::*;
 pub use super::schema_sizing::*;
 use crate::params;
 use serde::{Deserialize, Serialize};
@@ -103,6 +104,8 @@ pub enum Task {
     Inspect,
     /// Static and convex sizing of every design with a `[design.sizing]` table.
     Size,
+    /// The design optimiser of `[optimise]`.
+    Optimise,
 }
 
 params! {
@@ -112,7 +115,7 @@ params! {
         name: String ["-"];
         /// What the study is for, and where its numbers come from.
         description: String ["-"] = "";
-        /// Tasks run by `heavecomp run`: `simulate`, `inspect`, `size`.
+        /// Tasks run by `heavecomp run`: `simulate`, `inspect`, `size`, `optimise`.
         tasks: Vec<Task> ["-"] = vec![Task::Simulate, Task::Inspect];
     }
 }
@@ -585,6 +588,9 @@ pub struct RawStudy {
     pub crane: Option<RawCrane>,
     pub cable: Option<RawCable>,
     pub sizing: Option<RawRequirements>,
+    pub optimise: Option<RawOptimise>,
+    #[serde(default)]
+    pub variable: Vec<RawVariable>,
     #[serde(default)]
     pub design: Vec<RawDesign>,
     #[serde(default)]
@@ -614,6 +620,8 @@ pub fn all_tables() -> Vec<super::params::TableDoc> {
         ControllerSpec::DOC,
         SizingSpec::DOC,
         Requirements::DOC,
+        OptimiseSpec::DOC,
+        VariableSpec::DOC,
         RigHead::DOC,
         RigLoadSpec::DOC,
         RigControlSpec::DOC,

@@ -1,6 +1,7 @@
 //! What a study asks for: `simulate` and `inspect`, and `run` doing the study's task list.
 
 pub mod inspect;
+pub mod optimise;
 pub mod simulate;
 pub mod size;
 
@@ -19,6 +20,11 @@ pub fn run_all(study: &Study, out: &Path, progress: bool) -> Result<Vec<String>,
                 write_atomic(&out.join("inspect.json"), &json_bytes(&v))
                     .map_err(|e| format!("{}: {e}", out.display()))?;
                 lines.push(format!("inspect: {}", out.join("inspect.json").display()));
+            }
+            Task::Optimise => {
+                let opts = crate::optimise::RunOptions { progress, ..Default::default() };
+                let (_, l) = optimise::optimise_study(study, out, &opts)?;
+                lines.extend(l);
             }
             Task::Size => {
                 let sized = crate::sizing::size_study(study)?;

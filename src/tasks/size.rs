@@ -385,7 +385,8 @@ fn table<'a>(t: &'a mut toml::Table, key: &str) -> &'a mut toml::Table {
     t.entry(key).or_insert_with(|| toml::Value::Table(toml::Table::new())).as_table_mut().expect("a table")
 }
 
-fn patch_design(t: &mut toml::Table, sd: &SizedDesign) {
+/// Replaces a design entry's hardware by the sizing of `sd`.
+pub fn patch_design(t: &mut toml::Table, sd: &SizedDesign) {
     let c = &sd.classical;
     let snapped: Option<&Snapped> = sd.snapped.as_ref().and_then(|s| s.as_ref().ok());
     let (p_s, p_l, flow) = match snapped {

@@ -1,0 +1,340 @@
+//! One candidate: its study, its runs over cases × seas (the same seas for every candidate),
+//! and the figures and constraints the search sees.
+
+use super::variables::Variable;
+use crate::crane::tip_table::TipTable;
+use crate::study::schema::{CaseAggregate, DesignKind, ErrorMeasure, OptimiseSpec};
+use crate::study::{Study, build};
+use crate::system::run;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use std::path::PathBuf;
+use std::sync::Arc;
+
+/// One sea of the scatter.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Scenario {
+    pub seed: u64,
+    pub hs_factor: f64,
+    pub tp_factor: f64,
+}
+
+/// Figures of a candidate, over its cases and seas.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Metrics {
+    /// The load error the search uses (`load_error` measure, mean over seas, aggregated over
+    /// cases), m.
+    pub load_error_m: f64,
+    pub load_error_rms_m: f64,
+    pub load_error_peak_m: f64,
+    pub tip_error_rms_m: f64,
+    /// Pump energy per run, mean over seas, weighted over cases, kWh.
+    pub pump_energy_kwh: f64,
+    /// Largest pump shaft power of any run, kW.
+    pub installed_power_kw: f64,
+    pub peak_pressure_bar: f64,
+    pub min_pressure_bar: f64,
+    /// Stroke used over the cylinder stroke (0 for a motor).
+    pub stroke_fraction: f64,
+    pub peak_pump_flow_lpm: f64,
+    /// (5.4): 2ζ_hω_h over the loop gain, smallest over the cases.
+    pub stability_margin: f64,
+}
+
+/// Outcome of a candidate.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Status {
+    /// Every run stable and every constraint met (the load-error limit is the search's).
+    Ok,
+    /// Stable, but a constraint is violated (`reason`).
+    Constraint,
+    /// A run diverged or the candidate is not a valid design (`reason`).
+    Failed,
+}
+
+/// A simulated candidate.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Evaluation {
+    /// Variable values simulated (after catalogue rounding).
+    pub x: Vec<f64>,
+    pub status: Status,
+    pub reason: String,
+    pub metrics: Option<Metrics>,
+    /// Normalised violations of the constraints other than the load error (0 when met).
+    pub violation: f64,
+}
+
+/// Evaluates candidates of one optimisation.
+pub struct Evaluator {
+    pub path: PathBuf,
+    /// The study document with only the optimised design, the optimiser's tables removed.
+    pub doc: toml::Table,
+    pub design: String,
+    pub variables: Vec<Variable>,
+    pub cases: Vec<String>,
+    pub weights: Vec<f64>,
+    pub scenarios: Vec<Scenario>,
+    pub spec: OptimiseSpec,
+    pub duration_s: f64,
+    /// Crane-tip tables per scenario, shared when no variable moves the sea.
+    tips: Option<Vec<Arc<TipTable>>>,
+}
+
+impl Evaluator {
+    /// `cases` are the optimised cases with their weights.
+    pub fn new(
+        path: PathBuf,
+        doc: toml::Table,
+        design: String,
+        variables: Vec<Variable>,
+        cases: Vec<(String, f64)>,
+        spec: OptimiseSpec,
+        base: &Study,
+    ) -> Result<Self, String> {
+        let (cases, weights) = cases.into_iter().unzip();
+        let mut scenarios = Vec::new();
+        for &h in &spec.hs_factors {
+            for &t in &spec.tp_factors {
+                for &seed in &spec.seeds {
+                    scenarios.push(Scenario { seed, hs_factor: h, tp_factor: t });
+                }
+            }
+        }
+        let duration_s = spec.duration_s.unwrap_or(base.simulation.duration_s);
+        let mut ev =
+            Evaluator { path, doc, design, variables, cases, weights, scenarios, spec, duration_s, tips: None };
+        if !ev.variables.iter().any(|v| v.moves_the_sea()) {
+            let tips = ev.scenarios.iter().map(|s| build::tip_table(&ev.scenario_study(base, s), duration_s)).collect();
+            ev.tips = Some(tips);
+        }
+        Ok(ev)
+    }
+
+    /// The study document of candidate `x` (values already snapped).
+    pub fn document(&self, x: &[f64]) -> Result<toml::Table, String> {
+        let mut doc = self.doc.clone();
+        for (v, &val) in self.variables.iter().zip(x) {
+            v.set(&mut doc, &self.design, val)?;
+        }
+        Ok(doc)
+    }
+
+    /// The checked study of candidate `x`.
+    pub fn study(&self, x: &[f64]) -> Result<Study, String> {
+        let doc = self.document(x)?;
+        let text = toml::to_string(&doc).map_err(|e| e.to_string())?;
+        crate::study::parse(&self.path, &text)
+            .map_err(|e| e.errors.iter().map(|k| format!("{}: {}", k.key, k.message)).collect::<Vec<_>>().join("; "))
+    }
+
+    fn scenario_study(&self, s: &Study, sc: &Scenario) -> Study {
+        let mut s = s.clone();
+        s.simulation.seed = sc.seed;
+        s.simulation.duration_s = self.duration_s;
+        if let Some(sea) = &mut s.sea {
+            sea.hs_m = sea.hs_m.map(|h| h * sc.hs_factor);
+            sea.tp_s = sea.tp_s.map(|t| t * sc.tp_factor);
+        }
+        s
+    }
+
+    /// Snapped values of unit-box point `u`.
+    pub fn snap_unit(&self, u: &[f64]) -> Vec<f64> {
+        self.variables.iter().zip(u).map(|(v, &ui)| v.snap(v.from_unit(ui))).collect()
+    }
+
+    /// Evaluates `xs` (snapped), every run of every candidate in parallel; the result order is
+    /// that of `xs` and does not depend on the thread count.
+    pub fn evaluate_all(&self, xs: &[Vec<f64>]) -> Vec<Evaluation> {
+        let studies: Vec<Result<Study, String>> = xs.par_iter().map(|x| self.study(x)).collect();
+        let runs_per = self.cases.len() * self.scenarios.len();
+        let jobs: Vec<(usize, usize, usize)> = (0..xs.len())
+            .filter(|&i| studies[i].is_ok())
+            .flat_map(|i| (0..self.cases.len()).flat_map(move |c| (0..self.scenarios.len()).map(move |s| (i, c, s))))
+            .collect();
+        let results: Vec<(Job, Result<Run, String>)> =
+            jobs.into_par_iter().map(|j| (j, self.run_one(studies[j.0].as_ref().unwrap(), j.1, j.2))).collect();
+        let mut per: Vec<Vec<Option<Result<Run, String>>>> = (0..xs.len()).map(|_| vec![None; runs_per]).collect();
+        for ((i, c, s), r) in results {
+            per[i][c * self.scenarios.len() + s] = Some(r);
+        }
+        xs.iter()
+            .zip(studies)
+            .zip(per)
+            .map(|((x, st), runs)| match st {
+                Err(e) => Evaluation {
+                    x: x.clone(),
+                    status: Status::Failed,
+                    reason: format!("not a valid design: {e}"),
+                    metrics: None,
+                    violation: 0.0,
+                },
+                Ok(st) => self.combine(x, &st, runs.into_iter().map(|r| r.expect("every run done")).collect()),
+            })
+            .collect()
+    }
+
+    fn run_one(&self, st: &Study, ci: usize, si: usize) -> Result<Run, String> {
+        let sc = &self.scenarios[si];
+        let d = st.designs.iter().find(|d| d.head.name == self.design).ok_or("design missing")?;
+        let c = st.cases.iter().find(|c| c.spec.name == self.cases[ci]).ok_or("case missing")?;
+        let tip = match &self.tips {
+            Some(t) => t[si].clone(),
+            None => build::tip_table(&self.scenario_study(st, sc), self.duration_s),
+        };
+        let sys = build::system(d, c, tip)?;
+        let settings = build::run_settings(st, self.duration_s);
+        let r = match &sys {
+            build::AnySystem::Translational(p) => run(p, &settings),
+            build::AnySystem::Rotational(p) => run(p, &settings),
+        };
+        if !r.stable {
+            return Err(format!(
+                "case `{}`, seed {}: {}",
+                self.cases[ci],
+                sc.seed,
+                r.reason.clone().unwrap_or_else(|| "unstable".into())
+            ));
+        }
+        let g = |p: &[&str]| r.summary_f64(p);
+        let peak = g(&["load_error_m", "max"]).abs().max(g(&["load_error_m", "min"]).abs());
+        let stroke = match d.head.kind {
+            DesignKind::Translational => g(&["stroke_used_m"]) / d.cylinder.as_ref().map_or(1.0, |c| c.stroke_m),
+            DesignKind::Rotational => 0.0,
+        };
+        Ok(Run {
+            load_rms: g(&["load_error_m", "rms"]),
+            load_peak: peak,
+            tip_rms: g(&["tip_error_m", "rms"]),
+            energy: g(&["pump_energy_kwh"]),
+            power: g(&["peak_pump_power_kw"]),
+            p_max: g(&["peak_pressure_bar"]),
+            p_min: g(&["min_pressure_bar"]),
+            stroke,
+            flow: g(&["peak_flow_lpm"]),
+        })
+    }
+
+    fn combine(&self, x: &[f64], st: &Study, runs: Vec<Result<Run, String>>) -> Evaluation {
+        if let Some(Err(e)) = runs.iter().find(|r| r.is_err()) {
+            return Evaluation {
+                x: x.to_vec(),
+                status: Status::Failed,
+                reason: format!("unstable: {e}"),
+                metrics: None,
+                violation: 0.0,
+            };
+        }
+        let runs: Vec<Run> = runs.into_iter().map(|r| r.unwrap()).collect();
+        let ns = self.scenarios.len();
+        let per_case = |f: fn(&Run) -> f64| -> Vec<f64> {
+            (0..self.cases.len()).map(|c| runs[c * ns..(c + 1) * ns].iter().map(f).sum::<f64>() / ns as f64).collect()
+        };
+        let wsum: f64 = self.weights.iter().sum();
+        let agg = |v: Vec<f64>, how: CaseAggregate| match how {
+            CaseAggregate::Worst => v.into_iter().fold(f64::NEG_INFINITY, f64::max),
+            CaseAggregate::Mean => v.iter().zip(&self.weights).map(|(a, w)| a * w).sum::<f64>() / wsum,
+        };
+        let a = self.spec.aggregate;
+        let rms = agg(per_case(|r| r.load_rms), a);
+        let peak = agg(per_case(|r| r.load_peak), a);
+        let max_of = |f: fn(&Run) -> f64| runs.iter().map(f).fold(f64::NEG_INFINITY, f64::max);
+        let margin = stability_margin(st, &self.design);
+        let m = Metrics {
+            load_error_m: match self.spec.load_error {
+                ErrorMeasure::Rms => rms,
+                ErrorMeasure::Peak => peak,
+            },
+            load_error_rms_m: rms,
+            load_error_peak_m: peak,
+            tip_error_rms_m: agg(per_case(|r| r.tip_rms), a),
+            pump_energy_kwh: agg(per_case(|r| r.energy), CaseAggregate::Mean),
+            installed_power_kw: max_of(|r| r.power),
+            peak_pressure_bar: max_of(|r| r.p_max),
+            min_pressure_bar: runs.iter().map(|r| r.p_min).fold(f64::INFINITY, f64::min),
+            stroke_fraction: max_of(|r| r.stroke),
+            peak_pump_flow_lpm: max_of(|r| r.flow),
+            stability_margin: margin,
+        };
+        let d = st.designs.iter().find(|d| d.head.name == self.design).expect("design present");
+        let p_max = self
+            .spec
+            .max_pressure_bar
+            .unwrap_or_else(|| d.supply.relief_pressure_bar.unwrap_or(1.15 * d.supply.supply_pressure_bar));
+        let mut v = Vec::new();
+        let mut push = |name: &str, excess: f64, text: String| {
+            if excess > 0.0 {
+                v.push((name.to_string(), excess, text));
+            }
+        };
+        let s = &self.spec;
+        push(
+            "pressure",
+            m.peak_pressure_bar / p_max - 1.0,
+            format!("peak pressure {:.1} bar > {p_max:.1}", m.peak_pressure_bar),
+        );
+        if s.min_pressure_bar > 0.0 {
+            push(
+                "cavitation",
+                1.0 - m.min_pressure_bar / s.min_pressure_bar,
+                format!("lowest pressure {:.2} bar < {}", m.min_pressure_bar, s.min_pressure_bar),
+            );
+        }
+        push(
+            "stroke",
+            m.stroke_fraction / s.max_stroke_fraction - 1.0,
+            format!("stroke used {:.3} of the stroke > {}", m.stroke_fraction, s.max_stroke_fraction),
+        );
+        if let Some(q) = s.max_pump_flow_lpm {
+            push("flow", m.peak_pump_flow_lpm / q - 1.0, format!("pump flow {:.0} L/min > {q}", m.peak_pump_flow_lpm));
+        }
+        if s.min_stability_margin > 0.0 {
+            push(
+                "stability",
+                1.0 - m.stability_margin / s.min_stability_margin,
+                format!("stability margin (5.4) {:.3} < {}", m.stability_margin, s.min_stability_margin),
+            );
+        }
+        let violation: f64 = v.iter().map(|x| x.1).sum();
+        Evaluation {
+            x: x.to_vec(),
+            status: if v.is_empty() { Status::Ok } else { Status::Constraint },
+            reason: v.into_iter().map(|x| x.2).collect::<Vec<_>>().join("; "),
+            metrics: Some(m),
+            violation,
+        }
+    }
+}
+
+/// (candidate, case, scenario).
+type Job = (usize, usize, usize);
+
+/// One run's figures.
+#[derive(Debug, Clone, Copy)]
+struct Run {
+    load_rms: f64,
+    load_peak: f64,
+    tip_rms: f64,
+    energy: f64,
+    power: f64,
+    p_max: f64,
+    p_min: f64,
+    stroke: f64,
+    flow: f64,
+}
+
+/// Smallest 2ζ_hω_h/K_v (5.4) of the design over the study's cases.
+fn stability_margin(st: &Study, design: &str) -> f64 {
+    let Ok(v) = crate::tasks::inspect::inspect(st) else { return 0.0 };
+    v.as_array()
+        .into_iter()
+        .flatten()
+        .filter(|e| e.get("design").and_then(|d| d.as_str()) == Some(design))
+        .map(|e| {
+            let lim = e.get("stability_limit_per_s").and_then(|x| x.as_f64()).unwrap_or(0.0);
+            let k = e.get("loop_gain_per_s").and_then(|x| x.as_f64()).unwrap_or(0.0);
+            if k > 0.0 { lim / k } else { f64::INFINITY }
+        })
+        .fold(f64::INFINITY, f64::min)
+}

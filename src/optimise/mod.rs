@@ -1,0 +1,310 @@
+//! The design optimiser: hardware and controller tuned together over load cases and seas.
+//!
+//! - [`variables`]: key paths into the study, bounds, catalogue steps, the unit box;
+//! - [`evaluate`]: one candidate's runs (every candidate sees the same seas) and its figures;
+//! - [`search`]: argmin's particle swarm then Nelder–Mead per load-error level, with the
+//!   evaluation book and its checkpoint journal;
+//! - this module: preparing a study, the levels (ε-constraint sweep), the Pareto front.
+
+pub mod evaluate;
+pub mod search;
+pub mod variables;
+
+use crate::study::Study;
+use crate::study::schema::OptimiseObjective;
+use evaluate::{Evaluation, Evaluator, Status};
+use search::{Book, Level, Progress, Row, Stopped};
+use std::path::Path;
+use std::sync::atomic::AtomicBool;
+use std::sync::{Arc, Mutex};
+use variables::Variable;
+
+/// How to run.
+#[derive(Clone, Default)]
+pub struct RunOptions {
+    /// Checkpoint journal: appended as evaluations finish.
+    pub checkpoint: Option<std::path::PathBuf>,
+    /// Reuse the evaluations in the checkpoint.
+    pub resume: bool,
+    /// Stop after this many new evaluations (as if interrupted).
+    pub stop_after: Option<usize>,
+    /// Set to stop between evaluations (Ctrl-C).
+    pub stop: Option<Arc<AtomicBool>>,
+    pub progress: bool,
+}
+
+/// A level's outcome.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LevelResult {
+    pub level: Level,
+    /// Best row (feasible if any).
+    pub best: Option<usize>,
+    pub feasible: bool,
+}
+
+/// Everything an optimisation found.
+#[derive(Debug, Clone)]
+pub struct Outcome {
+    pub variable_keys: Vec<String>,
+    pub rows: Vec<Row>,
+    pub levels: Vec<LevelResult>,
+    /// Rows on the Pareto front of load error against pump energy.
+    pub pareto: Vec<usize>,
+    pub convergence: Vec<Progress>,
+    pub interrupted: bool,
+    /// Evaluations simulated in this session (the rest came from the checkpoint).
+    pub fresh_evaluations: usize,
+    pub runs_per_evaluation: usize,
+    /// The study of the chosen design (level 1's best), ready for `simulate`.
+    pub best_study: Option<toml::Table>,
+    pub solver_notes: Vec<String>,
+}
+
+/// The optimiser's evaluator for `study`, checked before any work.
+pub fn prepare(study: &Study) -> Result<Evaluator, String> {
+    let spec = study.optimise.clone().ok_or("the study has no [optimise] table")?;
+    let here = |k: &str, m: String| format!("{}: `optimise.{k}`: {m}", study.path.display());
+    if !study.designs.iter().any(|d| d.head.name == spec.design) {
+        return Err(here("design", format!("no design named `{}`", spec.design)));
+    }
+    let cases: Vec<String> = match &spec.cases {
+        Some(c) => c.clone(),
+        None => study.cases.iter().map(|c| c.spec.name.clone()).collect(),
+    };
+    if let Some(c) = cases.iter().find(|c| !study.cases.iter().any(|k| &k.spec.name == *c)) {
+        return Err(here("cases", format!("no case named `{c}`")));
+    }
+    let weights = spec.case_weights.clone().unwrap_or_else(|| vec![1.0; cases.len()]);
+    if weights.len() != cases.len() {
+        return Err(here("case_weights", format!("{} weights for {} cases", weights.len(), cases.len())));
+    }
+    if study.variables.is_empty() {
+        return Err(format!("{}: `variable`: no [[variable]] to optimise", study.path.display()));
+    }
+    let mut vars = Vec::new();
+    for (i, v) in study.variables.iter().enumerate() {
+        vars.push(Variable::new(v).map_err(|e| format!("{}: `variable[{i}].key`: {e}", study.path.display()))?);
+    }
+    let mut doc = crate::study::merged_document(&study.path).map_err(|e| e.to_string())?;
+    if spec.start_from_sizing {
+        let d = study.designs.iter().find(|d| d.head.name == spec.design).unwrap();
+        if d.sizing.is_none() {
+            return Err(here("start_from_sizing", format!("design `{}` has no [design.sizing] table", spec.design)));
+        }
+        let sized = crate::sizing::size_study(study)?;
+        let sd = sized.iter().find(|s| s.design == spec.design).unwrap();
+        let entry = doc
+            .get_mut("design")
+            .and_then(|a| a.as_array_mut())
+            .and_then(|a| a.iter_mut().find(|e| e.get("name").and_then(|n| n.as_str()) == Some(&spec.design)))
+            .and_then(|e| e.as_table_mut())
+            .unwrap();
+        crate::tasks::size::patch_design(entry, sd);
+    }
+    // the candidate document: the optimised design only, no optimiser tables
+    if let Some(toml::Value::Array(designs)) = doc.get_mut("design") {
+        designs.retain(|e| e.get("name").and_then(|n| n.as_str()) == Some(&spec.design));
+    }
+    doc.remove("optimise");
+    doc.remove("variable");
+    if let Some(toml::Value::Table(meta)) = doc.get_mut("study") {
+        meta.insert("tasks".into(), toml::Value::Array(vec!["inspect".into(), "simulate".into()]));
+    }
+    if let Some(d) = spec.duration_s
+        && let Some(toml::Value::Table(sim)) = doc.get_mut("simulation")
+    {
+        sim.insert("duration_s".into(), toml::Value::Float(d));
+    }
+    let cw = cases.into_iter().zip(weights).collect();
+    let ev = Evaluator::new(study.path.clone(), doc, spec.design.clone(), vars, cw, spec, study)?;
+    // every key must be set, and both corners of the box must be valid studies
+    for (i, v) in ev.variables.iter().enumerate() {
+        if v.get(&ev.doc, &ev.design).is_none() {
+            return Err(format!(
+                "{}: `variable[{i}].key`: `{}` is not set in design `{}`; give it a starting value",
+                study.path.display(),
+                v.spec.key,
+                ev.design
+            ));
+        }
+    }
+    // the start must be a valid design; each bound must be a value its key admits (a design
+    // that cannot work there is only a failed candidate)
+    let x0 = start_point(&ev);
+    ev.study(&x0).map_err(|e| format!("{}: the start design: {e}", study.path.display()))?;
+    for (i, v) in ev.variables.iter().enumerate() {
+        for (bound, val) in [("min", v.spec.min), ("max", v.spec.max)] {
+            let mut x = x0.clone();
+            x[i] = val;
+            if let Err(e) = ev.study(&x)
+                && ["unknown field", "not allowed", "invalid type", "is a whole number", "not a number"]
+                    .iter()
+                    .any(|k| e.contains(k))
+            {
+                return Err(format!(
+                    "{}: `variable[{i}].{bound}` = {val} for `{}`: {e}",
+                    study.path.display(),
+                    v.spec.key
+                ));
+            }
+        }
+    }
+    Ok(ev)
+}
+
+/// The start point: the design's own values, snapped.
+pub fn start_point(ev: &Evaluator) -> Vec<f64> {
+    ev.variables.iter().map(|v| v.snap(v.get(&ev.doc, &ev.design).expect("checked in prepare"))).collect()
+}
+
+/// Runs the optimisation of a prepared study.
+pub fn run(ev: &Evaluator, opts: &RunOptions) -> Result<Outcome, String> {
+    let spec = &ev.spec;
+    let mut preload: Vec<Evaluation> = Vec::new();
+    if let Some(cp) = &opts.checkpoint {
+        if opts.resume && cp.exists() {
+            let text = std::fs::read_to_string(cp).map_err(|e| format!("{}: {e}", cp.display()))?;
+            for (n, line) in text.lines().enumerate() {
+                // a line cut short by the interruption is dropped
+                match serde_json::from_str::<Evaluation>(line) {
+                    Ok(e) if e.x.len() == ev.variables.len() => preload.push(e),
+                    _ if n + 1 == text.lines().count() => {}
+                    _ => return Err(format!("{}: line {}: not an evaluation of this study", cp.display(), n + 1)),
+                }
+            }
+        } else if cp.exists() {
+            std::fs::remove_file(cp).map_err(|e| format!("{}: {e}", cp.display()))?;
+        }
+    }
+    let file = match &opts.checkpoint {
+        Some(cp) => {
+            if let Some(dir) = cp.parent() {
+                std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+            }
+            Some(
+                std::fs::OpenOptions::new()
+                    .create(true)
+                    .append(true)
+                    .open(cp)
+                    .map_err(|e| format!("{}: {e}", cp.display()))?,
+            )
+        }
+        None => None,
+    };
+    let bar = if opts.progress { indicatif::ProgressBar::new_spinner() } else { indicatif::ProgressBar::hidden() };
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{spinner} optimising: {pos} evaluations [{elapsed_precise}] {msg}")
+            .unwrap(),
+    );
+    let stop = opts.stop.clone().unwrap_or_else(|| Arc::new(AtomicBool::new(false)));
+    let book = Arc::new(Book::new(preload, file, opts.stop_after, stop, bar.clone()));
+    let log = Arc::new(Mutex::new(Vec::new()));
+    let mut interrupted = false;
+    let mut notes = Vec::new();
+    let x0 = start_point(ev);
+    let start = match book.evaluate(ev, &[x0], 0, "start") {
+        Ok(e) => Some(e[0].clone()),
+        Err(_) => {
+            interrupted = true;
+            None
+        }
+    };
+    let (e_ref, err_ref) = match start.as_ref().and_then(|s| s.metrics) {
+        Some(m) => (m.pump_energy_kwh.max(1e-12), m.load_error_m.max(1e-12)),
+        None => (1.0, 1.0),
+    };
+    let limits: Vec<Option<f64>> = match spec.objective {
+        OptimiseObjective::LoadError => vec![None],
+        OptimiseObjective::Energy => match &spec.error_limits_m {
+            Some(l) => l.iter().map(|v| Some(*v)).collect(),
+            None => spec.error_levels.iter().map(|f| Some(f * err_ref)).collect(),
+        },
+    };
+    let levels: Vec<Level> = limits
+        .iter()
+        .enumerate()
+        .map(|(i, l)| Level {
+            index: i + 1,
+            objective: spec.objective,
+            limit_m: *l,
+            energy_ref: e_ref,
+            error_ref: err_ref,
+            penalty: spec.penalty,
+        })
+        .collect();
+    if !interrupted {
+        for level in &levels {
+            let r = search::search_level(ev, &book, *level, spec, &log);
+            match r {
+                Ok(()) => {}
+                Err(Stopped::Interrupted) => {
+                    interrupted = true;
+                    break;
+                }
+                Err(Stopped::Solver(m)) => notes.push(format!("level {}: the solver stopped: {m}", level.index)),
+            }
+            if let Some(b) = search::best_row(&book.rows(), level) {
+                let rows = book.rows();
+                if let Some(m) = rows[b].eval.metrics {
+                    bar.set_message(format!(
+                        "level {}: best {:.3} kWh, load error {:.4} m",
+                        level.index, m.pump_energy_kwh, m.load_error_m
+                    ));
+                }
+            }
+        }
+    }
+    bar.finish_and_clear();
+    let rows = book.rows();
+    let results: Vec<LevelResult> = levels
+        .iter()
+        .map(|l| {
+            let best = search::best_row(&rows, l);
+            LevelResult { level: *l, best, feasible: best.is_some_and(|b| l.feasible(&rows[b].eval)) }
+        })
+        .collect();
+    let best_study = results.first().and_then(|r| r.best).map(|b| {
+        let mut doc = ev.document(&rows[b].eval.x).expect("simulated before");
+        if let Some(toml::Value::Table(meta)) = doc.get_mut("study") {
+            let name = meta.get("name").and_then(|n| n.as_str()).unwrap_or("study").to_string();
+            meta.insert("name".into(), toml::Value::String(format!("{name}: optimised `{}`", ev.design)));
+        }
+        doc
+    });
+    Ok(Outcome {
+        variable_keys: ev.variables.iter().map(|v| v.spec.key.clone()).collect(),
+        pareto: pareto(&rows),
+        rows,
+        levels: results,
+        convergence: log.lock().unwrap().clone(),
+        interrupted,
+        fresh_evaluations: book.fresh(),
+        runs_per_evaluation: ev.cases.len() * ev.scenarios.len(),
+        best_study,
+        solver_notes: notes,
+    })
+}
+
+/// Rows not dominated in (load error, pump energy) among the stable candidates that meet every
+/// constraint other than the load-error limit; sorted by load error.
+pub fn pareto(rows: &[Row]) -> Vec<usize> {
+    let ok: Vec<(usize, f64, f64)> = rows
+        .iter()
+        .enumerate()
+        .filter(|(_, r)| r.eval.status == Status::Ok)
+        .filter_map(|(i, r)| r.eval.metrics.map(|m| (i, m.load_error_m, m.pump_energy_kwh)))
+        .collect();
+    let mut front: Vec<(usize, f64, f64)> = ok
+        .iter()
+        .filter(|a| !ok.iter().any(|b| b.1 <= a.1 && b.2 <= a.2 && (b.1 < a.1 || b.2 < a.2)))
+        .copied()
+        .collect();
+    front.sort_by(|a, b| a.1.total_cmp(&b.1).then(a.2.total_cmp(&b.2)).then(a.0.cmp(&b.0)));
+    front.dedup_by(|a, b| a.1 == b.1 && a.2 == b.2);
+    front.into_iter().map(|f| f.0).collect()
+}
+
+/// Whether `path` looks like a checkpoint of this optimiser.
+pub fn checkpoint_path(out: &Path) -> std::path::PathBuf {
+    out.join("checkpoint.jsonl")
+}

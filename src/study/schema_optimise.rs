@@ -1,0 +1,105 @@
+//! Study-file tables of the design optimiser: `[optimise]` and `[[variable]]`.
+
+use super::params::Check::*;
+use crate::params;
+use serde::{Deserialize, Serialize};
+
+/// What the optimiser minimises.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum OptimiseObjective {
+    /// Pump energy, with the load error held to each of `error_levels` (ε-constraint).
+    Energy,
+    /// Load error (the `load_error` measure), with the other constraints.
+    LoadError,
+}
+
+/// Load-error measure of one run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ErrorMeasure {
+    Rms,
+    /// Largest |error|.
+    Peak,
+}
+
+/// How load cases are combined.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum CaseAggregate {
+    /// The worst case.
+    Worst,
+    /// Mean weighted by `case_weights`.
+    Mean,
+}
+
+params! {
+    /// The design optimiser: which design, on which cases and seas, against what.
+    pub struct OptimiseSpec / RawOptimise ("optimise") {
+        /// Name of the design to optimise.
+        design: String ["-"];
+        /// Load cases to optimise over (default: all).
+        cases: Option<Vec<String>> ["-"] = None;
+        /// Weights of the cases for `mean` (default: equal).
+        case_weights: Option<Vec<f64>> ["-"] = None, check Positive;
+        /// Simulated time per run (default: `[simulation] duration_s`).
+        duration_s: Option<f64> ["s"] = None, check Positive;
+        /// Random-phase seeds of the sea: every candidate sees the same ones.
+        seeds: Vec<u64> ["-"] = vec![1u64, 2u64, 3u64];
+        /// Scatter of H_s around `[sea] hs_m`, as factors.
+        hs_factors: Vec<f64> ["-"] = vec![1.0], check Positive;
+        /// Scatter of T_p around `[sea] tp_s`, as factors.
+        tp_factors: Vec<f64> ["-"] = vec![1.0], check Positive;
+        /// `energy` (ε-constraint on the load error) or `load-error`.
+        objective: OptimiseObjective ["-"] = OptimiseObjective::Energy;
+        /// `rms` or `peak` load error of a run (mean over the seas of a case).
+        load_error: ErrorMeasure ["-"] = ErrorMeasure::Rms;
+        /// `worst` or `mean` over the cases.
+        aggregate: CaseAggregate ["-"] = CaseAggregate::Worst;
+        /// ε levels for `energy`: load-error limits as multiples of the start design's error;
+        /// the first gives `best.toml`, all of them trace the Pareto front.
+        error_levels: Vec<f64> ["-"] = vec![1.0], check Positive;
+        /// Absolute load-error limits instead of `error_levels`.
+        error_limits_m: Option<Vec<f64>> ["m"] = None, check Positive;
+        /// Largest chamber pressure (absolute); default the design's relief pressure.
+        max_pressure_bar: Option<f64> ["bar"] = None, check Positive;
+        /// Lowest chamber pressure (cavitation, absolute).
+        min_pressure_bar: f64 ["bar"] = 2.0, check NonNegative;
+        /// Largest stroke used as a fraction of the cylinder stroke.
+        max_stroke_fraction: f64 ["-"] = 0.95, check AboveUpTo(0.0, 1.0);
+        /// Largest pump flow (pump capacity); unset: no limit.
+        max_pump_flow_lpm: Option<f64> ["L/min"] = None, check Positive;
+        /// Smallest stability margin (5.4): 2ζ_hω_h over the loop gain K_v.
+        min_stability_margin: f64 ["-"] = 1.0, check NonNegative;
+        /// Weight of a constraint violation (relative to the start design's objective).
+        penalty: f64 ["-"] = 10.0, check Positive;
+        /// Particles of the swarm.
+        swarm_size: u64 ["-"] = 12u64, check Range(2.0, 1000.0);
+        /// Swarm iterations per level.
+        swarm_iterations: u64 ["-"] = 10u64, check Range(0.0, 10000.0);
+        /// Nelder–Mead iterations polishing the swarm's best, per level.
+        polish_iterations: u64 ["-"] = 20u64, check Range(0.0, 10000.0);
+        /// Seed of the search (the swarm's random numbers).
+        search_seed: u64 ["-"] = 1u64;
+        /// Start from the sizing of the design (`[design.sizing]`) instead of its own values.
+        start_from_sizing: bool ["-"] = false;
+    }
+}
+
+params! {
+    /// A decision variable: a numeric key of the optimised design (`cylinder.bore_mm`,
+    /// `controller.kp_v_per_m`, `accumulator.gas_volume_l`), of a case
+    /// (`case.<name>.motor_displacement_l_per_rad`) or of the study (`sea.hs_m`).
+    pub struct VariableSpec / RawVariable ("variable") {
+        /// Key path.
+        key: String ["-"];
+        /// Lower bound.
+        min: f64 ["key's unit"];
+        /// Upper bound.
+        max: f64 ["key's unit"];
+        /// Catalogue step: values are rounded to min + k·step.
+        step: Option<f64> ["key's unit"] = None, check Positive;
+        /// Catalogue values (instead of a step): the nearest is used.
+        values: Option<Vec<f64>> ["key's unit"] = None;
+    }
+}

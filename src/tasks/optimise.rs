@@ -1,0 +1,156 @@
+//! `optimise`: runs the design optimiser and writes `evaluations.csv`, `pareto.csv`,
+//! `convergence.csv`, `optimise.json` and `best.toml` (a study `simulate` runs as is).
+
+use crate::optimise::search::Row;
+use crate::optimise::{self, Outcome, RunOptions};
+use crate::output::{format_number, json_bytes, write_atomic};
+use crate::study::Study;
+use serde_json::json;
+use std::path::Path;
+
+const METRICS: [&str; 11] = [
+    "load_error_m",
+    "load_error_rms_m",
+    "load_error_peak_m",
+    "tip_error_rms_m",
+    "pump_energy_kwh",
+    "installed_power_kw",
+    "peak_pressure_bar",
+    "min_pressure_bar",
+    "stroke_fraction",
+    "peak_pump_flow_lpm",
+    "stability_margin",
+];
+
+fn table(o: &Outcome, rows: &[usize]) -> Vec<u8> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let mut head = vec!["evaluation".to_string(), "level".into(), "phase".into(), "status".into()];
+    head.extend(o.variable_keys.iter().cloned());
+    head.extend(METRICS.iter().map(|s| s.to_string()));
+    head.push("reason".into());
+    w.write_record(&head).expect("in-memory");
+    for &i in rows {
+        let r: &Row = &o.rows[i];
+        let mut rec = vec![i.to_string(), r.level.to_string(), r.phase.to_string()];
+        rec.push(serde_json::to_value(r.eval.status).unwrap().as_str().unwrap_or_default().to_string());
+        rec.extend(r.eval.x.iter().map(|v| format_number(*v)));
+        match &r.eval.metrics {
+            Some(m) => {
+                let v = [
+                    m.load_error_m,
+                    m.load_error_rms_m,
+                    m.load_error_peak_m,
+                    m.tip_error_rms_m,
+                    m.pump_energy_kwh,
+                    m.installed_power_kw,
+                    m.peak_pressure_bar,
+                    m.min_pressure_bar,
+                    m.stroke_fraction,
+                    m.peak_pump_flow_lpm,
+                    m.stability_margin,
+                ];
+                rec.extend(v.iter().map(|x| format_number(*x)));
+            }
+            None => rec.extend(METRICS.iter().map(|_| String::new())),
+        }
+        rec.push(r.eval.reason.clone());
+        w.write_record(&rec).expect("in-memory");
+    }
+    w.into_inner().expect("in-memory")
+}
+
+fn row_json(o: &Outcome, i: usize) -> serde_json::Value {
+    let r = &o.rows[i];
+    let vars: serde_json::Map<String, serde_json::Value> =
+        o.variable_keys.iter().cloned().zip(r.eval.x.iter().map(|v| json!(v))).collect();
+    json!({"evaluation": i, "status": r.eval.status, "variables": vars, "metrics": r.eval.metrics, "reason": r.eval.reason})
+}
+
+/// Writes the outputs of `o` into `out`. Returns the lines to print.
+pub fn write(out: &Path, study: &Study, o: &Outcome) -> Result<Vec<String>, String> {
+    let io = |e: std::io::Error| format!("{}: {e}", out.display());
+    let all: Vec<usize> = (0..o.rows.len()).collect();
+    write_atomic(&out.join("evaluations.csv"), &table(o, &all)).map_err(io)?;
+    let mut lines = vec![format!("evaluations: {}", out.join("evaluations.csv").display())];
+    if o.interrupted {
+        lines.push(format!(
+            "interrupted after {} evaluations; run again with --resume to go on from {}",
+            o.rows.len(),
+            optimise::checkpoint_path(out).display()
+        ));
+        return Ok(lines);
+    }
+    write_atomic(&out.join("pareto.csv"), &table(o, &o.pareto)).map_err(io)?;
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record(["level", "phase", "iteration", "evaluations", "best_cost"]).expect("in-memory");
+    for p in &o.convergence {
+        w.write_record([
+            p.level.to_string(),
+            p.phase.to_string(),
+            p.iteration.to_string(),
+            p.evaluations.to_string(),
+            format_number(p.best_cost),
+        ])
+        .expect("in-memory");
+    }
+    write_atomic(&out.join("convergence.csv"), &w.into_inner().expect("in-memory")).map_err(io)?;
+    let summary = json!({
+        "study": study.path.file_name().map(|n| n.to_string_lossy().into_owned()),
+        "design": study.optimise.as_ref().map(|s| s.design.clone()),
+        "evaluations": o.rows.len(),
+        "runs_per_evaluation": o.runs_per_evaluation,
+        "start": row_json(o, 0),
+        "levels": o.levels.iter().map(|l| json!({
+            "level": l.level.index,
+            "load_error_limit_m": l.level.limit_m,
+            "feasible": l.feasible,
+            "best": l.best.map(|b| row_json(o, b)),
+        })).collect::<Vec<_>>(),
+        "pareto_size": o.pareto.len(),
+        "notes": o.solver_notes,
+    });
+    write_atomic(&out.join("optimise.json"), &json_bytes(&summary)).map_err(io)?;
+    if let Some(doc) = &o.best_study {
+        let head = format!(
+            "# Written by `heavecomp optimise` from {}: the chosen design of level 1 (least pump\n# energy at the load-error limit). Run it with `heavecomp simulate`.\n",
+            study.path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default()
+        );
+        let text = toml::to_string(doc).map_err(|e| e.to_string())?;
+        write_atomic(&out.join("best.toml"), format!("{head}{text}").as_bytes()).map_err(io)?;
+        lines.push(format!("best design: {}", out.join("best.toml").display()));
+    }
+    let cp = optimise::checkpoint_path(out);
+    if cp.exists() {
+        std::fs::remove_file(&cp).map_err(|e| format!("{}: {e}", cp.display()))?;
+    }
+    for l in &o.levels {
+        let s = o.rows[0].eval.metrics;
+        if let (Some(b), Some(s)) = (l.best, s)
+            && let Some(m) = o.rows[b].eval.metrics
+        {
+            lines.push(format!(
+                "level {}{}: {} — pump {:.3} kWh ({:+.1} %), load error {:.4} m ({:+.1} %), start {:.3} kWh / {:.4} m",
+                l.level.index,
+                l.level.limit_m.map(|x| format!(" (load error ≤ {x:.4} m)")).unwrap_or_default(),
+                if l.feasible { "feasible" } else { "NO FEASIBLE DESIGN FOUND" },
+                m.pump_energy_kwh,
+                (m.pump_energy_kwh / s.pump_energy_kwh - 1.0) * 100.0,
+                m.load_error_m,
+                (m.load_error_m / s.load_error_m - 1.0) * 100.0,
+                s.pump_energy_kwh,
+                s.load_error_m
+            ));
+        }
+    }
+    Ok(lines)
+}
+
+/// Prepares, runs and writes an optimisation into `out`.
+pub fn optimise_study(study: &Study, out: &Path, opts: &RunOptions) -> Result<(Outcome, Vec<String>), String> {
+    let ev = optimise::prepare(study)?;
+    let mut opts = opts.clone();
+    opts.checkpoint = Some(optimise::checkpoint_path(out));
+    let o = optimise::run(&ev, &opts)?;
+    let lines = write(out, study, &o)?;
+    Ok((o, lines))
+}

@@ -1,0 +1,176 @@
+//! The design optimiser: a known optimum, determinism over thread counts, interruption and
+//! resume, failed candidates, and the chosen design as a runnable study.
+
+use heavecomp::optimise::{self, RunOptions};
+use heavecomp::study;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn studies() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("studies")
+}
+
+fn run_cli(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_heavecomp")).args(args).output().unwrap()
+}
+
+const OUTPUTS: [&str; 5] = ["evaluations.csv", "pareto.csv", "convergence.csv", "optimise.json", "best.toml"];
+
+#[test]
+fn same_bytes_with_one_and_two_threads_and_after_an_interruption() {
+    let dir = tempfile::tempdir().unwrap();
+    let quick = studies().join("optimise_quick.toml");
+    let q = quick.to_str().unwrap();
+    let out = |n: &str| dir.path().join(n).to_str().unwrap().to_string();
+    let (one, two, cut) = (out("one"), out("two"), out("cut"));
+    assert!(run_cli(&["optimise", q, "--out", &one, "--threads", "1"]).status.success());
+    assert!(run_cli(&["optimise", q, "--out", &two, "--threads", "2"]).status.success());
+    // stopped after 20 new evaluations, as Ctrl-C would, then resumed
+    let o = run_cli(&["optimise", q, "--out", &cut, "--threads", "2", "--stop-after", "20"]);
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stdout).contains("--resume"), "{}", String::from_utf8_lossy(&o.stdout));
+    let journal = std::fs::read_to_string(Path::new(&cut).join("checkpoint.jsonl")).unwrap();
+    assert_eq!(journal.lines().count(), 20);
+    assert!(!Path::new(&cut).join("best.toml").exists());
+    let o = run_cli(&["optimise", q, "--out", &cut, "--threads", "1", "--resume"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("new"), "{}", String::from_utf8_lossy(&o.stderr));
+    for f in OUTPUTS {
+        let a = std::fs::read(Path::new(&one).join(f)).unwrap();
+        assert_eq!(a, std::fs::read(Path::new(&two).join(f)).unwrap(), "{f}: 1 vs 2 threads");
+        assert_eq!(a, std::fs::read(Path::new(&cut).join(f)).unwrap(), "{f}: interrupted and resumed");
+    }
+    assert!(!Path::new(&cut).join("checkpoint.jsonl").exists(), "checkpoint left after completion");
+    // the search improved on the start: less energy at no more load error
+    let s: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(Path::new(&one).join("optimise.json")).unwrap()).unwrap();
+    let start = &s["start"]["metrics"];
+    let best = &s["levels"][0]["best"]["metrics"];
+    assert!(s["levels"][0]["feasible"].as_bool().unwrap());
+    assert!(best["pump_energy_kwh"].as_f64().unwrap() < start["pump_energy_kwh"].as_f64().unwrap());
+    assert!(best["load_error_m"].as_f64().unwrap() <= start["load_error_m"].as_f64().unwrap());
+    // failed and constrained candidates are rows with a reason, and the run went on
+    let ev = std::fs::read_to_string(Path::new(&one).join("evaluations.csv")).unwrap();
+    let constrained: Vec<&str> = ev.lines().filter(|l| l.split(',').nth(3) == Some("constraint")).collect();
+    assert!(!constrained.is_empty());
+    assert!(
+        constrained.iter().all(|l| l.contains("bar >") || l.contains("bar <") || l.contains("margin")),
+        "{constrained:?}"
+    );
+}
+
+#[test]
+fn the_chosen_design_is_a_study_that_simulates_to_the_same_figures() {
+    let dir = tempfile::tempdir().unwrap();
+    let s = study::load(&studies().join("optimise_quick.toml")).unwrap();
+    let (o, _) = heavecomp::tasks::optimise::optimise_study(&s, dir.path(), &RunOptions::default()).unwrap();
+    let best = o.levels[0].best.unwrap();
+    let m = o.rows[best].eval.metrics.unwrap();
+    let path = dir.path().join("best.toml");
+    let b = study::load(&path).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(b.designs.len(), 1);
+    assert!(b.optimise.is_none() && b.variables.is_empty());
+    let cyl = b.designs[0].cylinder.as_ref().unwrap();
+    assert_eq!(cyl.bore_mm, o.rows[best].eval.x[1]);
+    // simulate it on each of the optimiser's seeds: the mean pump energy is the reported one
+    let text = std::fs::read_to_string(&path).unwrap();
+    let mut energy = 0.0;
+    for seed in [11, 12] {
+        let t = text.replace("seed = 2026", &format!("seed = {seed}"));
+        let st = study::parse(&path, &t).unwrap();
+        let runs = heavecomp::tasks::simulate::simulate(&st, &Default::default(), false).unwrap();
+        energy += runs.iter().map(|r| r.result.summary_f64(&["pump_energy_kwh"])).sum::<f64>() / runs.len() as f64;
+    }
+    let energy = energy / 2.0;
+    assert!((energy - m.pump_energy_kwh).abs() < 1e-12 * m.pump_energy_kwh, "{energy} vs {}", m.pump_energy_kwh);
+}
+
+/// One gain, minimising the load error of a PD controller: the error falls with the gain, so
+/// the optimum sits on the stability limit (5.4) (margin 1). Brute force against the search.
+#[test]
+fn a_one_variable_gain_optimum_is_found_within_one_percent() {
+    let path = studies().join("optimise_quick.toml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let cut = text.find("[optimise]").unwrap();
+    let mut t = text[..cut]
+        .replace("feedforward = true", "feedforward = false")
+        .replace("tension_feedback = true", "tension_feedback = false");
+    t.push_str(
+        r#"
+[optimise]
+design = "cylinder"
+cases = ["lc1-3000m"]
+duration_s = 40.0
+seeds = [5]
+objective = "load-error"
+min_pressure_bar = 0.0
+swarm_size = 8
+swarm_iterations = 6
+polish_iterations = 25
+search_seed = 3
+
+[[variable]]
+key = "controller.kp_v_per_m"
+min = 1.0
+max = 120.0
+"#,
+    );
+    let s = study::parse(&path, &t).unwrap_or_else(|e| panic!("{e}"));
+    let ev = optimise::prepare(&s).unwrap();
+    // brute force on a fine grid, then refined around its best
+    let grid: Vec<Vec<f64>> = (0..=119).map(|k| vec![1.0 + k as f64]).collect();
+    let evals = ev.evaluate_all(&grid);
+    let err = |e: &heavecomp::optimise::evaluate::Evaluation| {
+        if e.status == heavecomp::optimise::evaluate::Status::Ok {
+            e.metrics.map_or(f64::INFINITY, |m| m.load_error_m)
+        } else {
+            f64::INFINITY
+        }
+    };
+    let (k, _) = evals.iter().enumerate().min_by(|a, b| err(a.1).total_cmp(&err(b.1))).unwrap();
+    let fine: Vec<Vec<f64>> = (0..=100).map(|j| vec![(grid[k][0] - 1.0 + 0.02 * j as f64).clamp(1.0, 120.0)]).collect();
+    let fine_e = ev.evaluate_all(&fine);
+    let (j, brute) = fine_e.iter().enumerate().map(|(j, e)| (j, err(e))).min_by(|a, b| a.1.total_cmp(&b.1)).unwrap();
+    let kp_brute = fine[j][0];
+    let o = optimise::run(&ev, &RunOptions::default()).unwrap();
+    let best = &o.rows[o.levels[0].best.unwrap()].eval;
+    let found = best.metrics.unwrap().load_error_m;
+    eprintln!(
+        "search: {found} at kp {:?} ({} evaluations); brute force: {brute} at kp {kp_brute}",
+        best.x,
+        o.rows.len()
+    );
+    assert!(found <= brute * 1.01, "search {found} at kp {:?}, brute force {brute} at kp {kp_brute}", best.x);
+    assert!(
+        (best.x[0] - kp_brute).abs() <= 0.01 * kp_brute.max(1.0) || found <= brute,
+        "kp {} vs {kp_brute}",
+        best.x[0]
+    );
+    // the optimum is the stability limit, inside the bounds
+    assert!(kp_brute > 1.5 && kp_brute < 119.0, "{kp_brute}");
+    let margin = fine_e[j].metrics.unwrap().stability_margin;
+    assert!((1.0..1.01).contains(&margin), "{margin}");
+}
+
+#[test]
+fn bad_optimiser_settings_fail_before_any_work() {
+    let path = studies().join("optimise_quick.toml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    for (from, to, want) in [
+        ("key = \"cylinder.bore_mm\"", "key = \"cylinder.bore_in\"", "`cylinder.bore_in` is not set in design"),
+        ("key = \"cylinder.bore_mm\"", "key = \"cylinder.bore_mm.x\"", "`cylinder.bore_mm.x` is not set in design"),
+        ("design = \"cylinder\"\nduration_s", "design = \"cylindre\"\nduration_s", "no design named `cylindre`"),
+        ("min = 170.0", "min = 270.0", "min < max"),
+        ("min = 260.0", "min = -10.0", "variable[0].min"),
+    ] {
+        assert!(text.contains(from), "{from}");
+        let t = text.replacen(from, to, 1);
+        let msg = match study::parse(&path, &t) {
+            Err(e) => e.to_string(),
+            Ok(s) => optimise::prepare(&s).err().expect("refused"),
+        };
+        assert!(msg.contains(want), "`{want}` not in: {msg}");
+        eprintln!("{msg}");
+        assert!(msg.contains("optimise_quick.toml"), "{msg}");
+    }
+}
