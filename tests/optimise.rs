@@ -174,3 +174,36 @@ fn bad_optimiser_settings_fail_before_any_work() {
         assert!(msg.contains("optimise_quick.toml"), "{msg}");
     }
 }
+
+#[test]
+fn the_search_can_start_from_the_sizing() {
+    let path = studies().join("sizing_table6.toml");
+    let mut t = std::fs::read_to_string(&path).unwrap();
+    t.push_str(
+        r#"
+[optimise]
+design = "cylinder"
+cases = ["lc1-3000m"]
+duration_s = 20.0
+seeds = [1]
+start_from_sizing = true
+swarm_iterations = 0
+polish_iterations = 0
+
+[[variable]]
+key = "cylinder.bore_mm"
+min = 150.0
+max = 250.0
+"#,
+    );
+    let s = study::parse(&path, &t).unwrap_or_else(|e| panic!("{e}"));
+    let sized = heavecomp::sizing::size_study(&s).unwrap();
+    let ev = optimise::prepare(&s).unwrap();
+    let x0 = optimise::start_point(&ev);
+    // the sized bore (189.9 mm), rounded to 0.1 mm in the sized design
+    let bore = sized[0].classical.bore_m.unwrap() * 1e3;
+    assert!((x0[0] - bore).abs() < 0.06, "{} vs {bore}", x0[0]);
+    let o = optimise::run(&ev, &RunOptions::default()).unwrap();
+    assert_eq!(o.rows.len(), 1);
+    assert_eq!(o.rows[0].phase, "start");
+}

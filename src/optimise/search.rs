@@ -57,6 +57,8 @@ pub struct Book {
     stop_after: Option<usize>,
     stop: Arc<AtomicBool>,
     pub bar: indicatif::ProgressBar,
+    /// Best cost so far per level, for the progress bar.
+    best: Mutex<HashMap<usize, f64>>,
 }
 
 impl Book {
@@ -78,7 +80,20 @@ impl Book {
             stop_after,
             stop,
             bar,
+            best: Mutex::new(HashMap::new()),
         }
+    }
+
+    /// Shows the best cost of `level` so far.
+    fn note_best(&self, level: &Level, costs: &[f64]) {
+        let mut b = self.best.lock().unwrap();
+        let e = b.entry(level.index).or_insert(f64::INFINITY);
+        *e = costs.iter().copied().fold(*e, f64::min);
+        let what = match level.objective {
+            OptimiseObjective::Energy => "pump energy / start",
+            OptimiseObjective::LoadError => "load error / start",
+        };
+        self.bar.set_message(format!("level {}: best {what} {:.4} (penalised)", level.index, *e));
     }
 
     /// Evaluations newly simulated in this session.
@@ -216,11 +231,13 @@ impl CostFunction for UnitProblem<'_> {
     {
         let xs: Vec<Vec<f64>> = us.iter().map(|u| self.ev.snap_unit(u.borrow())).collect();
         let evals = self.book.evaluate(self.ev, &xs, self.level.index, self.phase)?;
-        Ok(evals
+        let costs: Vec<f64> = evals
             .iter()
             .zip(us)
             .map(|(e, u)| self.level.cost(e) + self.level.penalty * Self::outside(u.borrow()))
-            .collect())
+            .collect();
+        self.book.note_best(&self.level, &costs);
+        Ok(costs)
     }
 }
 
