@@ -12,6 +12,7 @@ pub mod hydraulics;
 pub mod mechanics;
 pub mod optimise;
 pub mod output;
+pub mod report;
 pub mod sea;
 pub mod sizing;
 pub mod solver;

@@ -17,9 +17,10 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Run every task of a study (default output: reports/<study file stem>/).
+    /// Run every task of one or more studies (default output: reports/<study file stem>/).
     Run {
-        study: PathBuf,
+        #[arg(required = true)]
+        studies: Vec<PathBuf>,
         #[arg(long)]
         out: Option<PathBuf>,
     },
@@ -65,6 +66,13 @@ enum Command {
         /// Stop after this many new evaluations, as Ctrl-C would (for checking resume).
         #[arg(long)]
         stop_after: Option<usize>,
+    },
+    /// Run every design on every load case and write a side-by-side comparison: compare.md,
+    /// compare.csv (runs.csv) and the grouped bar chart compare.png/svg.
+    Compare {
+        study: PathBuf,
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
     /// Print a wave spectrum as CSV: omega_rad_s,s_m2s_per_rad.
     Spectrum {
@@ -125,14 +133,23 @@ fn main() -> ExitCode {
 fn real_main() -> Result<(), String> {
     let cli = Cli::parse();
     match cli.command {
-        Command::Run { study, out } => {
-            let s = heavecomp::study::load(&study).map_err(|e| e.to_string())?;
-            let out = out.unwrap_or_else(|| default_out(&study, &s.stem));
-            let t0 = std::time::Instant::now();
-            for line in tasks::run_all(&s, &out, true)? {
-                println!("{line}");
+        Command::Run { studies, out } => {
+            if out.is_some() && studies.len() > 1 {
+                return Err("--out takes one study; without it each study writes reports/<stem>/".into());
             }
-            eprintln!("done in {:.1} s; outputs in {}", t0.elapsed().as_secs_f64(), out.display());
+            // every study is checked before any work
+            let loaded: Vec<_> = studies
+                .iter()
+                .map(|p| heavecomp::study::load(p).map_err(|e| e.to_string()))
+                .collect::<Result<_, _>>()?;
+            for (study, s) in studies.iter().zip(&loaded) {
+                let out = out.clone().unwrap_or_else(|| default_out(study, &s.stem));
+                let t0 = std::time::Instant::now();
+                for line in tasks::run_all(s, &out, true)? {
+                    println!("{line}");
+                }
+                eprintln!("done in {:.1} s; outputs in {}", t0.elapsed().as_secs_f64(), out.display());
+            }
         }
         Command::Simulate { study, design, case, out } => {
             let s = heavecomp::study::load(&study).map_err(|e| e.to_string())?;
@@ -195,6 +212,18 @@ fn real_main() -> Result<(), String> {
             if o.interrupted {
                 return Err("interrupted".into());
             }
+        }
+        Command::Compare { study, out } => {
+            let s = heavecomp::study::load(&study).map_err(|e| e.to_string())?;
+            let out = out.unwrap_or_else(|| default_out(&study, &s.stem));
+            let runs = simulate::simulate(&s, &simulate::Selection::default(), true)?;
+            simulate::write(&out, &runs).map_err(|e| format!("{}: {e}", out.display()))?;
+            let text = heavecomp::report::compare_text(&runs);
+            heavecomp::output::write_atomic(&out.join("compare.md"), text.as_bytes())
+                .map_err(|e| format!("{}: {e}", out.display()))?;
+            heavecomp::report::figures::compare_figure(&out, &runs)?;
+            print!("{text}");
+            eprintln!("comparison: {}", out.join("compare.md").display());
         }
         Command::Spectrum { kind, hs_m, tp_s, gamma, omega_rad_s } => {
             if !(hs_m > 0.0 && tp_s > 0.0 && hs_m.is_finite() && tp_s.is_finite()) {

@@ -4,11 +4,8 @@
 //! computed by `inspect` (K_c = 0 at a centred zero-lap valve).
 
 mod common;
-use heavecomp::hydraulics::Actuator;
-use heavecomp::study::build::{self, AnyRig};
-use heavecomp::system::rig::Rig;
-use heavecomp::system::{Plant, run};
-use heavecomp::tasks::inspect::mode;
+use heavecomp::study::build;
+use heavecomp::tasks::bode;
 
 fn rig_text(kind: &str, omega: f64) -> String {
     let (actuator, load) = match kind {
@@ -59,52 +56,23 @@ frequency_hz = {f}
     )
 }
 
-/// Runs a rig and returns the result with ω_h, ζ_h (3.19/3.29) and K_q/A of its actuator.
-fn run_rig<A: Actuator>(
-    p: &Rig<A>,
-    settings: &heavecomp::system::RunSettings,
-) -> (heavecomp::system::RunResult, f64, f64, f64) {
-    let y = p.initial_state();
-    let inertia = p.actuator.inertia() + p.load_inertia;
-    let u = &p.power;
-    let m = mode(&p.actuator, &u.fluid, &u.valve, u.supply_pa, u.tank_pa, y[0], y[2], y[3], inertia, p.load_damping);
-    let kq = u.valve.flow_gain(u.supply_pa, u.tank_pa, 0.0);
-    (run(p, settings), m.omega_rad_s, m.damping_ratio, kq / p.actuator.displacement_1())
-}
-
 /// Measured x_p/x_v (per unit normalised spool opening) and the analytic (3.18) at `omega`,
-/// with ω_h and ζ_h of the rig.
+/// with ω_h and ζ_h of the rig, from the library's sweep (`heavecomp::tasks::bode`).
 fn response(kind: &str, omega: f64) -> ((f64, f64), (f64, f64), f64, f64) {
     let s = common::study("sweep.toml", &rig_text(kind, omega));
-    let def = &s.rigs[0];
-    let settings = build::run_settings(&s, s.simulation.duration_s);
-    let (r, wh, zh, kq_over_a) = match build::rig(def) {
-        AnyRig::Cylinder(p) => run_rig(&p, &settings),
-        AnyRig::Motor(p) => run_rig(&p, &settings),
+    let spec = heavecomp::study::schema::BodeSpec {
+        omega_rad_s: vec![omega],
+        amplitude: 0.05,
+        settle_s: 1.5,
+        periods: 20.0,
+        step_s: 2e-5,
     };
-    assert!(r.stable);
-    let t = r.column("time_s");
-    let pos_name = r.columns[2];
-    let x = r.column(pos_name);
-    let xv = r.column("spool_position");
-    let start = t.iter().position(|&ti| ti >= 1.5).unwrap();
-    let (a, b) = common::harmonic(&t[start..], &x[start..], omega);
-    let (c, d) = common::harmonic(&t[start..], &xv[start..], omega);
-    // measured ratio (a + ib)/(c + id)
-    let den = c * c + d * d;
-    let meas = ((a * c + b * d) / den, (b * c - a * d) / den);
-    // analytic: (K_q/A) / (jω (1 − (ω/ω_h)² + j 2ζ ω/ω_h))
-    let (u, v) = (1.0 - (omega / wh).powi(2), 2.0 * zh * omega / wh);
-    // jω (u + jv) = −ωv + jωu
-    let (re, im) = (-omega * v, omega * u);
-    let dd = re * re + im * im;
-    let ana = (kq_over_a * re / dd, -kq_over_a * im / dd);
-    (meas, ana, wh, zh)
+    let base = build::run_settings(&s, 1.0);
+    let p = bode::response(&s.rigs[0], &base, omega, &spec).unwrap();
+    (p.measured, p.analytic, p.omega_h_rad_s, p.zeta_h)
 }
 
-fn db(z: (f64, f64)) -> f64 {
-    20.0 * (z.0 * z.0 + z.1 * z.1).sqrt().log10()
-}
+use bode::db;
 
 fn check(kind: &str, wh_expect: f64) {
     let (_, _, wh, zh) = response(kind, 10.0);

@@ -85,6 +85,10 @@ pub struct Study {
     /// The optimiser's settings and variables.
     pub optimise: Option<OptimiseSpec>,
     pub variables: Vec<VariableSpec>,
+    /// Figures of the specification to compare against in the report.
+    pub references: Vec<ReferenceSpec>,
+    /// The frequency sweep of the `bode` task.
+    pub bode: Option<BodeSpec>,
     pub designs: Vec<Design>,
     pub cases: Vec<Case>,
     pub rigs: Vec<RigDef>,
@@ -212,6 +216,12 @@ fn resolve(path: &Path, raw: &RawStudy, errs: &mut Vec<KeyError>) -> Option<Stud
             check_variable(&p, &r, errs);
             Some(r)
         })
+        .collect();
+    let references: Vec<ReferenceSpec> = raw
+        .reference
+        .iter()
+        .enumerate()
+        .filter_map(|(i, r)| r.resolve(&format!("reference[{i}]")).map_err(|e| errs.push(e)).ok())
         .collect();
 
     let mut designs = Vec::new();
@@ -392,6 +402,8 @@ fn resolve(path: &Path, raw: &RawStudy, errs: &mut Vec<KeyError>) -> Option<Stud
         requirements: requirements?,
         optimise,
         variables,
+        references,
+        bode: optional(&raw.bode, "bode", errs),
         designs,
         cases,
         rigs,

@@ -212,7 +212,7 @@ macro_rules! params {
 
 /// A default as a study file would write it: `Kind::DormandPrince` → `"dormand-prince"`,
 /// `vec![a, b]` → `[a, b]`, `1u64` → `1`.
-fn pretty_default(d: &str) -> String {
+pub fn pretty_default(d: &str) -> String {
     let mut out = String::new();
     let d = d.replace("vec![", "[").replace("u64", "");
     for (i, part) in d.split(", ").enumerate() {

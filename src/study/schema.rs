@@ -106,6 +106,8 @@ pub enum Task {
     Size,
     /// The design optimiser of `[optimise]`.
     Optimise,
+    /// The frequency sweep of `[bode]` on every rig.
+    Bode,
 }
 
 params! {
@@ -115,7 +117,7 @@ params! {
         name: String ["-"];
         /// What the study is for, and where its numbers come from.
         description: String ["-"] = "";
-        /// Tasks run by `heavecomp run`: `simulate`, `inspect`, `size`, `optimise`.
+        /// Tasks run by `heavecomp run`: `simulate`, `inspect`, `size`, `optimise`, `bode`.
         tasks: Vec<Task> ["-"] = vec![Task::Simulate, Task::Inspect];
     }
 }
@@ -592,6 +594,9 @@ pub struct RawStudy {
     #[serde(default)]
     pub variable: Vec<RawVariable>,
     #[serde(default)]
+    pub reference: Vec<RawReference>,
+    pub bode: Option<RawBode>,
+    #[serde(default)]
     pub design: Vec<RawDesign>,
     #[serde(default)]
     pub case: Vec<RawCase>,
@@ -622,6 +627,8 @@ pub fn all_tables() -> Vec<super::params::TableDoc> {
         Requirements::DOC,
         OptimiseSpec::DOC,
         VariableSpec::DOC,
+        ReferenceSpec::DOC,
+        BodeSpec::DOC,
         RigHead::DOC,
         RigLoadSpec::DOC,
         RigControlSpec::DOC,

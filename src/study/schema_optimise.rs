@@ -103,3 +103,54 @@ params! {
         values: Option<Vec<f64>> ["key's unit"] = None;
     }
 }
+
+/// Where a reference figure's heavecomp value comes from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ReferenceSource {
+    /// `summary.json` of a design on a case.
+    Run,
+    /// The design's object in `sizing.json`.
+    Sizing,
+}
+
+params! {
+    /// A figure of the specification to set beside heavecomp's in the report.
+    pub struct ReferenceSpec / RawReference ("reference") {
+        /// What is compared, e.g. "load error, max".
+        quantity: String ["-"];
+        /// The specification's figure as printed, e.g. "+0.40 m (figure 24)".
+        report: String ["-"];
+        /// `run` or `sizing`.
+        source: ReferenceSource ["-"] = ReferenceSource::Run;
+        /// Design name.
+        design: String ["-"];
+        /// Case name (`run`).
+        case: Option<String> ["-"] = None;
+        /// Key path in summary.json (`load_error_m.max`) or sizing.json (`piston_diameter_m`).
+        metric: String ["-"];
+        /// Multiplier on heavecomp's value (e.g. 1000 for mm).
+        scale: f64 ["-"] = 1.0;
+        /// Unit of the scaled value.
+        unit: String ["-"] = "";
+        /// An honest word where they differ and why.
+        note: String ["-"] = "";
+    }
+}
+
+params! {
+    /// The frequency sweep of the `bode` task: every `[[rig]]` driven open loop by a spool sine
+    /// at each frequency (figures 8 and 12).
+    pub struct BodeSpec / RawBode ("bode") {
+        /// Frequencies of the sweep.
+        omega_rad_s: Vec<f64> ["rad/s"], check Positive;
+        /// Spool command amplitude (normalised opening, small-signal).
+        amplitude: f64 ["-"] = 0.05, check AboveUpTo(0.0, 1.0);
+        /// Time before the fit starts.
+        settle_s: f64 ["s"] = 1.5, check NonNegative;
+        /// Periods fitted.
+        periods: f64 ["-"] = 20.0, check AboveUpTo(1.0, 1000.0);
+        /// RK4 step of the sweep.
+        step_s: f64 ["s"] = 2e-5, check AboveUpTo(0.0, 1e-3);
+    }
+}

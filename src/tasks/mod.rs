@@ -1,5 +1,6 @@
 //! What a study asks for: `simulate` and `inspect`, and `run` doing the study's task list.
 
+pub mod bode;
 pub mod inspect;
 pub mod optimise;
 pub mod simulate;
@@ -10,9 +11,12 @@ use crate::study::Study;
 use crate::study::schema::Task;
 use std::path::Path;
 
-/// Runs every task of the study into `out`. Returns the lines to print.
+/// Runs every task of the study into `out`, then writes the figures and the report. Returns
+/// the lines to print.
 pub fn run_all(study: &Study, out: &Path, progress: bool) -> Result<Vec<String>, String> {
     let mut lines = Vec::new();
+    let (mut runs, mut sized, mut sizing_text, mut optimised) = (None, None, None, None);
+    let mut bode_sweeps = None;
     for task in &study.meta.tasks {
         match task {
             Task::Inspect => {
@@ -23,22 +27,59 @@ pub fn run_all(study: &Study, out: &Path, progress: bool) -> Result<Vec<String>,
             }
             Task::Optimise => {
                 let opts = crate::optimise::RunOptions { progress, ..Default::default() };
-                let (_, l) = optimise::optimise_study(study, out, &opts)?;
+                let (o, l) = optimise::optimise_study(study, out, &opts)?;
                 lines.extend(l);
+                optimised = Some(o);
+            }
+            Task::Bode => {
+                let s = bode::sweep(study)?;
+                write_atomic(&out.join("bode.csv"), &bode::csv(&s)).map_err(|e| format!("{}: {e}", out.display()))?;
+                lines.push(format!("frequency response: {}", out.join("bode.csv").display()));
+                bode_sweeps = Some(s);
             }
             Task::Size => {
-                let sized = crate::sizing::size_study(study)?;
-                lines.extend(size::write(out, study, &sized)?);
+                let s = crate::sizing::size_study(study)?;
+                lines.extend(size::write(out, study, &s)?);
+                sizing_text = Some(size::report_text(&s));
+                sized = Some(s);
             }
             Task::Simulate => {
-                let runs = simulate::simulate(study, &simulate::Selection::default(), progress)?;
-                simulate::write(out, &runs).map_err(|e| format!("{}: {e}", out.display()))?;
-                for f in &runs {
+                let r = simulate::simulate(study, &simulate::Selection::default(), progress)?;
+                simulate::write(out, &r).map_err(|e| format!("{}: {e}", out.display()))?;
+                for f in &r {
                     lines.push(describe(f));
                 }
+                runs = Some(r);
             }
         }
     }
+    let mut figures = Vec::new();
+    if let Some(f) = crate::report::figures::spectrum_figure(out, study)? {
+        figures.push(f);
+    }
+    if let Some(r) = &runs {
+        if let Some(f) = crate::report::figures::compare_figure(out, r)? {
+            figures.push(f);
+        }
+        let tip = crate::study::build::tip_table(study, study.simulation.duration_s);
+        for f in r {
+            figures.extend(crate::report::figures::run_figures(out, f, Some(&tip))?);
+        }
+    }
+    if let Some(o) = &optimised {
+        figures.extend(crate::report::figures::optimise_figures(out, o)?);
+    }
+    if let Some(s) = &bode_sweeps {
+        figures.extend(crate::report::figures::bode_figures(out, s)?);
+    }
+    let parts = crate::report::Parts {
+        runs: runs.as_deref(),
+        sized: sized.as_deref(),
+        sizing_text,
+        optimised: optimised.as_ref(),
+        figures,
+    };
+    lines.extend(crate::report::write(out, study, &parts)?);
     Ok(lines)
 }
 

@@ -55,18 +55,3 @@ pub fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
     }
     (h, cols)
 }
-
-/// Complex amplitude (re, im) of the component at `omega` in samples (t, x), fitted by least
-/// squares with an offset and a linear drift: x ≈ c + d·t + a·cos ωt + b·sin ωt, returned as a − i b.
-pub fn harmonic(t: &[f64], x: &[f64], omega: f64) -> (f64, f64) {
-    use nalgebra::{Matrix4, Vector4};
-    let mut m = Matrix4::zeros();
-    let mut r = Vector4::zeros();
-    for (&ti, &xi) in t.iter().zip(x) {
-        let phi = Vector4::new(1.0, ti, (omega * ti).cos(), (omega * ti).sin());
-        m += phi * phi.transpose();
-        r += phi * xi;
-    }
-    let c = m.lu().solve(&r).expect("regular fit");
-    (c[2], -c[3])
-}

@@ -1,0 +1,327 @@
+//! Reports: figures ([`plot`], [`figures`]) and the document each `run` writes,
+//! `report.md` (tables, the PNG figures, every parameter of every design with its source, the
+//! study file, the version and the seed) and a self-contained `report.html` (figures inlined).
+
+pub mod figures;
+pub mod plot;
+
+use crate::optimise::Outcome;
+use crate::output::write_atomic;
+use crate::sizing::SizedDesign;
+use crate::study::schema::ReferenceSource;
+use crate::study::{Study, params};
+use crate::tasks::simulate::Finished;
+use base64::Engine as _;
+use figures::Figure;
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// What the tasks of a run produced.
+#[derive(Default)]
+pub struct Parts<'a> {
+    pub runs: Option<&'a [Finished]>,
+    pub sized: Option<&'a [SizedDesign]>,
+    pub sizing_text: Option<String>,
+    pub optimised: Option<&'a Outcome>,
+    pub figures: Vec<Figure>,
+}
+
+fn num(v: f64) -> String {
+    if !v.is_finite() {
+        return "–".into();
+    }
+    let a = v.abs();
+    if a != 0.0 && !(1e-3..1e6).contains(&a) { format!("{v:.3e}") } else { format!("{}", (v * 1e4).round() / 1e4) }
+}
+
+fn sig(v: f64, digits: usize) -> String {
+    if !v.is_finite() || v == 0.0 {
+        return num(v);
+    }
+    let e = v.abs().log10().floor() as i32;
+    let d = (digits as i32 - 1 - e).max(0) as usize;
+    format!("{v:.d$}")
+}
+
+fn json_path(v: &serde_json::Value, path: &str) -> Option<f64> {
+    let mut x = v;
+    for k in path.split('.') {
+        x = x.get(k)?;
+    }
+    x.as_f64()
+}
+
+/// The figures of the specification beside heavecomp's.
+fn references(study: &Study, p: &Parts) -> String {
+    if study.references.is_empty() {
+        return String::new();
+    }
+    let mut s = String::from(
+        "## Against the specification\n\n| quantity | design | case | specification | heavecomp | note |\n| --- | --- | --- | --- | --- | --- |\n",
+    );
+    for r in &study.references {
+        let ours = match r.source {
+            ReferenceSource::Run => p.runs.and_then(|runs| {
+                runs.iter()
+                    .find(|f| f.design == r.design && f.case == r.case)
+                    .and_then(|f| json_path(&serde_json::Value::Object(f.result.summary.clone()), &r.metric))
+            }),
+            ReferenceSource::Sizing => p.sized.and_then(|sz| {
+                let j = crate::tasks::size::to_json(sz);
+                j.as_array()?.iter().find(|d| d["design"] == r.design.as_str()).and_then(|d| json_path(d, &r.metric))
+            }),
+        };
+        let ours = ours.map_or("not run".to_string(), |v| format!("{} {}", sig(v * r.scale, 4), r.unit));
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {} | {} |",
+            r.quantity,
+            r.design,
+            r.case.clone().unwrap_or_default(),
+            r.report,
+            ours.trim(),
+            r.note
+        );
+    }
+    s.push('\n');
+    s
+}
+
+fn runs_table(runs: &[Finished]) -> String {
+    let mut s = String::from(
+        "## Runs\n\n| design | case | stable | load error min / max / RMS (m) | tip error min / max / RMS (m) | pump energy (kWh) | mean pump power (kW) | peak pressure (bar) | peak pump flow (L/min) |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n",
+    );
+    for f in runs {
+        let r = &f.result;
+        let g = |p: &[&str]| if r.summary.contains_key(p[0]) { num(r.summary_f64(p)) } else { "–".into() };
+        let three = |k: &str| format!("{} / {} / {}", g(&[k, "min"]), g(&[k, "max"]), g(&[k, "rms"]));
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            f.design,
+            f.case.clone().unwrap_or_default(),
+            if r.stable { "yes".to_string() } else { format!("**no**: {}", r.reason.clone().unwrap_or_default()) },
+            three("load_error_m"),
+            three("tip_error_m"),
+            g(&["pump_energy_kwh"]),
+            g(&["mean_pump_power_kw"]),
+            g(&["peak_pressure_bar"]),
+            g(&["peak_flow_lpm"]),
+        );
+    }
+    s.push('\n');
+    s
+}
+
+fn optimise_section(o: &Outcome) -> String {
+    let mut s = String::from("## Optimisation\n\n");
+    let _ = writeln!(
+        s,
+        "{} candidates, {} runs each; Pareto front of {} candidates (`pareto.csv`); every candidate in `evaluations.csv`.\n",
+        o.rows.len(),
+        o.runs_per_evaluation,
+        o.pareto.len()
+    );
+    s.push_str("| | load-error limit (m) | feasible | pump energy (kWh) | load error (m) | installed power (kW) | peak pressure (bar) | stability margin | variables |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
+    let line = |s: &mut String, what: String, lim: Option<f64>, feas: &str, i: usize| {
+        let r = &o.rows[i];
+        let vars: Vec<String> =
+            o.variable_keys.iter().zip(&r.eval.x).map(|(k, v)| format!("{k} = {}", sig(*v, 4))).collect();
+        if let Some(m) = r.eval.metrics {
+            let _ = writeln!(
+                s,
+                "| {what} | {} | {feas} | {} | {} | {} | {} | {} | {} |",
+                lim.map_or("–".into(), |l| sig(l, 4)),
+                sig(m.pump_energy_kwh, 4),
+                sig(m.load_error_m, 4),
+                sig(m.installed_power_kw, 4),
+                sig(m.peak_pressure_bar, 4),
+                sig(m.stability_margin, 3),
+                vars.join(", ")
+            );
+        }
+    };
+    if !o.rows.is_empty() {
+        line(&mut s, "start".into(), None, "", 0);
+    }
+    for l in &o.levels {
+        if let Some(b) = l.best {
+            line(
+                &mut s,
+                format!("level {}", l.level.index),
+                l.level.limit_m,
+                if l.feasible { "yes" } else { "**no**" },
+                b,
+            );
+        }
+    }
+    s.push('\n');
+    s
+}
+
+/// Every parameter of every design: value, unit and whether the study file or the default set it.
+fn parameters(study: &Study) -> String {
+    let doc = crate::study::merged_document(&study.path).ok();
+    let tables = crate::study::schema::all_tables();
+    let mut s = String::from("## Designs: every parameter and its source\n\n");
+    let designs = doc.as_ref().and_then(|d| d.get("design")).and_then(|a| a.as_array()).cloned().unwrap_or_default();
+    for d in &designs {
+        let name = d.get("name").and_then(|n| n.as_str()).unwrap_or("?");
+        let _ = writeln!(s, "### `{name}`\n\n| table | key | value | unit | source |\n| --- | --- | --- | --- | --- |");
+        for t in tables.iter().filter(|t| t.table.starts_with("design")) {
+            let sub = t.table.strip_prefix("design.");
+            let here = match sub {
+                None => Some(d),
+                Some(k) => d.get(k),
+            };
+            if sub.is_some() && here.is_none() {
+                continue;
+            }
+            for p in t.params {
+                let (val, src) = match here.and_then(|h| h.get(p.key)) {
+                    Some(v) => (v.to_string(), "study file"),
+                    None => match p.default {
+                        None => ("–".to_string(), "required"),
+                        Some("None") => ("unset".to_string(), "default"),
+                        Some(x) => (params::pretty_default(x), "default"),
+                    },
+                };
+                let _ =
+                    writeln!(s, "| `{}` | `{}` | {} | {} | {} |", t.table, p.key, val.replace('|', "\\|"), p.unit, src);
+            }
+        }
+        s.push('\n');
+    }
+    s
+}
+
+/// Writes `report.md` and `report.html` into `out`.
+pub fn write(out: &Path, study: &Study, p: &Parts) -> Result<Vec<String>, String> {
+    let file = study.path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let mut md = format!("# {}\n\n{}\n\n", study.meta.name, study.meta.description);
+    let _ = writeln!(
+        md,
+        "heavecomp {} · study file `studies/{file}` · tasks {:?} · seed {} · regenerate with `heavecomp run studies/{file}`\n",
+        env!("CARGO_PKG_VERSION"),
+        study.meta.tasks,
+        study.simulation.seed
+    );
+    md.push_str(&references(study, p));
+    if let Some(runs) = p.runs {
+        md.push_str(&runs_table(runs));
+        let designs: std::collections::BTreeSet<&str> =
+            runs.iter().filter(|f| f.case.is_some()).map(|f| f.design.as_str()).collect();
+        if designs.len() > 1 {
+            md.push_str(&compare_text(runs));
+        }
+    }
+    if let Some(t) = &p.sizing_text {
+        md.push_str("## Sizing\n\nThe classical dimensioning with each quantity's equation, the convex sizing with its active constraints and sensitivities (`sizing.json`, `sized_study.toml`).\n\n```text\n");
+        md.push_str(t);
+        md.push_str("```\n\n");
+    }
+    if let Some(o) = p.optimised {
+        md.push_str(&optimise_section(o));
+    }
+    if !p.figures.is_empty() {
+        md.push_str("## Figures\n\n");
+        for f in &p.figures {
+            let png = f.stem.with_extension("png");
+            let svg = f.stem.with_extension("svg");
+            let _ = writeln!(md, "![{}]({})\n\n*{}* ([SVG]({}))\n", f.caption, png.display(), f.caption, svg.display());
+        }
+    }
+    md.push_str(&parameters(study));
+    let text = std::fs::read_to_string(&study.path).map_err(|e| format!("{}: {e}", study.path.display()))?;
+    let _ = write!(md, "## The study file\n\n```toml\n{}\n```\n", text.trim_end());
+    write_atomic(&out.join("report.md"), md.as_bytes()).map_err(|e| format!("{}: {e}", out.display()))?;
+    let html = html(out, &study.meta.name, &md)?;
+    write_atomic(&out.join("report.html"), html.as_bytes()).map_err(|e| format!("{}: {e}", out.display()))?;
+    Ok(vec![format!("report: {}", out.join("report.md").display())])
+}
+
+/// The Markdown as one HTML file with the PNG figures inlined as data URIs.
+fn html(out: &Path, title: &str, md: &str) -> Result<String, String> {
+    use pulldown_cmark::{Event, Options, Parser, Tag};
+    let mut events = Vec::new();
+    for ev in Parser::new_ext(md, Options::ENABLE_TABLES) {
+        match ev {
+            Event::Start(Tag::Image { link_type, dest_url, title, id }) => {
+                let path = out.join(dest_url.as_ref());
+                let bytes = std::fs::read(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+                let uri = format!("data:image/png;base64,{}", base64::engine::general_purpose::STANDARD.encode(bytes));
+                events.push(Event::Start(Tag::Image { link_type, dest_url: uri.into(), title, id }));
+            }
+            e => events.push(e),
+        }
+    }
+    let mut body = String::new();
+    pulldown_cmark::html::push_html(&mut body, events.into_iter());
+    let esc = title.replace('&', "&amp;").replace('<', "&lt;");
+    Ok(format!(
+        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>{esc}</title>\n<style>\nbody {{ font-family: sans-serif; max-width: 1100px; margin: 2em auto; padding: 0 1em; line-height: 1.4; }}\ntable {{ border-collapse: collapse; margin: 1em 0; font-size: 0.9em; }}\nth, td {{ border: 1px solid #bbb; padding: 0.25em 0.5em; }}\nth {{ background: #eee; }}\nimg {{ max-width: 100%; }}\npre {{ background: #f6f6f6; padding: 0.8em; overflow-x: auto; font-size: 0.85em; }}\n</style>\n</head>\n<body>\n{body}</body>\n</html>\n"
+    ))
+}
+
+/// Side-by-side table of every design on every case, with the relative differences the
+/// specification quotes ("translational uses 14 % less energy than rotational on load case 1").
+pub fn compare_text(runs: &[Finished]) -> String {
+    let heave: Vec<&Finished> =
+        runs.iter().filter(|f| f.case.is_some() && f.result.summary.contains_key("load_error_m")).collect();
+    let mut s = String::from(
+        "## Comparison\n\n| case | design | load error peak (mm) | load error RMS (mm) | tip error RMS (mm) | pump energy (kWh) | installed pump power (kW) | peak pressure (bar) | stroke used (m) |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n",
+    );
+    let val =
+        |f: &Finished, p: &[&str]| if f.result.summary.contains_key(p[0]) { f.result.summary_f64(p) } else { f64::NAN };
+    let peak = |f: &Finished| val(f, &["load_error_m", "max"]).abs().max(val(f, &["load_error_m", "min"]).abs());
+    let mut cases: Vec<&str> = Vec::new();
+    for f in &heave {
+        let c = f.case.as_deref().unwrap();
+        if !cases.contains(&c) {
+            cases.push(c);
+        }
+    }
+    for c in &cases {
+        for f in heave.iter().filter(|f| f.case.as_deref() == Some(c)) {
+            let _ = writeln!(
+                s,
+                "| {c} | {} | {} | {} | {} | {} | {} | {} | {} |",
+                f.design,
+                sig(peak(f) * 1e3, 3),
+                sig(val(f, &["load_error_m", "rms"]) * 1e3, 3),
+                sig(val(f, &["tip_error_m", "rms"]) * 1e3, 3),
+                sig(val(f, &["pump_energy_kwh"]), 4),
+                sig(val(f, &["peak_pump_power_kw"]), 4),
+                sig(val(f, &["peak_pressure_bar"]), 4),
+                if f.result.summary.contains_key("stroke_used_m") {
+                    sig(val(f, &["stroke_used_m"]), 3)
+                } else {
+                    "–".into()
+                },
+            );
+        }
+    }
+    s.push('\n');
+    let rel = |a: f64, b: f64, more: &str, less: &str| {
+        let d = (a / b - 1.0) * 100.0;
+        if d >= 0.0 { format!("{:.1} % {more}", d) } else { format!("{:.1} % {less}", -d) }
+    };
+    for c in &cases {
+        let on: Vec<&&Finished> = heave.iter().filter(|f| f.case.as_deref() == Some(c)).collect();
+        for (i, a) in on.iter().enumerate() {
+            for b in &on[i + 1..] {
+                let _ = writeln!(
+                    s,
+                    "- On `{c}`, `{}` uses {} pump energy than `{}`; its load-error RMS is {} and its installed pump power {}.",
+                    a.design,
+                    rel(val(a, &["pump_energy_kwh"]), val(b, &["pump_energy_kwh"]), "more", "less"),
+                    b.design,
+                    rel(val(a, &["load_error_m", "rms"]), val(b, &["load_error_m", "rms"]), "higher", "lower"),
+                    rel(val(a, &["peak_pump_power_kw"]), val(b, &["peak_pump_power_kw"]), "higher", "lower"),
+                );
+            }
+        }
+    }
+    s.push('\n');
+    s
+}

@@ -1,0 +1,332 @@
+//! Figures as SVG and PNG with plotters, text in the embedded DejaVu Sans (no system fonts).
+//! A figure is a stack of panels sharing nothing but the width; long series are decimated to
+//! the pixel columns (the extremes of every column kept), the CSV keeps full resolution.
+
+use crate::output::write_atomic;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::FontStyle;
+use std::path::Path;
+use std::sync::Once;
+
+/// Figure width in pixels.
+pub const WIDTH: u32 = 1000;
+/// Height of one panel in pixels.
+pub const PANEL_HEIGHT: u32 = 320;
+
+static FONT: Once = Once::new();
+
+/// Registers the embedded font as "sans-serif" (once per process).
+pub fn register_font() {
+    FONT.call_once(|| {
+        // DejaVu fonts: free licence (Bitstream Vera derivative), shipped in the `dejavu` crate
+        let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, dejavu::sans::regular());
+        let _ = plotters::style::register_font("sans-serif", FontStyle::Bold, dejavu::sans::bold());
+    });
+}
+
+/// How a series is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Mark {
+    Line,
+    Points,
+    /// Points joined by a line.
+    LinePoints,
+    Dashed,
+}
+
+/// One named series.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Series {
+    pub name: String,
+    pub x: Vec<f64>,
+    pub y: Vec<f64>,
+    pub mark: Mark,
+}
+
+impl Series {
+    pub fn line(name: &str, x: Vec<f64>, y: Vec<f64>) -> Self {
+        Series { name: name.into(), x, y, mark: Mark::Line }
+    }
+    pub fn with(mut self, mark: Mark) -> Self {
+        self.mark = mark;
+        self
+    }
+}
+
+/// Grouped bars: category names, and per group its name and one value per category.
+pub type Bars = (Vec<String>, Vec<(String, Vec<f64>)>);
+
+/// One panel: axes, labels with units, series.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Panel {
+    pub title: String,
+    pub x_label: String,
+    pub y_label: String,
+    pub series: Vec<Series>,
+    /// x is drawn on a log₁₀ scale.
+    pub log_x: bool,
+    /// Grouped bars instead of series.
+    pub bars: Option<Bars>,
+}
+
+impl Panel {
+    pub fn new(title: &str, x_label: &str, y_label: &str, series: Vec<Series>) -> Self {
+        Panel {
+            title: title.into(),
+            x_label: x_label.into(),
+            y_label: y_label.into(),
+            series,
+            log_x: false,
+            bars: None,
+        }
+    }
+    /// Grouped bars: one group per category, one bar per named value set.
+    pub fn bars(title: &str, y_label: &str, categories: Vec<String>, groups: Vec<(String, Vec<f64>)>) -> Self {
+        Panel {
+            title: title.into(),
+            x_label: String::new(),
+            y_label: y_label.into(),
+            series: Vec::new(),
+            log_x: false,
+            bars: Some((categories, groups)),
+        }
+    }
+}
+
+/// Keeps the first and last point and the smallest and largest y of every one of `columns`
+/// equal x intervals, in x order: a line through them looks like the full series.
+pub fn decimate(x: &[f64], y: &[f64], columns: usize) -> (Vec<f64>, Vec<f64>) {
+    let n = x.len().min(y.len());
+    if n <= 2 * columns || n < 3 {
+        return (x[..n].to_vec(), y[..n].to_vec());
+    }
+    let (x0, x1) = (x[0], x[n - 1]);
+    let w = (x1 - x0) / columns as f64;
+    let (mut ox, mut oy) = (vec![x[0]], vec![y[0]]);
+    let mut i = 1;
+    for c in 0..columns {
+        let end = if c + 1 == columns { x1 + w } else { x0 + (c + 1) as f64 * w };
+        let (mut lo, mut hi) = (None::<usize>, None::<usize>);
+        while i < n - 1 && x[i] < end {
+            if !y[i].is_finite() {
+                i += 1;
+                continue;
+            }
+            if lo.is_none_or(|k| y[i] < y[k]) {
+                lo = Some(i);
+            }
+            if hi.is_none_or(|k| y[i] > y[k]) {
+                hi = Some(i);
+            }
+            i += 1;
+        }
+        let mut pick: Vec<usize> = lo.into_iter().chain(hi).collect();
+        pick.sort_unstable();
+        pick.dedup();
+        for k in pick {
+            ox.push(x[k]);
+            oy.push(y[k]);
+        }
+    }
+    ox.push(x[n - 1]);
+    oy.push(y[n - 1]);
+    (ox, oy)
+}
+
+fn range(v: impl Iterator<Item = f64>) -> (f64, f64) {
+    let (lo, hi) =
+        v.filter(|x| x.is_finite()).fold((f64::INFINITY, f64::NEG_INFINITY), |m, x| (m.0.min(x), m.1.max(x)));
+    if !lo.is_finite() {
+        return (0.0, 1.0);
+    }
+    if hi - lo < 1e-12 * (1.0 + lo.abs()) {
+        let d = if lo == 0.0 { 1.0 } else { 0.05 * lo.abs() };
+        return (lo - d, hi + d);
+    }
+    let pad = 0.05 * (hi - lo);
+    (lo - pad, hi + pad)
+}
+
+fn color(i: usize) -> RGBColor {
+    // a fixed palette (colour-blind friendly, Okabe & Ito 2008)
+    const P: [(u8, u8, u8); 8] = [
+        (0, 114, 178),
+        (213, 94, 0),
+        (0, 158, 115),
+        (204, 121, 167),
+        (230, 159, 0),
+        (86, 180, 233),
+        (0, 0, 0),
+        (240, 228, 66),
+    ];
+    let (r, g, b) = P[i % P.len()];
+    RGBColor(r, g, b)
+}
+
+fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, p: &Panel) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    let e = |x: DrawingAreaErrorKind<DB::ErrorType>| format!("plot: {x}");
+    let tx = |x: f64| if p.log_x { x.log10() } else { x };
+    if let Some((cats, groups)) = &p.bars {
+        let n = cats.len().max(1);
+        let (lo, hi) = range(groups.iter().flat_map(|g| g.1.iter().copied()).chain([0.0]));
+        let mut chart = ChartBuilder::on(area)
+            .caption(&p.title, ("sans-serif", 20))
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(70)
+            .build_cartesian_2d(-0.5f64..(n as f64 - 0.5), lo.min(0.0)..hi)
+            .map_err(e)?;
+        let names = cats.clone();
+        chart
+            .configure_mesh()
+            .disable_x_mesh()
+            .x_labels(n)
+            .x_label_formatter(&|v| {
+                let k = v.round();
+                if (v - k).abs() < 1e-6 && k >= 0.0 {
+                    names.get(k as usize).cloned().unwrap_or_default()
+                } else {
+                    String::new()
+                }
+            })
+            .y_desc(&p.y_label)
+            .label_style(("sans-serif", 14))
+            .draw()
+            .map_err(e)?;
+        let g = groups.len().max(1) as f64;
+        let w = 0.8 / g;
+        for (gi, (name, vals)) in groups.iter().enumerate() {
+            let c = color(gi);
+            chart
+                .draw_series(vals.iter().enumerate().map(|(k, v)| {
+                    let x0 = k as f64 - 0.4 + gi as f64 * w;
+                    Rectangle::new([(x0, 0.0), (x0 + w * 0.9, *v)], c.filled())
+                }))
+                .map_err(e)?
+                .label(name)
+                .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 14, y + 5)], c.filled()));
+        }
+        chart
+            .configure_series_labels()
+            .label_font(("sans-serif", 14))
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .draw()
+            .map_err(e)?;
+        return Ok(());
+    }
+    let (x0, x1) = range(p.series.iter().flat_map(|s| s.x.iter().map(|&x| tx(x))));
+    let (y0, y1) = range(p.series.iter().flat_map(|s| s.y.iter().copied()));
+    let mut chart = ChartBuilder::on(area)
+        .caption(&p.title, ("sans-serif", 20))
+        .margin(12)
+        .x_label_area_size(45)
+        .y_label_area_size(75)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(e)?;
+    let log = p.log_x;
+    let fmt_x = move |v: &f64| {
+        let x = if log { 10f64.powf(*v) } else { *v };
+        let a = x.abs();
+        if log {
+            // three significant digits on a log axis
+            let d = (2 - a.log10().floor() as i32).max(0) as usize;
+            format!("{x:.d$}")
+        } else if a != 0.0 && !(1e-3..1e5).contains(&a) {
+            format!("{x:.1e}")
+        } else {
+            format!("{}", (x * 1e4).round() / 1e4)
+        }
+    };
+    chart
+        .configure_mesh()
+        .x_desc(&p.x_label)
+        .y_desc(&p.y_label)
+        .x_label_formatter(&fmt_x)
+        .label_style(("sans-serif", 14))
+        .axis_desc_style(("sans-serif", 15))
+        .draw()
+        .map_err(e)?;
+    let columns = (WIDTH as usize).saturating_sub(100);
+    for (i, s) in p.series.iter().enumerate() {
+        let c = color(i);
+        let xs: Vec<f64> = s.x.iter().map(|&x| tx(x)).collect();
+        let (dx, dy) = match s.mark {
+            Mark::Line | Mark::Dashed => decimate(&xs, &s.y, columns),
+            _ => (xs, s.y.clone()),
+        };
+        let pts: Vec<(f64, f64)> = dx.into_iter().zip(dy).filter(|(x, y)| x.is_finite() && y.is_finite()).collect();
+        let anno = match s.mark {
+            Mark::Line => chart.draw_series(LineSeries::new(pts, c.stroke_width(2))).map_err(e)?,
+            Mark::Dashed => chart.draw_series(DashedLineSeries::new(pts, 8, 5, c.stroke_width(2))).map_err(e)?,
+            Mark::Points => chart.draw_series(pts.into_iter().map(|p| Circle::new(p, 3, c.filled()))).map_err(e)?,
+            Mark::LinePoints => {
+                chart.draw_series(LineSeries::new(pts.clone(), c.stroke_width(1))).map_err(e)?;
+                chart.draw_series(pts.into_iter().map(|p| Circle::new(p, 4, c.filled()))).map_err(e)?
+            }
+        };
+        anno.label(&s.name).legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
+    }
+    if p.series.len() > 1 || p.series.iter().any(|s| !s.name.is_empty()) {
+        chart
+            .configure_series_labels()
+            .label_font(("sans-serif", 14))
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .position(SeriesLabelPosition::UpperRight)
+            .draw()
+            .map_err(e)?;
+    }
+    Ok(())
+}
+
+fn draw_all<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, panels: &[Panel]) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    root.fill(&WHITE).map_err(|x| format!("plot: {x}"))?;
+    let areas = root.split_evenly((panels.len().max(1), 1));
+    for (a, p) in areas.iter().zip(panels) {
+        draw_panel(a, p)?;
+    }
+    root.present().map_err(|x| format!("plot: {x}"))
+}
+
+/// Writes `<stem>.svg` and `<stem>.png` (each under a temporary name, then renamed).
+pub fn save(stem: &Path, panels: &[Panel]) -> Result<(), String> {
+    register_font();
+    let size = (WIDTH, PANEL_HEIGHT * panels.len().max(1) as u32);
+    let mut svg = String::new();
+    draw_all(SVGBackend::with_string(&mut svg, size).into_drawing_area(), panels)?;
+    let svg_path = stem.with_extension("svg");
+    write_atomic(&svg_path, svg.as_bytes()).map_err(|e| format!("{}: {e}", svg_path.display()))?;
+    let png_path = stem.with_extension("png");
+    let dir = png_path.parent().unwrap_or(Path::new("."));
+    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let name = png_path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let tmp = dir.join(format!(".{name}.partial.png"));
+    draw_all(BitMapBackend::new(&tmp, size).into_drawing_area(), panels)?;
+    std::fs::rename(&tmp, &png_path).map_err(|e| format!("{}: {e}", png_path.display()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn decimation_keeps_the_extremes_and_the_ends() {
+        let x: Vec<f64> = (0..100_000).map(|i| i as f64 * 1e-3).collect();
+        let y: Vec<f64> =
+            x.iter().map(|t| (7.0 * t).sin() + if (t - 42.123).abs() < 1e-9 { 5.0 } else { 0.0 }).collect();
+        let (dx, dy) = decimate(&x, &y, 500);
+        assert!(dx.len() <= 1002, "{}", dx.len());
+        assert_eq!((dx[0], *dx.last().unwrap()), (0.0, 99.999));
+        let ymax = dy.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+        assert!((ymax - y.iter().cloned().fold(f64::NEG_INFINITY, f64::max)).abs() < 1e-12);
+        assert!(dx.windows(2).all(|w| w[0] <= w[1]));
+    }
+}

@@ -1,0 +1,159 @@
+//! `bode`: the measured small-signal frequency response of the nonlinear valve–cylinder or
+//! valve–motor rig beside the transfer functions (3.18)/(3.28) (figures 8 and 12): a sine on the
+//! spool at each frequency, the actuator position and the spool position fitted over the last
+//! periods, and x_p/x_v compared with (K_q/A_p)/(s(1 + 2ζ_h s/ω_h + s²/ω_h²)).
+
+use super::inspect::mode;
+use crate::hydraulics::Actuator;
+use crate::study::build::{self, AnyRig};
+use crate::study::schema::{BodeSpec, RigMode, SignalKind};
+use crate::study::{RigDef, Study};
+use crate::system::rig::Rig;
+use crate::system::{Integrator, Plant, RunSettings, run};
+
+/// Complex amplitude (re, im) of the component at `omega` in samples (t, x), fitted by least
+/// squares with an offset and a linear drift: x ≈ c + d·t + a·cos ωt + b·sin ωt, returned as
+/// a − i b.
+pub fn harmonic(t: &[f64], x: &[f64], omega: f64) -> Option<(f64, f64)> {
+    use nalgebra::{Matrix4, Vector4};
+    let mut m = Matrix4::zeros();
+    let mut r = Vector4::zeros();
+    for (&ti, &xi) in t.iter().zip(x) {
+        let phi = Vector4::new(1.0, ti, (omega * ti).cos(), (omega * ti).sin());
+        m += phi * phi.transpose();
+        r += phi * xi;
+    }
+    let c = m.lu().solve(&r)?;
+    Some((c[2], -c[3]))
+}
+
+/// One frequency of a sweep.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BodePoint {
+    pub omega_rad_s: f64,
+    /// Measured x_p/x_v of the nonlinear model (per unit of normalised spool opening).
+    pub measured: (f64, f64),
+    /// (3.18)/(3.28) at the same frequency.
+    pub analytic: (f64, f64),
+    /// ω_h and ζ_h of (3.19)/(3.29) at the start state.
+    pub omega_h_rad_s: f64,
+    pub zeta_h: f64,
+}
+
+/// Magnitude in dB of a complex number.
+pub fn db(z: (f64, f64)) -> f64 {
+    20.0 * (z.0 * z.0 + z.1 * z.1).sqrt().log10()
+}
+
+/// Phase in degrees of a complex number.
+pub fn phase_deg(z: (f64, f64)) -> f64 {
+    z.1.atan2(z.0).to_degrees()
+}
+
+fn run_rig<A: Actuator>(p: &Rig<A>, settings: &RunSettings) -> (crate::system::RunResult, f64, f64, f64) {
+    let y = p.initial_state();
+    let inertia = p.actuator.inertia() + p.load_inertia;
+    let u = &p.power;
+    let m = mode(&p.actuator, &u.fluid, &u.valve, u.supply_pa, u.tank_pa, y[0], y[2], y[3], inertia, p.load_damping);
+    let kq = u.valve.flow_gain(u.supply_pa, u.tank_pa, 0.0);
+    (run(p, settings), m.omega_rad_s, m.damping_ratio, kq / p.actuator.displacement_1())
+}
+
+/// The response of rig `def` to a spool sine of `amplitude` (normalised opening) at `omega`,
+/// after `settle_s`, fitted over `periods` periods; RK4 at `step_s` with the checks of `base`.
+pub fn response(def: &RigDef, base: &RunSettings, omega: f64, b: &BodeSpec) -> Result<BodePoint, String> {
+    let (amplitude, settle_s, periods, step_s) = (b.amplitude, b.settle_s, b.periods, b.step_s);
+    let mut d = def.clone();
+    let f = omega / std::f64::consts::TAU;
+    d.control.mode = RigMode::OpenLoop;
+    d.control.signal = SignalKind::Sine;
+    d.control.amplitude = amplitude;
+    d.control.frequency_hz = f;
+    d.control.initial = 0.0;
+    d.control.start_s = 0.0;
+    let duration = settle_s + periods / f;
+    // at least 50 samples a period
+    let every = ((1.0 / f / 50.0) / step_s).floor().max(1.0);
+    let settings = RunSettings {
+        duration_s: duration,
+        step_s,
+        output_interval_s: every * step_s,
+        integrator: Integrator::Rk4,
+        ..*base
+    };
+    let (r, wh, zh, kq_over_a) = match build::rig(&d) {
+        AnyRig::Cylinder(p) => run_rig(&p, &settings),
+        AnyRig::Motor(p) => run_rig(&p, &settings),
+    };
+    if !r.stable {
+        return Err(format!("rig `{}` at {omega} rad/s: {}", def.head.name, r.reason.unwrap_or_default()));
+    }
+    let t = r.column("time_s");
+    let x = r.column(r.columns[2]);
+    let xv = r.column("spool_position");
+    let start = t.iter().position(|&ti| ti >= settle_s).unwrap_or(0);
+    let fit = |v: &[f64]| harmonic(&t[start..], &v[start..], omega).ok_or("singular fit: too few samples");
+    let (a, b) = fit(&x)?;
+    let (c, dd) = fit(&xv)?;
+    let den = c * c + dd * dd;
+    let measured = ((a * c + b * dd) / den, (b * c - a * dd) / den);
+    // (K_q/A) / (jω (1 − (ω/ω_h)² + j 2ζ ω/ω_h)); jω (u + jv) = −ωv + jωu
+    let (u, v) = (1.0 - (omega / wh).powi(2), 2.0 * zh * omega / wh);
+    let (re, im) = (-omega * v, omega * u);
+    let q = re * re + im * im;
+    Ok(BodePoint {
+        omega_rad_s: omega,
+        measured,
+        analytic: (kq_over_a * re / q, -kq_over_a * im / q),
+        omega_h_rad_s: wh,
+        zeta_h: zh,
+    })
+}
+
+/// A sweep of every rig of the study over `[bode]`'s frequencies.
+pub fn sweep(study: &Study) -> Result<Vec<(String, Vec<BodePoint>)>, String> {
+    let b = study.bode.as_ref().ok_or("the study has no [bode] table")?;
+    use rayon::prelude::*;
+    study
+        .rigs
+        .iter()
+        .map(|r| {
+            let pts: Result<Vec<BodePoint>, String> =
+                b.omega_rad_s.par_iter().map(|&w| response(r, &build::run_settings(study, 1.0), w, b)).collect();
+            pts.map(|p| (r.head.name.clone(), p))
+        })
+        .collect()
+}
+
+/// `bode.csv` of a sweep.
+pub fn csv(sweeps: &[(String, Vec<BodePoint>)]) -> Vec<u8> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record([
+        "rig",
+        "omega_rad_s",
+        "measured_db",
+        "measured_phase_deg",
+        "transfer_function_db",
+        "transfer_function_phase_deg",
+        "omega_h_rad_s",
+        "zeta_h",
+    ])
+    .expect("in-memory");
+    for (name, pts) in sweeps {
+        for p in pts {
+            let f = crate::output::format_number;
+            w.write_record([
+                name.clone(),
+                f(p.omega_rad_s),
+                f(db(p.measured)),
+                f(phase_deg(p.measured)),
+                f(db(p.analytic)),
+                f(phase_deg(p.analytic)),
+                f(p.omega_h_rad_s),
+                f(p.zeta_h),
+            ])
+            .expect("in-memory");
+        }
+    }
+    w.into_inner().expect("in-memory")
+}
