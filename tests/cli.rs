@@ -52,7 +52,10 @@ fn same_study_same_bytes_whatever_the_thread_count() {
     assert!(names.iter().any(|n| n.ends_with("timeseries.csv")) && names.iter().any(|n| n.ends_with("summary.json")));
     assert!(names.iter().any(|n| n.as_str() == "inspect.json") && names.iter().any(|n| n.as_str() == "runs.csv"));
     assert!(!names.iter().any(|n| n.contains(".partial")));
-    assert_eq!(names.len(), 2 + 2 * 4);
+    // inspect.json, runs.csv, per run timeseries.csv and summary.json; the figures (spectrum,
+    // comparison, four per run, SVG and PNG each) and report.md and report.html
+    assert_eq!(names.len(), 2 + 2 * 4 + 2 * (2 + 4 * 4) + 2);
+    assert!(names.iter().any(|n| n.ends_with("errors.png")) && names.iter().any(|n| n.as_str() == "report.html"));
     assert_eq!(outs[0], outs[1]);
     assert_eq!(outs[1], outs[2]);
     // a 20 s run sampled every 0.1 s: 201 rows plus the header, not one per step

@@ -97,7 +97,7 @@ fn the_report_documents_are_complete_and_self_contained() {
     }
     let html = std::fs::read_to_string(dir.path().join("report.html")).unwrap();
     assert!(html.starts_with("<!DOCTYPE html>"));
-    let images = html.matches("<img src=\"data:image/png;base64,").count();
+    let images = html.matches("<img src=\"data:image/svg+xml;base64,").count();
     assert_eq!(images, md.matches("![").count(), "every figure inlined");
     assert!(images >= 10);
     assert!(!html.contains("http://") && !html.contains("https://"), "a network reference in report.html");

@@ -7,9 +7,8 @@ use super::plot::{Mark, Panel, Series, save};
 use crate::crane::tip_table::TipTable;
 use crate::optimise::Outcome;
 use crate::optimise::evaluate::Status;
-use crate::sea::{Harmonics, Spectrum};
+use crate::sea::Harmonics;
 use crate::study::Study;
-use crate::study::schema::SeaKind;
 use crate::tasks::simulate::Finished;
 use std::path::{Path, PathBuf};
 
@@ -163,16 +162,8 @@ pub fn run_figures(out: &Path, f: &Finished, tip: Option<&TipTable>) -> Result<V
 /// component stands for, a²/(2Δω) (1.31).
 pub fn spectrum_figure(out: &Path, study: &Study) -> Result<Option<Figure>, String> {
     let Some(sea) = &study.sea else { return Ok(None) };
-    if !matches!(sea.kind, SeaKind::Jonswap | SeaKind::PiersonMoskowitz) {
-        return Ok(None);
-    }
+    let Some((s, lo, hi)) = crate::study::build::sea_spectrum(sea) else { return Ok(None) };
     let (hs, tp) = (sea.hs_m.unwrap_or(1.0), sea.tp_s.unwrap_or(8.0));
-    let s = match sea.kind {
-        SeaKind::PiersonMoskowitz => Spectrum::PiersonMoskowitz { hs_m: hs, tp_s: tp },
-        _ => Spectrum::Jonswap { hs_m: hs, tp_s: tp, gamma: sea.gamma },
-    };
-    let (lo0, hi0) = s.default_band_rad_s();
-    let (lo, hi) = (sea.omega_min_rad_s.unwrap_or(lo0), sea.omega_max_rad_s.unwrap_or(hi0));
     let n = sea.components as usize;
     let h = Harmonics::from_spectrum(&s, n, lo, hi, 1.0, study.simulation.seed);
     let dw = (hi - lo) / n as f64;

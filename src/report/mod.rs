@@ -1,6 +1,7 @@
 //! Reports: figures ([`plot`], [`figures`]) and the document each `run` writes,
 //! `report.md` (tables, the PNG figures, every parameter of every design with its source, the
-//! study file, the version and the seed) and a self-contained `report.html` (figures inlined).
+//! study file, the version and the seed) and a self-contained `report.html` (the SVG figures
+//! inlined).
 
 pub mod figures;
 pub mod plot;
@@ -201,9 +202,9 @@ pub fn write(out: &Path, study: &Study, p: &Parts) -> Result<Vec<String>, String
     let mut md = format!("# {}\n\n{}\n\n", study.meta.name, study.meta.description);
     let _ = writeln!(
         md,
-        "heavecomp {} · study file `studies/{file}` · tasks {:?} · seed {} · regenerate with `heavecomp run studies/{file}`\n",
+        "heavecomp {} · study file `studies/{file}` · tasks {} · seed {} · regenerate with `heavecomp run studies/{file}`\n",
         env!("CARGO_PKG_VERSION"),
-        study.meta.tasks,
+        serde_json::to_string(&study.meta.tasks).unwrap_or_default(),
         study.simulation.seed
     );
     md.push_str(&references(study, p));
@@ -247,9 +248,11 @@ fn html(out: &Path, title: &str, md: &str) -> Result<String, String> {
     for ev in Parser::new_ext(md, Options::ENABLE_TABLES) {
         match ev {
             Event::Start(Tag::Image { link_type, dest_url, title, id }) => {
-                let path = out.join(dest_url.as_ref());
+                // the page shows the SVG beside each PNG: sharper, and a third of the bytes
+                let path = out.join(dest_url.as_ref()).with_extension("svg");
                 let bytes = std::fs::read(&path).map_err(|e| format!("{}: {e}", path.display()))?;
-                let uri = format!("data:image/png;base64,{}", base64::engine::general_purpose::STANDARD.encode(bytes));
+                let uri =
+                    format!("data:image/svg+xml;base64,{}", base64::engine::general_purpose::STANDARD.encode(bytes));
                 events.push(Event::Start(Tag::Image { link_type, dest_url: uri.into(), title, id }));
             }
             e => events.push(e),

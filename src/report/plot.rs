@@ -257,7 +257,11 @@ where
         let xs: Vec<f64> = s.x.iter().map(|&x| tx(x)).collect();
         let (dx, dy) = match s.mark {
             Mark::Line | Mark::Dashed => decimate(&xs, &s.y, columns),
-            _ => (xs, s.y.clone()),
+            // scattered points: every k-th, at most 1500
+            _ => {
+                let k = xs.len().div_ceil(1500).max(1);
+                (xs.iter().step_by(k).copied().collect(), s.y.iter().step_by(k).copied().collect())
+            }
         };
         let pts: Vec<(f64, f64)> = dx.into_iter().zip(dy).filter(|(x, y)| x.is_finite() && y.is_finite()).collect();
         let anno = match s.mark {

@@ -2,7 +2,6 @@
 //! case.
 
 use crate::crane::tip_table::TipTable;
-use crate::sea::Spectrum;
 use crate::study::build::{self, CaseStatics};
 use crate::study::schema::{SeaKind, TopHalfMass};
 use crate::study::{Case, Study};
@@ -39,12 +38,7 @@ pub fn design_heave(study: &Study) -> DesignHeave {
     let (sea_values, mut source) = match &study.sea {
         Some(sea) if matches!(sea.kind, SeaKind::Jonswap | SeaKind::PiersonMoskowitz) => {
             let (hs, tp) = (sea.hs_m.unwrap_or(1.0), sea.tp_s.unwrap_or(8.0));
-            let s = match sea.kind {
-                SeaKind::PiersonMoskowitz => Spectrum::PiersonMoskowitz { hs_m: hs, tp_s: tp },
-                _ => Spectrum::Jonswap { hs_m: hs, tp_s: tp, gamma: sea.gamma },
-            };
-            let (lo0, hi0) = s.default_band_rad_s();
-            let (lo, hi) = (sea.omega_min_rad_s.unwrap_or(lo0), sea.omega_max_rad_s.unwrap_or(hi0));
+            let (s, lo, hi) = build::sea_spectrum(sea).expect("a spectral sea");
             let m: Vec<f64> = (0..4).map(|k| s.moment(2 * k, lo, hi)).collect();
             let amp = most_probable_maximum(m[0], m[1], duration);
             let vel = most_probable_maximum(m[1], m[2], duration);
@@ -159,6 +153,7 @@ pub fn case_tension(case: &Case, heave: &DesignHeave, residual: f64) -> CaseTens
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::sea::Spectrum;
 
     #[test]
     fn most_probable_maximum_of_a_narrow_band_process() {

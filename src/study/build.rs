@@ -321,6 +321,19 @@ pub fn controller(c: &ControllerSpec) -> Controller {
     }
 }
 
+/// The spectrum of a spectral sea and its realisation band [lo, hi] in rad/s; `None` for the
+/// other kinds.
+pub fn sea_spectrum(sea: &Sea) -> Option<(Spectrum, f64, f64)> {
+    let (hs, tp) = (sea.hs_m.unwrap_or(1.0), sea.tp_s.unwrap_or(8.0));
+    let s = match sea.kind {
+        SeaKind::PiersonMoskowitz => Spectrum::PiersonMoskowitz { hs_m: hs, tp_s: tp },
+        SeaKind::Jonswap => Spectrum::Jonswap { hs_m: hs, tp_s: tp, gamma: sea.gamma },
+        _ => return None,
+    };
+    let (lo0, hi0) = s.default_band_rad_s();
+    Some((s, sea.omega_min_rad_s.unwrap_or(lo0), sea.omega_max_rad_s.unwrap_or(hi0)))
+}
+
 /// Vessel motion of the study.
 pub fn vessel_motion(study: &Study) -> Box<dyn VesselMotion> {
     let Some(sea) = &study.sea else {
@@ -346,9 +359,7 @@ pub fn vessel_motion(study: &Study) -> Box<dyn VesselMotion> {
         SeaKind::Jonswap | SeaKind::PiersonMoskowitz => {
             let (hs, tp) = (sea.hs_m.unwrap_or(1.0), sea.tp_s.unwrap_or(8.0));
             let n = sea.components as usize;
-            let s = spectral(sea.kind, hs, tp);
-            let (lo0, hi0) = s.default_band_rad_s();
-            let (lo, hi) = (sea.omega_min_rad_s.unwrap_or(lo0), sea.omega_max_rad_s.unwrap_or(hi0));
+            let (s, lo, hi) = sea_spectrum(sea).expect("a spectral sea");
             let heave = Harmonics::from_spectrum(&s, n, lo, hi, 1.0, seed);
             // roll and pitch: the wave spectrum shape at their own T_p, scaled so that twice the
             // standard deviation is the significant amplitude, independent phases
