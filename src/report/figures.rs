@@ -191,14 +191,28 @@ pub fn spectrum_figure(out: &Path, study: &Study) -> Result<Option<Figure>, Stri
 
 /// Pareto front and convergence of an optimisation.
 pub fn optimise_figures(out: &Path, o: &Outcome) -> Result<Vec<Figure>, String> {
-    let ok: Vec<_> = o.rows.iter().filter(|r| r.eval.status == Status::Ok).filter_map(|r| r.eval.metrics).collect();
+    let front: Vec<_> = o.pareto.iter().filter_map(|&i| o.rows[i].eval.metrics).collect();
+    let start = o.rows.first().and_then(|r| r.eval.metrics);
+    // the window: twice the largest load error and 1.5 × the largest energy of the front and the
+    // start; candidates beyond it stay in evaluations.csv
+    let (mut ex, mut ey) = (0.0f64, 0.0f64);
+    for m in front.iter().chain(start.iter()) {
+        ex = ex.max(m.load_error_m);
+        ey = ey.max(m.pump_energy_kwh);
+    }
+    let ok: Vec<_> = o
+        .rows
+        .iter()
+        .filter(|r| r.eval.status == Status::Ok)
+        .filter_map(|r| r.eval.metrics)
+        .filter(|m| m.load_error_m <= 2.0 * ex && m.pump_energy_kwh <= 1.5 * ey)
+        .collect();
     let all = Series::line(
         "feasible candidates",
         ok.iter().map(|m| m.load_error_m * 1e3).collect(),
         ok.iter().map(|m| m.pump_energy_kwh).collect(),
     )
     .with(Mark::Points);
-    let front: Vec<_> = o.pareto.iter().filter_map(|&i| o.rows[i].eval.metrics).collect();
     let fr = Series::line(
         "Pareto front",
         front.iter().map(|m| m.load_error_m * 1e3).collect(),
@@ -243,7 +257,7 @@ pub fn optimise_figures(out: &Path, o: &Outcome) -> Result<Vec<Figure>, String> 
     Ok(vec![
         Figure {
             stem: "pareto".into(),
-            caption: "Every feasible candidate, the Pareto front, the start and the best of each level".into(),
+            caption: "The feasible candidates near the front (up to twice its load error and 1.5 × its energy; all are in evaluations.csv), the Pareto front, the start and the best of each level".into(),
         },
         Figure {
             stem: "convergence".into(),
