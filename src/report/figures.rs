@@ -324,23 +324,9 @@ pub fn bode_figures(
         // the transfer function on a fine grid, the model at the swept points
         let (lo, hi) = (pts[0].omega_rad_s, pts[pts.len() - 1].omega_rad_s);
         let (wh, zh) = (pts[0].omega_h_rad_s, pts[0].zeta_h);
-        let k = {
-            let p = &pts[0];
-            let a = p.analytic;
-            (a.0 * a.0 + a.1 * a.1).sqrt()
-                * p.omega_rad_s
-                * ((1.0 - (p.omega_rad_s / wh).powi(2)).powi(2) + (2.0 * zh * p.omega_rad_s / wh).powi(2)).sqrt()
-        };
         let grid: Vec<f64> = (0..=300).map(|i| lo * (hi / lo).powf(i as f64 / 300.0)).collect();
-        let tf: Vec<(f64, f64)> = grid
-            .iter()
-            .map(|&w| {
-                let (u, v) = (1.0 - (w / wh).powi(2), 2.0 * zh * w / wh);
-                let (re, im) = (-w * v, w * u);
-                let q = re * re + im * im;
-                (k * re / q, -k * im / q)
-            })
-            .collect();
+        let tf: Vec<(f64, f64)> =
+            grid.iter().map(|&w| crate::tasks::bode::transfer_function(w, pts[0].gain_per_s, wh, zh)).collect();
         let w: Vec<f64> = pts.iter().map(|p| p.omega_rad_s).collect();
         let mut mag = Panel::new(
             &format!("Frequency response of `{name}`: x/x_v (ω_h {wh:.1} rad/s, ζ_h {zh:.3})"),

@@ -133,20 +133,20 @@ impl Problem {
 
     /// Solves the program.
     pub fn solve(&self) -> Result<Solution, Failure> {
-        self.solve_inner(None).map(|(s, _)| s)
+        self.solve_inner(false).map(|(s, _)| s)
     }
 
     /// Solves with every inequality relaxed to ≤ exp(σ_i), σ_i ≥ 0, minimising Σσ_i. Returns
     /// per constraint the factor exp(σ_i) by which it had to be relaxed and its price in the
     /// relaxed problem; the constraints with a price are the ones in conflict.
     pub fn elastic(&self) -> Result<Vec<(f64, f64)>, Failure> {
-        self.solve_inner(Some(())).map(|(s, sig)| sig.into_iter().zip(s.price).collect())
+        self.solve_inner(true).map(|(s, sig)| sig.into_iter().zip(s.price).collect())
     }
 
-    fn solve_inner(&self, elastic: Option<()>) -> Result<(Solution, Vec<f64>), Failure> {
+    fn solve_inner(&self, elastic: bool) -> Result<(Solution, Vec<f64>), Failure> {
         let nv = self.var_names.len();
         let nt: usize = self.constraints.iter().filter(|c| c.terms.len() > 1).map(|c| c.terms.len()).sum();
-        let ns = if elastic.is_some() { self.constraints.len() } else { 0 };
+        let ns = if elastic { self.constraints.len() } else { 0 };
         let n = nv + nt + ns;
         let np = self.param_values.len();
         // rows: s = b − A x ∈ K; db/dlog(param) kept in `bp`
@@ -185,7 +185,7 @@ impl Problem {
                 continue;
             }
             let mut row = vec![0.0; n];
-            let sigma = if elastic.is_some() { Some(nv + nt + ci) } else { None };
+            let sigma = if elastic { Some(nv + nt + ci) } else { None };
             if c.terms.len() == 1 {
                 // a·y + b − σ ≤ 0 → s = −b − (a·y − σ) ≥ 0
                 let (bt, a) = self.log_term(&c.terms[0], nv);
@@ -212,7 +212,7 @@ impl Problem {
             price_row[ci] = rows.len() - 1;
             cones.push(NonnegativeConeT(1));
         }
-        if elastic.is_some() {
+        if elastic {
             for s in 0..ns {
                 let mut row = vec![0.0; n];
                 row[nv + nt + s] = -1.0;
@@ -245,7 +245,7 @@ impl Problem {
         let mut q = vec![0.0; n];
         let mut obj_const = 0.0;
         let mut obj_param = vec![0.0; np];
-        if elastic.is_some() {
+        if elastic {
             for s in 0..ns {
                 q[nv + nt + s] = 1.0;
             }
@@ -275,7 +275,7 @@ impl Problem {
         let sensitivity =
             (0..np).map(|j| obj_param[j] - (0..b.len()).map(|r| sol.z[r] * bp[r][j]).sum::<f64>()).collect();
         // relaxation factors: exp(σ) for a monomial row, 1 + σ for a posynomial one
-        let sig = if elastic.is_some() {
+        let sig = if elastic {
             let sig = sol.x[nv + nt..].iter().map(|s| s.max(0.0));
             sig.zip(&self.constraints).map(|(s, c)| if c.terms.len() > 1 { 1.0 + s } else { s.exp() }).collect()
         } else {

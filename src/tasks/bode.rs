@@ -38,6 +38,17 @@ pub struct BodePoint {
     /// ω_h and ζ_h of (3.19)/(3.29) at the start state.
     pub omega_h_rad_s: f64,
     pub zeta_h: f64,
+    /// K_q/A_p (or K_q/D_m) of (3.18)/(3.28), 1/s per unit opening.
+    pub gain_per_s: f64,
+}
+
+/// (3.18)/(3.28) at `omega`: (K_q/A) / (jω (1 − (ω/ω_h)² + j 2ζ ω/ω_h)) as (re, im).
+pub fn transfer_function(omega: f64, gain_per_s: f64, omega_h: f64, zeta_h: f64) -> (f64, f64) {
+    let (u, v) = (1.0 - (omega / omega_h).powi(2), 2.0 * zeta_h * omega / omega_h);
+    // jω (u + jv) = −ωv + jωu
+    let (re, im) = (-omega * v, omega * u);
+    let q = re * re + im * im;
+    (gain_per_s * re / q, -gain_per_s * im / q)
 }
 
 /// Magnitude in dB of a complex number.
@@ -97,16 +108,13 @@ pub fn response(def: &RigDef, base: &RunSettings, omega: f64, b: &BodeSpec) -> R
     let (c, dd) = fit(&xv)?;
     let den = c * c + dd * dd;
     let measured = ((a * c + b * dd) / den, (b * c - a * dd) / den);
-    // (K_q/A) / (jω (1 − (ω/ω_h)² + j 2ζ ω/ω_h)); jω (u + jv) = −ωv + jωu
-    let (u, v) = (1.0 - (omega / wh).powi(2), 2.0 * zh * omega / wh);
-    let (re, im) = (-omega * v, omega * u);
-    let q = re * re + im * im;
     Ok(BodePoint {
         omega_rad_s: omega,
         measured,
-        analytic: (kq_over_a * re / q, -kq_over_a * im / q),
+        analytic: transfer_function(omega, kq_over_a, wh, zh),
         omega_h_rad_s: wh,
         zeta_h: zh,
+        gain_per_s: kq_over_a,
     })
 }
 
