@@ -3,7 +3,7 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use heavecomp::report::figures;
-use heavecomp::tasks::simulate::{self, Finished};
+use heavecomp::runs::{self as simulate, Finished};
 use std::hint::black_box;
 use std::path::Path;
 

@@ -2,7 +2,7 @@
 //! run), and the cost of one derivative evaluation.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use heavecomp::gas::{AnyGas, GasModel};
+use heavecomp::gas::{GasModel, GasModelKind};
 use heavecomp::solver::OdeSystem;
 use heavecomp::study::build::{self, AnySystem};
 use heavecomp::system::{Integrator, Plant, RunSettings, run};
@@ -46,7 +46,7 @@ fn bench(c: &mut Criterion) {
 /// The accurate gas model per call, and the accumulator's cost in a full run: the improved
 /// translational design (passive cylinder + accumulator) against the table 6 cylinder, 600 s.
 fn accumulator(c: &mut Criterion) {
-    let g = AnyGas::by_name("bender-refit").unwrap();
+    let g = GasModelKind::BenderRefit.model();
     c.bench_function("gas_bender_refit_state", |b| b.iter(|| black_box(g.state(black_box(293.15), black_box(180.0)))));
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/improved_lc1.toml");
     let text = std::fs::read_to_string(&path).unwrap().replace("duration_s = 300.0", "duration_s = 600.0");

@@ -5,6 +5,7 @@
 //! [`sizing`], and the
 //! [`study`] files with their [`output`]s.
 
+pub mod analysis;
 pub mod control;
 pub mod crane;
 pub mod gas;
@@ -13,6 +14,7 @@ pub mod mechanics;
 pub mod optimise;
 pub mod output;
 pub mod report;
+pub mod runs;
 pub mod sea;
 pub mod sizing;
 pub mod solver;

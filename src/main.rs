@@ -1,8 +1,10 @@
 //! `heavecomp`: the command line to the library. Study files in, outputs out.
 
 use clap::{Parser, Subcommand, ValueEnum};
+use heavecomp::gas::GasModel;
+use heavecomp::runs;
 use heavecomp::sea::Spectrum;
-use heavecomp::tasks::{self, inspect, simulate};
+use heavecomp::tasks::{self, simulate};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::Arc;
@@ -93,8 +95,8 @@ enum Command {
     Gas {
         /// `bender-refit` (default, fitted to Span et al. 2000), `bender-report` (table 4 as
         /// printed) or `ideal`.
-        #[arg(long, default_value = "bender-refit")]
-        model: String,
+        #[arg(long, value_enum, default_value_t = heavecomp::gas::GasModelKind::BenderRefit)]
+        model: heavecomp::gas::GasModelKind,
         #[arg(long = "temperature-k")]
         temperature_k: f64,
         #[arg(long = "pressure-bar")]
@@ -154,7 +156,7 @@ fn real_main() -> Result<(), String> {
         Command::Simulate { study, design, case, out } => {
             let s = heavecomp::study::load(&study).map_err(|e| e.to_string())?;
             let out = out.unwrap_or_else(|| default_out(&study, &s.stem));
-            let runs = simulate::simulate(&s, &simulate::Selection { design, case }, true)?;
+            let runs = runs::simulate(&s, &runs::Selection { design, case }, true)?;
             simulate::write(&out, &runs).map_err(|e| format!("{}: {e}", out.display()))?;
             for f in &runs {
                 println!("{}", tasks::describe(f));
@@ -162,7 +164,7 @@ fn real_main() -> Result<(), String> {
         }
         Command::Inspect { study, json: _ } => {
             let s = heavecomp::study::load(&study).map_err(|e| e.to_string())?;
-            let v = inspect::inspect(&s)?;
+            let v = heavecomp::analysis::inspect(&s)?;
             println!("{}", serde_json::to_string_pretty(&v).map_err(|e| e.to_string())?);
         }
         Command::Size { study, json, out } => {
@@ -216,7 +218,7 @@ fn real_main() -> Result<(), String> {
         Command::Compare { study, out } => {
             let s = heavecomp::study::load(&study).map_err(|e| e.to_string())?;
             let out = out.unwrap_or_else(|| default_out(&study, &s.stem));
-            let runs = simulate::simulate(&s, &simulate::Selection::default(), true)?;
+            let runs = runs::simulate(&s, &runs::Selection::default(), true)?;
             simulate::write(&out, &runs).map_err(|e| format!("{}: {e}", out.display()))?;
             let text = heavecomp::report::compare_text(&runs);
             heavecomp::output::write_atomic(&out.join("compare.md"), text.as_bytes())
@@ -247,7 +249,7 @@ fn real_main() -> Result<(), String> {
             }
         }
         Command::Gas { model, temperature_k, pressure_bar, density_kg_m3, json: _ } => {
-            let g = heavecomp::gas::model(&model)?;
+            let g = model.model();
             let t = temperature_k;
             if !(t.is_finite() && t > 0.0) {
                 return Err(format!("--temperature-k {t} must be a positive temperature"));

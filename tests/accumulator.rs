@@ -1,9 +1,10 @@
 //! Passive heave compensation (chapter 4) and the improved designs of section 7.3.
 
 mod common;
-use heavecomp::gas::{AnyGas, GasModel};
+use common::Edit;
+use heavecomp::analysis::inspect;
+use heavecomp::gas::{GasModel, GasModelKind};
 use heavecomp::hydraulics::accumulator::isentropic_temperature;
-use heavecomp::tasks::inspect::inspect;
 
 #[test]
 fn figure_17_pressure_follows_the_piston_over_the_stroke() {
@@ -11,14 +12,14 @@ fn figure_17_pressure_follows_the_piston_over_the_stroke() {
     let report = inspect(&s).unwrap();
     let e = &report[0];
     // balanced at mid-stroke: the active cylinder holds nothing statically
-    assert!(e["static_load_pressure_bar"].as_f64().unwrap().abs() < 1e-9);
-    let p_mid = e["gas_pressure_mid_bar"].as_f64().unwrap();
+    assert!(e.static_load_pressure_bar.abs() < 1e-9);
+    let p_mid = e.gas_pressure_mid_bar.unwrap();
     let area = std::f64::consts::PI / 4.0 * 0.13f64.powi(2);
-    assert!((e["passive_force_kn"].as_f64().unwrap() * 1e3 - area * (p_mid - 1.0) * 1e5).abs() < 1.0);
-    assert!((e["gas_volume_mid_l"].as_f64().unwrap() - 200.0).abs() < 1e-9);
+    assert!((e.passive_force_kn.unwrap() * 1e3 - area * (p_mid - 1.0) * 1e5).abs() < 1.0);
+    assert!((e.gas_volume_mid_l.unwrap() - 200.0).abs() < 1e-9);
     let r = common::run_design(&s, "passive-fig17", "10t-500m");
-    assert!(r.stable && r.summary["warnings"].as_array().unwrap().is_empty());
-    assert!(r.energy.closure_error_fraction() < 0.01);
+    assert!(r.stable && common::heave(&r).warnings.is_empty());
+    assert!(r.energy.closure_error_fraction() < common::MAX_CLOSURE);
     let (x, p) = (r.column("piston_position_m"), r.column("gas_pressure_bar"));
     let (xmin, xmax) = (x.iter().cloned().fold(f64::MAX, f64::min), x.iter().cloned().fold(f64::MIN, f64::max));
     assert!(xmax - xmin > 2.4, "the run must sweep most of the 3 m stroke: {xmin}..{xmax}");
@@ -32,7 +33,7 @@ fn figure_17_pressure_follows_the_piston_over_the_stroke() {
     );
     assert!(cov / (sx * sp) < -0.99, "correlation {}", cov / (sx * sp));
     // and its range lies between the isothermal and the isentropic curves through the mid state
-    let gas = AnyGas::by_name("bender-refit").unwrap();
+    let gas = GasModelKind::BenderRefit.model();
     let t = 293.15;
     let m = gas.density(t, p_mid * 1e5).unwrap() * 0.2;
     let v = |q: f64| 0.2 + area * (q - 1.5);
@@ -61,11 +62,11 @@ fn compare(file: &str, case: &str) -> [(f64, f64, f64); 2] {
         let b = common::run_design(&s, better, case);
         for r in [&a, &b] {
             assert!(r.stable, "{:?}", r.reason);
-            assert!(r.summary["warnings"].as_array().unwrap().is_empty(), "{:?}", r.summary["warnings"]);
-            assert!(r.energy.closure_error_fraction() < 0.01);
+            assert!(common::heave(r).warnings.is_empty(), "{:?}", common::heave(r).warnings);
+            assert!(r.energy.closure_error_fraction() < common::MAX_CLOSURE);
         }
-        let saving = 1.0 - b.summary_f64(&["pump_energy_kwh"]) / a.summary_f64(&["pump_energy_kwh"]);
-        let rms = |r: &heavecomp::system::RunResult| r.summary_f64(&["load_error_m", "rms"]);
+        let saving = 1.0 - b.summary.pump_energy_kwh / a.summary.pump_energy_kwh;
+        let rms = |r: &heavecomp::system::RunResult| common::heave(r).load_error_m.rms;
         eprintln!(
             "{file} {better}: pump energy {:+.1} %, load-error RMS {:.5} m vs {:.5} m",
             -100.0 * saving,
@@ -97,29 +98,27 @@ fn improved_designs_save_energy_at_the_same_accuracy_on_load_case_2() {
 fn the_variable_motor_is_set_per_load_case() {
     let r1 = inspect(&common::shipped("improved_lc1.toml")).unwrap();
     let r2 = inspect(&common::shipped("improved_lc2.toml")).unwrap();
-    let disp = |r: &serde_json::Value, d: &str| {
-        r.as_array().unwrap().iter().find(|e| e["design"] == d).unwrap()["motor_displacement_l_per_rad"]
-            .as_f64()
-            .unwrap()
+    let disp = |r: &[heavecomp::analysis::InspectFigures], d: &str| {
+        r.iter().find(|e| e.design == d).unwrap().motor_displacement_l_per_rad.unwrap()
     };
     assert!((disp(&r1, "motor") - 18.0).abs() < 1e-9);
     assert!((disp(&r1, "improved-motor") - 14.0).abs() < 1e-9); // limited by the largest displacement
     let d2 = disp(&r2, "improved-motor");
     assert!(d2 < 14.0 && d2 > 13.5, "{d2}");
     // static load pressure 0.8 (p_s − p_t) on load case 2
-    let e = r2.as_array().unwrap().iter().find(|e| e["design"] == "improved-motor").unwrap();
-    assert!((e["static_load_pressure_bar"].as_f64().unwrap() - 0.8 * 349.0).abs() < 0.01);
+    let e = r2.iter().find(|e| e.design == "improved-motor").unwrap();
+    assert!((e.static_load_pressure_bar - 0.8 * 349.0).abs() < 0.01);
     // an explicit per-case displacement wins, and one beyond the motor is refused
     let text = std::fs::read_to_string(common::root().join("studies/improved_lc2.toml")).unwrap();
     let s = common::study(
         "d13.toml",
-        &text.replace("depth_m = 100.0", "depth_m = 100.0\nmotor_displacement_l_per_rad = 13.0"),
+        &text.edit("depth_m = 100.0", "depth_m = 100.0\nmotor_displacement_l_per_rad = 13.0"),
     );
     let r = inspect(&s).unwrap();
     assert!((disp(&r, "improved-motor") - 13.0).abs() < 1e-9);
     let bad = heavecomp::study::parse(
         std::path::Path::new("studies/x.toml"),
-        &text.replace("depth_m = 100.0", "depth_m = 100.0\nmotor_displacement_l_per_rad = 15.0"),
+        &text.edit("depth_m = 100.0", "depth_m = 100.0\nmotor_displacement_l_per_rad = 15.0"),
     );
     assert!(bad.unwrap_err().to_string().contains("exceeds the motor's 14 L/rad"));
 }
@@ -128,10 +127,10 @@ fn the_variable_motor_is_set_per_load_case() {
 fn accumulator_tables_are_checked() {
     let text = std::fs::read_to_string(common::root().join("studies/improved_lc1.toml")).unwrap();
     let path = std::path::Path::new("studies/x.toml");
-    let e = heavecomp::study::parse(path, &text.replace("gas_model = \"bender-refit\"", "gas_model = \"vdw\""))
+    let e = heavecomp::study::parse(path, &text.edit("gas_model = \"bender-refit\"", "gas_model = \"vdw\""))
         .unwrap_err()
         .to_string();
-    assert!(e.contains("accumulator.gas_model") && e.contains("allowed: ideal, bender-report, bender-refit"), "{e}");
+    assert!(e.contains("accumulator.gas_model") && e.contains("`bender-refit`, `bender-report`, `ideal`"), "{e}");
     let e = heavecomp::study::parse(
         path,
         &format!("{text}\n[design.accumulator]\ngas_volume_l = 100.0\npassive_bore_mm = 100.0\n"),
@@ -140,7 +139,7 @@ fn accumulator_tables_are_checked() {
     .to_string();
     assert!(e.contains("belong to a translational design"), "{e}");
     // a passive cylinder too small for the load pushes the gas beyond the model's range
-    let e = heavecomp::study::parse(path, &text.replace("passive_bore_mm = 200.0", "passive_bore_mm = 100.0"))
+    let e = heavecomp::study::parse(path, &text.edit("passive_bore_mm = 200.0", "passive_bore_mm = 100.0"))
         .unwrap_err()
         .to_string();
     assert!(e.contains("outside its range"), "{e}");

@@ -1,10 +1,10 @@
 //! Free oscillation of the load on the cable against (2.5) as `inspect` reports it.
 
 mod common;
+use heavecomp::analysis::inspect;
 use heavecomp::study::build::{self, AnySystem};
-use heavecomp::system::heave::idx;
+use heavecomp::system::heave::HeaveState;
 use heavecomp::system::{Plant, run_from};
-use heavecomp::tasks::inspect::inspect;
 
 fn study_text(kind: &str) -> String {
     let hardware = match kind {
@@ -68,6 +68,17 @@ fn frequency_hz(t: &[f64], x: &[f64]) -> f64 {
     (crossings.len() - 1) as f64 / (crossings.last().unwrap() - crossings[0])
 }
 
+/// The initial state with the load lifted 0.2 m off its static position.
+fn displaced(y: [f64; heavecomp::system::heave::N]) -> [f64; heavecomp::system::heave::N] {
+    let mut s = HeaveState::read(&y);
+    s.suspension.z_m = 0.2;
+    let mut out = y;
+    s.write(&mut out);
+    out
+}
+
+/// Measured −0.07 % / −0.10 % at 500 m and −0.24 % / −0.22 % at 3000 m (rotational /
+/// translational): the lumped two-mass model against (2.5), within 0.5 %.
 #[test]
 fn load_oscillates_at_the_cable_natural_frequency() {
     for kind in ["rotational", "translational"] {
@@ -76,28 +87,20 @@ fn load_oscillates_at_the_cable_natural_frequency() {
         let tip = build::tip_table(&s, s.simulation.duration_s);
         let settings = build::run_settings(&s, s.simulation.duration_s);
         for (ci, c) in s.cases.iter().enumerate() {
-            let expect = report[ci]["cable_natural_frequency_hz"].as_f64().unwrap();
+            let expect = report[ci].cable_natural_frequency_hz;
             // (2.5) with the load-end mass M_tot of (2.7)
             let k = 51e6 / c.spec.depth_m;
             let m = 30e3 + 0.5 * 4.0 * c.spec.depth_m;
             assert!((expect - (k / m).sqrt() / std::f64::consts::TAU).abs() < 1e-12);
             let r = match build::system(&s.designs[0], c, tip.clone()).unwrap() {
-                AnySystem::Translational(p) => {
-                    let mut y = p.initial_state();
-                    y[idx::ZL] = 0.2;
-                    run_from(&p, &settings, y)
-                }
-                AnySystem::Rotational(p) => {
-                    let mut y = p.initial_state();
-                    y[idx::ZL] = 0.2;
-                    run_from(&p, &settings, y)
-                }
+                AnySystem::Translational(p) => run_from(&p, &settings, displaced(p.initial_state())),
+                AnySystem::Rotational(p) => run_from(&p, &settings, displaced(p.initial_state())),
             };
             assert!(r.stable, "{:?}", r.reason);
             let f = frequency_hz(&r.column("time_s"), &r.column("load_error_m"));
             let err = (f - expect) / expect;
             eprintln!("{kind} {}: simulated {f:.5} Hz, (2.5) {expect:.5} Hz, {:+.2} %", c.spec.name, 100.0 * err);
-            assert!(err.abs() < 0.03, "{kind} {}: {f} Hz vs {expect} Hz", c.spec.name);
+            assert!(err.abs() < 0.005, "{kind} {}: {f} Hz vs {expect} Hz", c.spec.name);
         }
     }
 }

@@ -2,6 +2,7 @@
 //! and the study-file reference kept in step with the parameter declarations.
 
 mod common;
+use common::Edit;
 use std::path::Path;
 use std::process::Command;
 
@@ -31,7 +32,7 @@ fn same_study_same_bytes_whatever_the_thread_count() {
     let dir = tempfile::tempdir().unwrap();
     let text = std::fs::read_to_string(common::root().join("studies/compare_table6.toml"))
         .unwrap()
-        .replace("duration_s = 300.0", "duration_s = 20.0");
+        .edit("duration_s = 300.0", "duration_s = 20.0");
     let study = dir.path().join("det.toml");
     std::fs::write(&study, text).unwrap();
     let mut outs = Vec::new();
@@ -124,10 +125,10 @@ fn a_measured_mru_record_drives_the_simulation() {
     std::fs::write(dir.path().join("mru.csv"), csv).unwrap();
     let text = std::fs::read_to_string(common::root().join("studies/tms_rotational.toml"))
         .unwrap()
-        .replace("kind = \"jonswap\"", "kind = \"mru-file\"\nfile = \"mru.csv\"")
-        .replace("hs_m = 1.5\n", "")
-        .replace("tp_s = 8.0\n", "")
-        .replace("duration_s = 300.0", "duration_s = 60.0");
+        .edit("kind = \"jonswap\"", "kind = \"mru-file\"\nfile = \"mru.csv\"")
+        .edit("hs_m = 1.5\n", "")
+        .edit("tp_s = 8.0\n", "")
+        .edit("duration_s = 300.0", "duration_s = 60.0");
     let study = dir.path().join("mru.toml");
     std::fs::write(&study, &text).unwrap();
     let out = dir.path().join("out");
@@ -146,7 +147,7 @@ fn a_measured_mru_record_drives_the_simulation() {
     assert!(spread(tip) > spread(heave) + 0.5, "roll must move the tip: {} vs {}", spread(tip), spread(heave));
     // the record is shorter than asked: refused before any work
     let long = dir.path().join("long.toml");
-    std::fs::write(&long, text.replace("duration_s = 60.0", "duration_s = 100.0")).unwrap();
+    std::fs::write(&long, text.edit("duration_s = 60.0", "duration_s = 100.0")).unwrap();
     let o = heavecomp().arg("run").arg(&long).arg("--out").arg(dir.path().join("o2")).output().unwrap();
     assert!(!o.status.success());
     assert!(String::from_utf8_lossy(&o.stderr).contains("the record ends at 70 s"));

@@ -4,8 +4,8 @@
 //! computed by `inspect` (K_c = 0 at a centred zero-lap valve).
 
 mod common;
+use heavecomp::analysis::frequency as bode;
 use heavecomp::study::build;
-use heavecomp::tasks::bode;
 
 fn rig_text(kind: &str, omega: f64) -> String {
     let (actuator, load) = match kind {
@@ -57,7 +57,7 @@ frequency_hz = {f}
 }
 
 /// Measured x_p/x_v (per unit normalised spool opening) and the analytic (3.18) at `omega`,
-/// with ω_h and ζ_h of the rig, from the library's sweep (`heavecomp::tasks::bode`).
+/// with ω_h and ζ_h of the rig, from the library's sweep (`heavecomp::analysis::frequency`).
 fn response(kind: &str, omega: f64) -> ((f64, f64), (f64, f64), f64, f64) {
     let s = common::study("sweep.toml", &rig_text(kind, omega));
     let spec = heavecomp::study::schema::BodeSpec {
@@ -76,16 +76,18 @@ use bode::db;
 
 fn check(kind: &str, wh_expect: f64) {
     let (_, _, wh, zh) = response(kind, 10.0);
-    assert!((wh - wh_expect).abs() / wh_expect < 0.02, "{kind}: ω_h {wh}");
+    eprintln!("{kind}: ω_h {wh} rad/s against the hand value {wh_expect}: {:.2e}", (wh - wh_expect) / wh_expect);
+    assert!((wh - wh_expect).abs() / wh_expect < 1e-12, "{kind}: ω_h {wh}");
     assert!(zh > 0.05 && zh < 0.2, "{kind}: ζ_h {zh}");
-    // magnitude within 1 dB below ω_h/2
+    // magnitude within 0.02 dB below ω_h/2 (measured: 0.006 dB)
     for frac in [0.1, 0.2, 0.3, 0.4, 0.5] {
         let (m, a, _, _) = response(kind, frac * wh);
         let err = db(m) - db(a);
         eprintln!("{kind}: {frac:.1} ω_h: measured {:.3} dB, (3.18) {:.3} dB", db(m), db(a));
-        assert!(err.abs() < 1.0, "{kind} at {frac} ω_h: {:.2} dB measured vs {:.2} dB (3.18)", db(m), db(a));
+        assert!(err.abs() < 0.02, "{kind} at {frac} ω_h: {:.2} dB measured vs {:.2} dB (3.18)", db(m), db(a));
     }
-    // resonance: peak of |jω · x_p/x_v| (velocity response) at ω_h √(1 − 2ζ²), within 3 %
+    // resonance: peak of |jω · x_p/x_v| (velocity response) at ω_h √(1 − 2ζ²), within 0.03 %
+    // (measured: −0.006 %)
     let grid: Vec<f64> = (0..=12).map(|k| (0.85 + 0.025 * k as f64) * wh).collect();
     let mags: Vec<f64> = grid.iter().map(|&w| db(response(kind, w).0) + 20.0 * w.log10()).collect();
     let k = (1..grid.len() - 1).max_by(|&i, &j| mags[i].partial_cmp(&mags[j]).unwrap()).unwrap();
@@ -95,10 +97,11 @@ fn check(kind: &str, wh_expect: f64) {
     let w_peak = grid[k] + shift * (grid[1] - grid[0]);
     let w_expect = wh * (1.0 - 2.0 * zh * zh).sqrt();
     eprintln!(
-        "{kind}: ω_h = {wh:.2} rad/s, ζ_h = {zh:.3}; simulated velocity peak at {w_peak:.2} rad/s, expected {w_expect:.2}"
+        "{kind}: ω_h = {wh:.2} rad/s, ζ_h = {zh:.3}; simulated velocity peak at {w_peak:.3} rad/s, expected {w_expect:.3}: {:.2e}",
+        (w_peak - w_expect) / w_expect
     );
     assert!(
-        (w_peak - w_expect).abs() / w_expect < 0.03,
+        (w_peak - w_expect).abs() / w_expect < 3e-4,
         "{kind}: resonance at {w_peak} rad/s, (3.19) gives {w_expect}"
     );
 }

@@ -310,9 +310,9 @@ fn built_in_refit_coefficients_are_the_reference_file() {
 #[test]
 fn combined_state_equals_the_separate_properties() {
     for g in [
-        heavecomp::gas::AnyGas::by_name("bender-refit").unwrap(),
-        heavecomp::gas::AnyGas::by_name("bender-report").unwrap(),
-        heavecomp::gas::AnyGas::by_name("ideal").unwrap(),
+        heavecomp::gas::GasModelKind::BenderRefit.model(),
+        heavecomp::gas::GasModelKind::BenderReport.model(),
+        heavecomp::gas::GasModelKind::Ideal.model(),
     ] {
         for (t, rho) in [(250.0, 20.0), (293.15, 250.0), (400.0, 120.0)] {
             let (p, d, c) = g.state(t, rho);

@@ -1,6 +1,9 @@
 //! The design optimiser: a known optimum, determinism over thread counts, interruption and
 //! resume, failed candidates, and the chosen design as a runnable study.
 
+mod common;
+use common::Edit;
+
 use heavecomp::optimise::{self, RunOptions};
 use heavecomp::study;
 use std::path::{Path, PathBuf};
@@ -76,10 +79,10 @@ fn the_chosen_design_is_a_study_that_simulates_to_the_same_figures() {
     let text = std::fs::read_to_string(&path).unwrap();
     let mut energy = 0.0;
     for seed in [11, 12] {
-        let t = text.replace("seed = 2026", &format!("seed = {seed}"));
+        let t = text.edit("seed = 2026", &format!("seed = {seed}"));
         let st = study::parse(&path, &t).unwrap();
-        let runs = heavecomp::tasks::simulate::simulate(&st, &Default::default(), false).unwrap();
-        energy += runs.iter().map(|r| r.result.summary_f64(&["pump_energy_kwh"])).sum::<f64>() / runs.len() as f64;
+        let runs = heavecomp::runs::simulate(&st, &Default::default(), false).unwrap();
+        energy += runs.iter().map(|r| r.result.summary.pump_energy_kwh).sum::<f64>() / runs.len() as f64;
     }
     let energy = energy / 2.0;
     assert!((energy - m.pump_energy_kwh).abs() < 1e-12 * m.pump_energy_kwh, "{energy} vs {}", m.pump_energy_kwh);
@@ -93,8 +96,8 @@ fn a_one_variable_gain_optimum_is_found_within_one_percent() {
     let text = std::fs::read_to_string(&path).unwrap();
     let cut = text.find("[optimise]").unwrap();
     let mut t = text[..cut]
-        .replace("feedforward = true", "feedforward = false")
-        .replace("tension_feedback = true", "tension_feedback = false");
+        .edit("feedforward = true", "feedforward = false")
+        .edit("tension_feedback = true", "tension_feedback = false");
     t.push_str(
         r#"
 [optimise]
@@ -164,7 +167,7 @@ fn bad_optimiser_settings_fail_before_any_work() {
         ("min = 260.0", "min = -10.0", "variable[0].min"),
     ] {
         assert!(text.contains(from), "{from}");
-        let t = text.replacen(from, to, 1);
+        let t = text.edit_once(from, to);
         let msg = match study::parse(&path, &t) {
             Err(e) => e.to_string(),
             Ok(s) => optimise::prepare(&s).err().expect("refused"),

@@ -1,6 +1,9 @@
 //! Reports: every figure kind is a valid PNG and SVG with text in it, the report documents are
 //! complete and self-contained, and a committed report regenerates byte for byte.
 
+mod common;
+use common::Edit;
+
 use std::path::{Path, PathBuf};
 
 fn studies() -> PathBuf {
@@ -13,7 +16,7 @@ fn run(file: &str, edits: &[(&str, &str)], out: &Path) {
     let mut text = std::fs::read_to_string(&path).unwrap();
     for (a, b) in edits {
         assert!(text.contains(a), "`{a}` not in {file}");
-        text = text.replacen(a, b, 1);
+        text = text.edit_once(a, b);
     }
     let s = heavecomp::study::parse(&path, &text).unwrap_or_else(|e| panic!("{e}"));
     heavecomp::tasks::run_all(&s, out, false).unwrap();

@@ -1,6 +1,8 @@
 //! Static sizing against tables 6 and 7, its scaling laws, the convex sizing against the
 //! classical one, its sensitivities against re-solved problems, and infeasible requirements.
 
+mod common;
+use common::Edit;
 use heavecomp::sizing::convex::{self, ConvexError, SupplyPressure};
 use heavecomp::sizing::{self, SizedDesign};
 use heavecomp::study;
@@ -11,7 +13,7 @@ fn sized(file: &str, edits: &[(&str, &str)]) -> Vec<SizedDesign> {
     let mut text = std::fs::read_to_string(&path).unwrap();
     for (a, b) in edits {
         assert!(text.contains(a), "`{a}` not in {file}");
-        text = text.replacen(a, b, 1);
+        text = text.edit_once(a, b);
     }
     let s = study::parse(&path, &text).unwrap_or_else(|e| panic!("{e}"));
     sizing::size_study(&s).unwrap()
@@ -54,7 +56,7 @@ fn table_7_is_reproduced_within_five_percent() {
     within("cylinder P", cyl.pump_power_w, 275e3, 0.05);
     within("motor P", mot.pump_power_w, 450e3, 0.05);
     let a = cyl.accumulator.as_ref().expect("accumulator sized");
-    assert_eq!(a.gas_model, "bender-refit");
+    assert_eq!(a.gas_model, heavecomp::gas::GasModelKind::BenderRefit);
     within("gas pressure ratio", a.pressure_max_pa / a.pressure_min_pa, 1.35, 1e-3);
     // precharge (largest volume, ambient temperature) between the cold expanded end and mid stroke
     assert!(a.pressure_min_pa < a.precharge_pa && a.precharge_pa < a.pressure_mid_pa);
@@ -252,7 +254,7 @@ fn the_sized_study_loads_and_simulates_as_is() {
     heavecomp::tasks::size::write(dir.path(), &s, &d).unwrap();
     let sized_path = dir.path().join("sized_study.toml");
     let text = std::fs::read_to_string(&sized_path).unwrap();
-    let text = text.replace("duration_s = 300.0", "duration_s = 20.0");
+    let text = text.edit("duration_s = 300.0", "duration_s = 20.0");
     let s2 = study::parse(&sized_path, &text).unwrap_or_else(|e| panic!("{e}"));
     let cyl = s2.designs[0].cylinder.as_ref().unwrap();
     within("bore written", cyl.bore_mm, d[0].classical.bore_m.unwrap() * 1e3, 1e-3);
@@ -269,12 +271,12 @@ fn the_sized_study_loads_and_simulates_as_is() {
         d[1].classical.capacity * 1e3,
         1e-3,
     );
-    let runs = heavecomp::tasks::simulate::simulate(&s2, &Default::default(), false).unwrap();
+    let runs = heavecomp::runs::simulate(&s2, &Default::default(), false).unwrap();
     assert_eq!(runs.len(), 4);
     for r in &runs {
         assert!(r.result.stable, "{}: {:?}", r.design, r.result.reason);
         // the sized designs hold the load: well under a decimetre on a 1.5 m sea
-        assert!(r.result.summary_f64(&["load_error_m", "rms"]) < 0.05, "{}", r.design);
+        assert!(common::heave(&r.result).load_error_m.rms < 0.05, "{}", r.design);
     }
     let json: serde_json::Value =
         serde_json::from_slice(&std::fs::read(dir.path().join("sizing.json")).unwrap()).unwrap();

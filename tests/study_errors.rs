@@ -2,6 +2,7 @@
 //! allowed, a non-zero exit, and no output.
 
 mod common;
+use common::Edit;
 use std::process::Command;
 
 const GOOD: &str = include_str!("../studies/tms_rotational.toml");
@@ -31,7 +32,7 @@ fn the_good_study_is_accepted() {
 fn unknown_key() {
     check(
         "unknown_key",
-        &GOOD.replace("supply_pressure_bar = 320.0", "supply_pressure_bar = 320.0\nsupply_presure_bar = 320.0"),
+        &GOOD.edit("supply_pressure_bar = 320.0", "supply_pressure_bar = 320.0\nsupply_presure_bar = 320.0"),
         &["design[0].supply", "supply_presure_bar", "expected one of"],
     );
 }
@@ -40,7 +41,7 @@ fn unknown_key() {
 fn wrong_unit_in_the_key() {
     check(
         "wrong_unit",
-        &GOOD.replace("displacement_l_per_rad = 23.0", "displacement_cc_per_rev = 144500.0"),
+        &GOOD.edit("displacement_l_per_rad = 23.0", "displacement_cc_per_rev = 144500.0"),
         &["design[0].motor", "displacement_cc_per_rev", "displacement_l_per_rad"],
     );
 }
@@ -49,32 +50,28 @@ fn wrong_unit_in_the_key() {
 fn missing_value() {
     check(
         "missing_value",
-        &GOOD.replace("mass_t = 30.0\n", ""),
+        &GOOD.edit("mass_t = 30.0\n", ""),
         &["case[0](3000m-30t).load.mass_t", "missing value", "(t)"],
     );
 }
 
 #[test]
 fn negative_mass() {
-    check(
-        "negative_mass",
-        &GOOD.replace("mass_t = 30.0", "mass_t = -30.0"),
-        &["case[0](3000m-30t).load.mass_t", "> 0"],
-    );
+    check("negative_mass", &GOOD.edit("mass_t = 30.0", "mass_t = -30.0"), &["case[0](3000m-30t).load.mass_t", "> 0"]);
 }
 
 #[test]
 fn load_pressure_at_or_above_supply() {
     check(
         "overload",
-        &GOOD.replace("mass_t = 30.0", "mass_t = 60.0"),
+        &GOOD.edit("mass_t = 30.0", "mass_t = 60.0"),
         &["supply_pressure_bar", "static load pressure", "cannot hold the load"],
     );
 }
 
 #[test]
 fn zero_stroke() {
-    let t = include_str!("../studies/compare_table6.toml").replace("stroke_m = 3.0", "stroke_m = 0.0");
+    let t = include_str!("../studies/compare_table6.toml").edit("stroke_m = 3.0", "stroke_m = 0.0");
     check("zero_stroke", &t, &["design[0](cylinder).cylinder.stroke_m", "> 0"]);
 }
 
@@ -82,28 +79,28 @@ fn zero_stroke() {
 fn depth_longer_than_the_cable_on_the_drum() {
     check(
         "too_deep",
-        &GOOD.replace("depth_m = 3000.0", "depth_m = 3100.0"),
+        &GOOD.edit("depth_m = 3000.0", "depth_m = 3100.0"),
         &["3100 m is longer than the 3050 m of cable on the drum"],
     );
 }
 
 #[test]
 fn string_where_a_number_belongs() {
-    check("string_number", &GOOD.replace("hs_m = 1.5", "hs_m = \"1.5 m\""), &["sea.hs_m", "invalid type"]);
+    check("string_number", &GOOD.edit("hs_m = 1.5", "hs_m = \"1.5 m\""), &["sea.hs_m", "invalid type"]);
 }
 
 #[test]
 fn based_on_an_unknown_design() {
     check(
         "bad_base",
-        &GOOD.replace("based_on = \"pd\"", "based_on = \"pid\""),
+        &GOOD.edit("based_on = \"pd\"", "based_on = \"pid\""),
         &["design[1].based_on", "no design named `pid`"],
     );
 }
 
 #[test]
 fn rod_wider_than_bore() {
-    let t = include_str!("../studies/compare_table6.toml").replace("rod_mm = 130.0", "rod_mm = 200.0");
+    let t = include_str!("../studies/compare_table6.toml").edit("rod_mm = 130.0", "rod_mm = 200.0");
     check("rod", &t, &["cylinder.rod_mm", "does not fit"]);
 }
 
@@ -116,21 +113,21 @@ fn not_toml() {
 fn output_interval_shorter_than_the_step() {
     check(
         "interval",
-        &GOOD.replace("output_interval_s = 0.1", "output_interval_s = 1e-5"),
+        &GOOD.edit("output_interval_s = 0.1", "output_interval_s = 1e-5"),
         &["simulation.output_interval_s", "shorter than the step"],
     );
 }
 
 #[test]
 fn spectral_sea_without_wave_height() {
-    check("no_hs", &GOOD.replace("hs_m = 1.5\n", ""), &["sea.hs_m", "missing value"]);
+    check("no_hs", &GOOD.edit("hs_m = 1.5\n", ""), &["sea.hs_m", "missing value"]);
 }
 
 #[test]
 fn relief_below_supply() {
     check(
         "relief",
-        &GOOD.replace("supply_pressure_bar = 320.0", "supply_pressure_bar = 320.0\nrelief_pressure_bar = 300.0"),
+        &GOOD.edit("supply_pressure_bar = 320.0", "supply_pressure_bar = 320.0\nrelief_pressure_bar = 300.0"),
         &["relief_pressure_bar", "above the supply pressure"],
     );
 }
@@ -139,17 +136,15 @@ fn relief_below_supply() {
 fn rotational_design_with_a_cylinder_table() {
     check(
         "mixed",
-        &GOOD.replace(
-            "[design.drum]",
-            "[design.cylinder]\nbore_mm = 190.0\nrod_mm = 130.0\nstroke_m = 3.0\n[design.drum]",
-        ),
+        &GOOD
+            .edit("[design.drum]", "[design.cylinder]\nbore_mm = 190.0\nrod_mm = 130.0\nstroke_m = 3.0\n[design.drum]"),
         &["design[0](pd).cylinder", "has no cylinder"],
     );
 }
 
 #[test]
 fn missing_mru_file() {
-    let t = GOOD.replace("kind = \"jonswap\"", "kind = \"mru-file\"\nfile = \"no_such_record.csv\"");
+    let t = GOOD.edit("kind = \"jonswap\"", "kind = \"mru-file\"\nfile = \"no_such_record.csv\"");
     check("no_mru", &t, &["sea.file", "no_such_record.csv"]);
 }
 
@@ -166,7 +161,7 @@ const SIZING: &str = include_str!("../studies/sizing_table6.toml");
 fn sizing_range_upside_down() {
     check(
         "sizing_range",
-        &SIZING.replace("rod_ratio = 0.684\n", "rod_ratio = 0.684\nbore_range_mm = [250.0, 100.0]\n"),
+        &SIZING.edit("rod_ratio = 0.684\n", "rod_ratio = 0.684\nbore_range_mm = [250.0, 100.0]\n"),
         &["design[0](cylinder).sizing.bore_range_mm", "min < max"],
     );
 }
@@ -175,7 +170,7 @@ fn sizing_range_upside_down() {
 fn sizing_efficiency_above_one() {
     check(
         "sizing_efficiency",
-        &SIZING.replacen("mechanical_efficiency = 0.95", "mechanical_efficiency = 1.05", 1),
+        &SIZING.edit_once("mechanical_efficiency = 0.95", "mechanical_efficiency = 1.05"),
         &["design[0](cylinder).sizing.mechanical_efficiency", "1.05", "≤ 1"],
     );
 }
@@ -184,7 +179,7 @@ fn sizing_efficiency_above_one() {
 fn sizing_unknown_key() {
     check(
         "sizing_unknown",
-        &SIZING.replacen("volumetric_efficiency = 0.95", "volumetric_efficency = 0.95", 1),
+        &SIZING.edit_once("volumetric_efficiency = 0.95", "volumetric_efficency = 0.95"),
         &["design[0].sizing", "volumetric_efficency", "expected one of"],
     );
 }

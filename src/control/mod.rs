@@ -6,6 +6,14 @@ pub mod inverse_valve;
 
 pub use inverse_valve::InverseValve;
 
+crate::state_block! {
+    /// The controller's own state: the tension loop's velocity demand w (5.9).
+    pub struct TensionLoopState {
+        /// Velocity demand w, actuator units per s.
+        w ["m/s or rad/s", 1e-6],
+    }
+}
+
 /// Controller settings (SI).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Controller {

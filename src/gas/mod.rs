@@ -80,14 +80,26 @@ pub enum AnyGas {
     Bender(Bender),
 }
 
-impl AnyGas {
-    /// A model by name (see [`model`]).
-    pub fn by_name(name: &str) -> Result<Self, String> {
-        match name {
-            "ideal" => Ok(AnyGas::Ideal(Ideal::nitrogen())),
-            "bender-report" => Ok(AnyGas::Bender(Bender::report())),
-            "bender-refit" | "accurate" => Ok(AnyGas::Bender(Bender::refit())),
-            other => Err(format!("unknown gas model `{other}`; allowed: ideal, bender-report, bender-refit")),
+/// The gas models a study or `heavecomp gas --model` can name.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Deserialize, serde::Serialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum GasModelKind {
+    /// The Bender form refitted to Span et al. 2000 (the default).
+    #[default]
+    BenderRefit,
+    /// Table 4 as printed (reads 4–5 % high at 350 bar).
+    BenderReport,
+    /// Ideal gas, κ = 1.4 (4.2–4.4).
+    Ideal,
+}
+
+impl GasModelKind {
+    /// The model.
+    pub fn model(self) -> AnyGas {
+        match self {
+            GasModelKind::Ideal => AnyGas::Ideal(Ideal::nitrogen()),
+            GasModelKind::BenderReport => AnyGas::Bender(Bender::report()),
+            GasModelKind::BenderRefit => AnyGas::Bender(Bender::refit()),
         }
     }
 }
@@ -131,11 +143,6 @@ impl GasModel for AnyGas {
     fn state(&self, t: f64, rho: f64) -> (f64, f64, f64) {
         dispatch!(self, g => g.state(t, rho))
     }
-}
-
-/// A model by name: `ideal`, `bender-report`, `bender-refit` (the default, also `accurate`).
-pub fn model(name: &str) -> Result<Box<dyn GasModel>, String> {
-    AnyGas::by_name(name).map(|g| Box::new(g) as Box<dyn GasModel>)
 }
 
 /// Ideal-gas isobaric heat capacity of nitrogen c_p⁰ in J/(kg·K): NIST Chemistry WebBook Shomate

@@ -16,6 +16,36 @@
 use super::Fluid;
 use crate::gas::{AnyGas, GasModel};
 
+crate::state_block! {
+    /// The state the passive unit owns: its chamber, its gas charge and its line.
+    pub struct PassiveState {
+        /// Passive chamber pressure p_D (absolute).
+        chamber_pa ["Pa", 1e2],
+        /// Gas volume V_g.
+        gas_volume_m3 ["m³", 1e-9],
+        /// Gas temperature T_g.
+        gas_temperature_k ["K", 1e-4],
+        /// Heat the gas gave to ambient.
+        heat_loss_j ["J", f64::INFINITY],
+        /// Energy lost in the line.
+        line_loss_j ["J", f64::INFINITY],
+        /// Line flow q_l towards the cylinder.
+        line_flow_m3_s ["m³/s", 1e-7],
+        /// Energy into oil compression in the passive chamber.
+        compression_j ["J", f64::INFINITY],
+    }
+}
+
+impl PassiveState {
+    /// Adds the losses between `from` and `self` to the energy account (the gas's stored
+    /// energy is a function of the state, see [`PassiveUnit::stored_energy_j`]).
+    pub fn account(&self, from: &PassiveState, acc: &mut crate::system::EnergyAccount) {
+        acc.gas_heat_loss_j += self.heat_loss_j - from.heat_loss_j;
+        acc.line_loss_j += self.line_loss_j - from.line_loss_j;
+        acc.oil_compression_j += self.compression_j - from.compression_j;
+    }
+}
+
 /// A passive cylinder with its accumulator.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PassiveUnit {
@@ -40,24 +70,16 @@ pub struct PassiveUnit {
     pub moving_mass_kg: f64,
 }
 
-/// Rates and flows of the passive unit at one state.
+/// Rates of the passive unit at one state, with the force and gas pressure behind them.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct PassiveRates {
     /// Force on the sheave block, N (positive extends).
     pub force_n: f64,
-    pub dp_chamber_pa_s: f64,
-    pub dv_gas_m3_s: f64,
-    pub dt_gas_k_s: f64,
     /// Gas pressure in Pa.
     pub gas_pressure_pa: f64,
-    /// Rate of the line flow towards the cylinder, m³/s².
-    pub dq_line_m3_s2: f64,
-    /// Power lost in the line, W.
-    pub line_power_w: f64,
-    /// Heat flowing out of the gas to ambient, W.
-    pub heat_loss_w: f64,
-    /// Power into oil compression in the passive chamber, (p_D − p_t)(V_D/β)ṗ_D, W.
-    pub compression_power_w: f64,
+    /// Rates of the block: ṗ_D (4.1), V̇_g, Ṫ_g (4.21), the heat lost to ambient, the line
+    /// loss, q̇_l, and the power into oil compression (p_D − p_t)(V_D/β)ṗ_D.
+    pub rates: PassiveState,
 }
 
 impl PassiveUnit {
@@ -67,21 +89,11 @@ impl PassiveUnit {
         self.line_laminar * q + self.line_turbulent * q * q.abs()
     }
 
-    /// Rates at block position q (m), speed q̇, chamber pressure p_D, gas volume V_g, gas
-    /// temperature T_g, line flow q_l, with tank pressure p_t.
+    /// Rates at block position q (m) and speed q̇ (m/s) of the unit in state `s`, with tank
+    /// pressure p_t (Pa).
     #[inline]
-    #[allow(clippy::too_many_arguments)]
-    pub fn rates(
-        &self,
-        fluid: &Fluid,
-        q: f64,
-        qdot: f64,
-        p_d: f64,
-        v_g: f64,
-        t_g: f64,
-        ql: f64,
-        p_t: f64,
-    ) -> PassiveRates {
+    pub fn rates(&self, fluid: &Fluid, q: f64, qdot: f64, s: &PassiveState, p_t: f64) -> PassiveRates {
+        let (p_d, v_g, t_g, ql) = (s.chamber_pa, s.gas_volume_m3, s.gas_temperature_k, s.line_flow_m3_s);
         let rho = self.gas_mass_kg / v_g;
         let (p_g, dpdt, cv) = self.gas.state(t_g, rho);
         let loss = self.line_loss(ql);
@@ -96,14 +108,16 @@ impl PassiveUnit {
         };
         PassiveRates {
             force_n: self.area_m2 * (p_d - p_t),
-            dp_chamber_pa_s: fluid.bulk_modulus_at(p_d) / v_d * net,
-            dv_gas_m3_s: ql,
-            dt_gas_k_s: dt,
             gas_pressure_pa: p_g,
-            dq_line_m3_s2: dql,
-            line_power_w: ql * loss,
-            heat_loss_w: -heat_in,
-            compression_power_w: (p_d - p_t) * net,
+            rates: PassiveState {
+                chamber_pa: fluid.bulk_modulus_at(p_d) / v_d * net,
+                gas_volume_m3: ql,
+                gas_temperature_k: dt,
+                heat_loss_j: -heat_in,
+                line_loss_j: ql * loss,
+                line_flow_m3_s: dql,
+                compression_j: (p_d - p_t) * net,
+            },
         }
     }
 
@@ -209,29 +223,44 @@ mod tests {
         }
     }
 
+    /// The unit at chamber pressure `p_d` with 0.2 m³ of gas at 293.15 K and line flow `q`.
+    fn st(p_d: f64, q: f64) -> PassiveState {
+        PassiveState {
+            chamber_pa: p_d,
+            gas_volume_m3: 0.2,
+            gas_temperature_k: 293.15,
+            line_flow_m3_s: q,
+            ..Default::default()
+        }
+    }
+
     #[test]
     fn line_flow_accelerates_with_the_pressure_difference_less_the_loss() {
         let u = unit(AnyGas::Ideal(Ideal::nitrogen()));
         let f = Fluid { bulk_modulus_pa: 1.4e9, density_kg_m3: 870.0, air_release_pressure_pa: 3e5 };
         let p_g = u.gas.pressure_pa(293.15, u.gas_mass_kg / 0.2);
-        let r = u.rates(&f, 1.5, 0.0, p_g - 1e5, 0.2, 293.15, 0.0, 1e5);
-        assert!((r.dq_line_m3_s2 - 1e5 / 4.4e6).abs() < 1e-9);
+        let r = u.rates(&f, 1.5, 0.0, &st(p_g - 1e5, 0.0), 1e5);
+        assert!((r.rates.line_flow_m3_s - 1e5 / 4.4e6).abs() < 1e-9);
         let q = 0.01;
-        let r = u.rates(&f, 1.5, 0.0, p_g, 0.2, 293.15, q, 1e5);
-        assert!((r.dq_line_m3_s2 + (1e8 * q + 1e9 * q * q) / 4.4e6).abs() < 1e-9);
-        assert!((r.line_power_w - q * (1e8 * q + 1e9 * q * q)).abs() < 1e-6);
+        let r = u.rates(&f, 1.5, 0.0, &st(p_g, q), 1e5);
+        assert!((r.rates.line_flow_m3_s + (1e8 * q + 1e9 * q * q) / 4.4e6).abs() < 1e-9);
+        assert!((r.rates.line_loss_j - q * (1e8 * q + 1e9 * q * q)).abs() < 1e-6);
     }
 
     #[test]
     fn at_rest_and_balanced_nothing_moves() {
         let u = unit(AnyGas::Bender(Bender::refit()));
         let f = Fluid { bulk_modulus_pa: 1.4e9, density_kg_m3: 870.0, air_release_pressure_pa: 3e5 };
-        let r = u.rates(&f, 1.5, 0.0, 200e5, 0.2, 293.15, 0.0, 1e5);
-        assert!(r.dq_line_m3_s2.abs() < 1e-6 && r.dp_chamber_pa_s.abs() < 1e-3 && r.dt_gas_k_s.abs() < 1e-9);
+        let r = u.rates(&f, 1.5, 0.0, &st(200e5, 0.0), 1e5);
+        assert!(
+            r.rates.line_flow_m3_s.abs() < 1e-6
+                && r.rates.chamber_pa.abs() < 1e-3
+                && r.rates.gas_temperature_k.abs() < 1e-9
+        );
         assert!((r.force_n - 0.0133 * (200e5 - 1e5)).abs() < 1e-6);
         // extending draws oil from the accumulator: the chamber pressure falls first
-        let r = u.rates(&f, 1.5, 0.1, 200e5, 0.2, 293.15, 0.0, 1e5);
-        assert!(r.dp_chamber_pa_s < 0.0);
+        let r = u.rates(&f, 1.5, 0.1, &st(200e5, 0.0), 1e5);
+        assert!(r.rates.chamber_pa < 0.0);
     }
 
     #[test]

@@ -8,6 +8,84 @@
 //! Force or torque: A₁(p₁ − p_t) − A₂(p₂ − p_t) (3.12, 3.26), the tank pressure acting on the
 //! outside of the rod.
 
+crate::state_block! {
+    /// The state an actuator owns: its coordinate, speed and chamber pressures, and the energy
+    /// it has dissipated or stored in its oil.
+    pub struct ActuatorState {
+        /// Position q (m for a cylinder, rad for a motor).
+        q ["m or rad", 1e-6],
+        /// Speed q̇.
+        q_dot ["m/s or rad/s", 1e-6],
+        /// Chamber-1 pressure p₁ (absolute).
+        p1_pa ["Pa", 1e2],
+        /// Chamber-2 pressure p₂ (absolute).
+        p2_pa ["Pa", 1e2],
+        /// Leakage loss ∫(C_im Δp² + C_em Σ(p − p_t)²) dt.
+        leakage_j ["J", f64::INFINITY],
+        /// Energy into oil compression ∫Σ(p − p_t)(V/β)ṗ dt.
+        compression_j ["J", f64::INFINITY],
+        /// Friction loss ∫F_fric q̇ dt.
+        friction_j ["J", f64::INFINITY],
+        /// End-stop damping loss.
+        end_stop_j ["J", f64::INFINITY],
+    }
+}
+
+/// What acts on the actuator besides its own oil and friction.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct ActuatorLoads {
+    /// Force (N or N·m) pushing q up, added to the oil's (a passive cylinder on the same block).
+    pub push: f64,
+    /// Viscous or other friction of what the actuator drives, added to its own (N or N·m).
+    pub extra_friction: f64,
+    /// Force (N or N·m) holding q back (the cable, a rig's spring and load).
+    pub pull: f64,
+    /// Inertia moving with q (kg or kg·m²).
+    pub inertia: f64,
+}
+
+/// The actuator's rates at one state, with the end-stop reaction behind them.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct ActuatorMotion {
+    pub rates: ActuatorState,
+    pub end_stop: EndStop,
+}
+
+/// Rates of the actuator block: the chamber balances of `drive` (3.10–3.11, 3.25) and Newton's
+/// law (3.12, 3.26): J q̈ = F_oil + push − F_fric + F_stop − pull.
+#[inline]
+pub fn motion<A: Actuator + ?Sized>(
+    a: &A,
+    s: &ActuatorState,
+    drive: &super::power::Drive,
+    loads: ActuatorLoads,
+) -> ActuatorMotion {
+    let fric = a.friction(s.q_dot) + loads.extra_friction;
+    let stop = a.end_stop(s.q, s.q_dot);
+    let ch = drive.chambers;
+    let rates = ActuatorState {
+        q: s.q_dot,
+        q_dot: (drive.force + loads.push - fric + stop.force - loads.pull) / loads.inertia, // (3.12), (3.26)
+        p1_pa: ch.dp1_pa_s,
+        p2_pa: ch.dp2_pa_s,
+        leakage_j: ch.leakage_power_w,
+        compression_j: ch.compression_power_w,
+        friction_j: fric * s.q_dot,
+        end_stop_j: stop.damping_power_w,
+    };
+    ActuatorMotion { rates, end_stop: stop }
+}
+
+impl ActuatorState {
+    /// Adds the losses between `from` and `self` to the energy account.
+    pub fn account(&self, from: &ActuatorState, acc: &mut crate::system::EnergyAccount) {
+        acc.leakage_j += self.leakage_j - from.leakage_j;
+        acc.oil_compression_j += self.compression_j - from.compression_j;
+        acc.friction_j += self.friction_j - from.friction_j;
+        acc.end_stop_j += self.end_stop_j - from.end_stop_j;
+    }
+}
+
 /// A hydraulic actuator with two chambers.
 pub trait Actuator: Send + Sync {
     /// Chamber-1 volume per unit q (m² or m³/rad).

@@ -4,6 +4,22 @@
 use super::actuator::{Actuator, ChamberRates, chamber_rates, hydraulic_force};
 use super::{Fluid, Relief, Valve, ValveFlows};
 
+crate::state_block! {
+    /// The state the power unit owns: the valve spool and the energy through the unit.
+    pub struct PowerUnitState {
+        /// Normalised spool position x (±1 full stroke).
+        spool ["-", 1e-6],
+        /// Spool speed ẋ.
+        spool_rate ["1/s", 1e-4],
+        /// Hydraulic energy from the supply ∫(p_s − p_t) q_P dt.
+        pump_hydraulic_j ["J", f64::INFINITY],
+        /// Energy throttled in the valve's metering edges.
+        throttling_j ["J", f64::INFINITY],
+        /// Energy through the relief valves.
+        relief_j ["J", f64::INFINITY],
+    }
+}
+
 /// Supply, oil, valve and relief valves of one drive.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PowerUnit {
@@ -47,6 +63,28 @@ impl PowerUnit {
             relief_power_w: r1 * (p1 - p_t) + r2 * (p2 - p_t),
             pump_power_w: (p_s - p_t) * flows.q_p,
         }
+    }
+
+    /// Rates of the power unit's block for valve command `command_v` (V) and the drive
+    /// evaluated at the same state.
+    #[inline]
+    pub fn rates(&self, s: &PowerUnitState, command_v: f64, drive: &Drive) -> PowerUnitState {
+        PowerUnitState {
+            spool: s.spool_rate,
+            spool_rate: self.valve.spool_acceleration(command_v, s.spool, s.spool_rate),
+            pump_hydraulic_j: drive.pump_power_w,
+            throttling_j: drive.flows.throttle_power_w,
+            relief_j: drive.relief_power_w,
+        }
+    }
+
+    /// Adds the energy through the unit between `from` and `to` to the account.
+    pub fn account(&self, from: &PowerUnitState, to: &PowerUnitState, acc: &mut crate::system::EnergyAccount) {
+        let pump = to.pump_hydraulic_j - from.pump_hydraulic_j;
+        acc.pump_hydraulic_j += pump;
+        acc.pump_shaft_j += pump / self.pump_efficiency;
+        acc.valve_throttling_j += to.throttling_j - from.throttling_j;
+        acc.relief_j += to.relief_j - from.relief_j;
     }
 
     /// Pump shaft power in W for pump flow `q_p` m³/s.

@@ -3,7 +3,9 @@
 pub mod cable;
 pub mod drum;
 pub mod load;
+pub mod suspension;
 
 pub use cable::{Cable, CableSpan};
 pub use drum::{Drum, DrumState};
 pub use load::{GRAVITY_M_S2, Load};
+pub use suspension::{CableForces, Suspension, SuspensionState};

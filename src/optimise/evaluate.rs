@@ -123,8 +123,7 @@ impl Evaluator {
     /// The checked study of candidate `x`.
     pub fn study(&self, x: &[f64]) -> Result<Study, String> {
         let doc = self.document(x)?;
-        let text = toml::to_string(&doc).map_err(|e| e.to_string())?;
-        crate::study::parse(&self.path, &text)
+        crate::study::from_document(&self.path, doc)
             .map_err(|e| e.errors.iter().map(|k| format!("{}: {}", k.key, k.message)).collect::<Vec<_>>().join("; "))
     }
 
@@ -197,22 +196,23 @@ impl Evaluator {
                 r.reason.clone().unwrap_or_else(|| "unstable".into())
             ));
         }
-        let g = |p: &[&str]| r.summary_f64(p);
-        let peak = g(&["load_error_m", "max"]).abs().max(g(&["load_error_m", "min"]).abs());
+        let h = r.summary.heave().ok_or("not a heave-compensation run")?;
         let stroke = match d.head.kind {
-            DesignKind::Translational => g(&["stroke_used_m"]) / d.cylinder.as_ref().map_or(1.0, |c| c.stroke_m),
+            DesignKind::Translational => {
+                h.stroke_used_m().unwrap_or(0.0) / d.cylinder.as_ref().map_or(1.0, |c| c.stroke_m)
+            }
             DesignKind::Rotational => 0.0,
         };
         Ok(Run {
-            load_rms: g(&["load_error_m", "rms"]),
-            load_peak: peak,
-            tip_rms: g(&["tip_error_m", "rms"]),
-            energy: g(&["pump_energy_kwh"]),
-            power: g(&["peak_pump_power_kw"]),
-            p_max: g(&["peak_pressure_bar"]),
-            p_min: g(&["min_pressure_bar"]),
+            load_rms: h.load_error_m.rms,
+            load_peak: h.load_error_peak_m(),
+            tip_rms: h.tip_error_m.rms,
+            energy: r.summary.pump_energy_kwh,
+            power: h.peak_pump_power_kw,
+            p_max: h.peak_pressure_bar,
+            p_min: h.min_pressure_bar,
             stroke,
-            flow: g(&["peak_flow_lpm"]),
+            flow: h.peak_flow_lpm,
         })
     }
 
@@ -258,10 +258,7 @@ impl Evaluator {
             stability_margin: margin,
         };
         let d = st.designs.iter().find(|d| d.head.name == self.design).expect("design present");
-        let p_max = self
-            .spec
-            .max_pressure_bar
-            .unwrap_or_else(|| d.supply.relief_pressure_bar.unwrap_or(1.15 * d.supply.supply_pressure_bar));
+        let p_max = self.spec.max_pressure_bar.unwrap_or_else(|| d.supply.relief_set_bar());
         let mut v = Vec::new();
         let mut push = |name: &str, excess: f64, text: String| {
             if excess > 0.0 {
@@ -326,15 +323,6 @@ struct Run {
 
 /// Smallest 2ζ_hω_h/K_v (5.4) of the design over the study's cases.
 fn stability_margin(st: &Study, design: &str) -> f64 {
-    let Ok(v) = crate::tasks::inspect::inspect(st) else { return 0.0 };
-    v.as_array()
-        .into_iter()
-        .flatten()
-        .filter(|e| e.get("design").and_then(|d| d.as_str()) == Some(design))
-        .map(|e| {
-            let lim = e.get("stability_limit_per_s").and_then(|x| x.as_f64()).unwrap_or(0.0);
-            let k = e.get("loop_gain_per_s").and_then(|x| x.as_f64()).unwrap_or(0.0);
-            if k > 0.0 { lim / k } else { f64::INFINITY }
-        })
-        .fold(f64::INFINITY, f64::min)
+    let Ok(v) = crate::analysis::inspect(st) else { return 0.0 };
+    v.iter().filter(|e| e.design == design).map(|e| e.stability_margin()).fold(f64::INFINITY, f64::min)
 }

@@ -85,7 +85,7 @@ pub fn prepare(study: &Study) -> Result<Evaluator, String> {
     for (i, v) in study.variables.iter().enumerate() {
         vars.push(Variable::new(v).map_err(|e| format!("{}: `variable[{i}].key`: {e}", study.path.display()))?);
     }
-    let mut doc = crate::study::merged_document(&study.path).map_err(|e| e.to_string())?;
+    let mut doc = study.document.clone();
     if spec.start_from_sizing {
         let d = study.designs.iter().find(|d| d.head.name == spec.design).unwrap();
         if d.sizing.is_none() {
@@ -99,7 +99,7 @@ pub fn prepare(study: &Study) -> Result<Evaluator, String> {
             .and_then(|a| a.iter_mut().find(|e| e.get("name").and_then(|n| n.as_str()) == Some(&spec.design)))
             .and_then(|e| e.as_table_mut())
             .unwrap();
-        crate::tasks::size::patch_design(entry, sd);
+        crate::sizing::patch::patch_design(entry, sd);
     }
     // the candidate document: the optimised design only, no optimiser tables
     if let Some(toml::Value::Array(designs)) = doc.get_mut("design") {

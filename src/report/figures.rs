@@ -4,12 +4,14 @@
 //! comparison bars.
 
 use super::plot::{Mark, Panel, Series, save};
+use crate::analysis::frequency::{BodePoint, db, phase_deg, transfer_function};
 use crate::crane::tip_table::TipTable;
 use crate::optimise::Outcome;
 use crate::optimise::evaluate::Status;
+use crate::runs::Finished;
 use crate::sea::Harmonics;
 use crate::study::Study;
-use crate::tasks::simulate::Finished;
+use crate::system::HeaveFigures;
 use std::path::{Path, PathBuf};
 
 /// A written figure: file stem relative to the report folder, and its caption.
@@ -270,7 +272,7 @@ pub fn optimise_figures(out: &Path, o: &Outcome) -> Result<Vec<Figure>, String> 
 pub fn compare_figure(out: &Path, runs: &[Finished]) -> Result<Option<Figure>, String> {
     let mut designs: Vec<String> = Vec::new();
     let mut cases: Vec<String> = Vec::new();
-    for r in runs.iter().filter(|r| r.case.is_some() && r.result.summary.contains_key("load_error_m")) {
+    for r in runs.iter().filter(|r| r.case.is_some() && r.heave().is_some()) {
         if !designs.contains(&r.design) {
             designs.push(r.design.clone());
         }
@@ -282,21 +284,27 @@ pub fn compare_figure(out: &Path, runs: &[Finished]) -> Result<Option<Figure>, S
     if designs.len() < 2 {
         return Ok(None);
     }
-    let get = |d: &str, c: &str, p: &[&str], k: f64| {
+    let get = |d: &str, c: &str, value: fn(&HeaveFigures, &Finished) -> f64| {
         runs.iter()
             .find(|r| r.design == d && r.case.as_deref() == Some(c))
             .filter(|r| r.result.stable)
-            .map_or(f64::NAN, |r| r.result.summary_f64(p) * k)
+            .and_then(|r| r.heave().map(|h| value(h, r)))
+            .unwrap_or(f64::NAN)
     };
-    let groups = |p: &[&str], k: f64| {
-        designs.iter().map(|d| (d.clone(), cases.iter().map(|c| get(d, c, p, k)).collect())).collect()
+    let groups = |value: fn(&HeaveFigures, &Finished) -> f64| {
+        designs.iter().map(|d| (d.clone(), cases.iter().map(|c| get(d, c, value)).collect())).collect()
     };
     save(
         &out.join("compare"),
         &[
-            Panel::bars("Pump energy per run", "energy (kWh)", cases.clone(), groups(&["pump_energy_kwh"], 1.0)),
-            Panel::bars("Load-error RMS", "RMS (mm)", cases.clone(), groups(&["load_error_m", "rms"], 1e3)),
-            Panel::bars("Peak chamber pressure", "pressure (bar)", cases.clone(), groups(&["peak_pressure_bar"], 1.0)),
+            Panel::bars(
+                "Pump energy per run",
+                "energy (kWh)",
+                cases.clone(),
+                groups(|_, r| r.result.summary.pump_energy_kwh),
+            ),
+            Panel::bars("Load-error RMS", "RMS (mm)", cases.clone(), groups(|h, _| h.load_error_m.rms * 1e3)),
+            Panel::bars("Peak chamber pressure", "pressure (bar)", cases.clone(), groups(|h, _| h.peak_pressure_bar)),
         ],
     )?;
     Ok(Some(Figure {
@@ -306,11 +314,7 @@ pub fn compare_figure(out: &Path, runs: &[Finished]) -> Result<Option<Figure>, S
 }
 
 /// Bode magnitude and phase of each rig's measured response beside (3.18)/(3.28).
-pub fn bode_figures(
-    out: &Path,
-    sweeps: &[(String, Vec<crate::tasks::bode::BodePoint>)],
-) -> Result<Vec<Figure>, String> {
-    use crate::tasks::bode::{db, phase_deg};
+pub fn bode_figures(out: &Path, sweeps: &[(String, Vec<BodePoint>)]) -> Result<Vec<Figure>, String> {
     // x_p/x_v lags by 90–270°: phases in (−360°, 0°]
     let ph = |z: (f64, f64)| {
         let p = phase_deg(z);
@@ -325,8 +329,7 @@ pub fn bode_figures(
         let (lo, hi) = (pts[0].omega_rad_s, pts[pts.len() - 1].omega_rad_s);
         let (wh, zh) = (pts[0].omega_h_rad_s, pts[0].zeta_h);
         let grid: Vec<f64> = (0..=300).map(|i| lo * (hi / lo).powf(i as f64 / 300.0)).collect();
-        let tf: Vec<(f64, f64)> =
-            grid.iter().map(|&w| crate::tasks::bode::transfer_function(w, pts[0].gain_per_s, wh, zh)).collect();
+        let tf: Vec<(f64, f64)> = grid.iter().map(|&w| transfer_function(w, pts[0].gain_per_s, wh, zh)).collect();
         let w: Vec<f64> = pts.iter().map(|p| p.omega_rad_s).collect();
         let mut mag = Panel::new(
             &format!("Frequency response of `{name}`: x/x_v (ω_h {wh:.1} rad/s, ζ_h {zh:.3})"),

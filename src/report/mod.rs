@@ -8,10 +8,11 @@ pub mod plot;
 
 use crate::optimise::Outcome;
 use crate::output::write_atomic;
+use crate::runs::Finished;
 use crate::sizing::SizedDesign;
 use crate::study::schema::ReferenceSource;
 use crate::study::{Study, params};
-use crate::tasks::simulate::Finished;
+use crate::system::HeaveFigures;
 use base64::Engine as _;
 use figures::Figure;
 use std::fmt::Write as _;
@@ -62,14 +63,16 @@ fn references(study: &Study, p: &Parts) -> String {
     );
     for r in &study.references {
         let ours = match r.source {
+            // the metric is a key path the study names: read it from the summary as written
             ReferenceSource::Run => p.runs.and_then(|runs| {
                 runs.iter()
                     .find(|f| f.design == r.design && f.case == r.case)
-                    .and_then(|f| json_path(&serde_json::Value::Object(f.result.summary.clone()), &r.metric))
+                    .and_then(|f| json_path(&f.summary_json(), &r.metric))
             }),
             ReferenceSource::Sizing => p.sized.and_then(|sz| {
-                let j = crate::tasks::size::to_json(sz);
-                j.as_array()?.iter().find(|d| d["design"] == r.design.as_str()).and_then(|d| json_path(d, &r.metric))
+                let d = sz.iter().find(|d| d.design == r.design)?;
+                let v = serde_json::to_value(crate::sizing::summary::SizingRecord::of(d)).ok()?;
+                json_path(&v, &r.metric)
             }),
         };
         let ours = ours.map_or("not run".to_string(), |v| format!("{} {}", sig(v * r.scale, 4), r.unit));
@@ -94,20 +97,24 @@ fn runs_table(runs: &[Finished]) -> String {
     );
     for f in runs {
         let r = &f.result;
-        let g = |p: &[&str]| if r.summary.contains_key(p[0]) { num(r.summary_f64(p)) } else { "–".into() };
-        let three = |k: &str| format!("{} / {} / {}", g(&[k, "min"]), g(&[k, "max"]), g(&[k, "rms"]));
+        let sm = &r.summary;
+        let three = |e: Option<crate::system::stats::Extremes>| match e {
+            Some(e) => format!("{} / {} / {}", num(e.min), num(e.max), num(e.rms)),
+            None => "– / – / –".into(),
+        };
+        let h = sm.heave();
         let _ = writeln!(
             s,
             "| {} | {} | {} | {} | {} | {} | {} | {} | {} |",
             f.design,
             f.case.clone().unwrap_or_default(),
             if r.stable { "yes".to_string() } else { format!("**no**: {}", r.reason.clone().unwrap_or_default()) },
-            three("load_error_m"),
-            three("tip_error_m"),
-            g(&["pump_energy_kwh"]),
-            g(&["mean_pump_power_kw"]),
-            g(&["peak_pressure_bar"]),
-            g(&["peak_flow_lpm"]),
+            three(h.map(|h| h.load_error_m)),
+            three(h.map(|h| h.tip_error_m)),
+            num(sm.pump_energy_kwh),
+            num(sm.mean_pump_power_kw),
+            num(sm.peak_pressure_bar()),
+            num(sm.peak_flow_lpm()),
         );
     }
     s.push('\n');
@@ -162,10 +169,9 @@ fn optimise_section(o: &Outcome) -> String {
 
 /// Every parameter of every design: value, unit and whether the study file or the default set it.
 fn parameters(study: &Study) -> String {
-    let doc = crate::study::merged_document(&study.path).ok();
     let tables = crate::study::schema::all_tables();
     let mut s = String::from("## Designs: every parameter and its source\n\n");
-    let designs = doc.as_ref().and_then(|d| d.get("design")).and_then(|a| a.as_array()).cloned().unwrap_or_default();
+    let designs = study.document.get("design").and_then(|a| a.as_array()).cloned().unwrap_or_default();
     for d in &designs {
         let name = d.get("name").and_then(|n| n.as_str()).unwrap_or("?");
         let _ = writeln!(s, "### `{name}`\n\n| table | key | value | unit | source |\n| --- | --- | --- | --- | --- |");
@@ -198,7 +204,7 @@ fn parameters(study: &Study) -> String {
 
 /// Writes `report.md` and `report.html` into `out`.
 pub fn write(out: &Path, study: &Study, p: &Parts) -> Result<Vec<String>, String> {
-    let file = study.path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let file = study.file_name();
     let mut md = format!("# {}\n\n{}\n\n", study.meta.name, study.meta.description);
     let _ = writeln!(
         md,
@@ -233,8 +239,7 @@ pub fn write(out: &Path, study: &Study, p: &Parts) -> Result<Vec<String>, String
         }
     }
     md.push_str(&parameters(study));
-    let text = std::fs::read_to_string(&study.path).map_err(|e| format!("{}: {e}", study.path.display()))?;
-    let _ = write!(md, "## The study file\n\n```toml\n{}\n```\n", text.trim_end());
+    let _ = write!(md, "## The study file\n\n```toml\n{}\n```\n", study.source.trim_end());
     write_atomic(&out.join("report.md"), md.as_bytes()).map_err(|e| format!("{}: {e}", out.display()))?;
     let html = html(out, &study.meta.name, &md)?;
     write_atomic(&out.join("report.html"), html.as_bytes()).map_err(|e| format!("{}: {e}", out.display()))?;
@@ -269,38 +274,31 @@ fn html(out: &Path, title: &str, md: &str) -> Result<String, String> {
 /// Side-by-side table of every design on every case, with the relative differences the
 /// specification quotes ("translational uses 14 % less energy than rotational on load case 1").
 pub fn compare_text(runs: &[Finished]) -> String {
-    let heave: Vec<&Finished> =
-        runs.iter().filter(|f| f.case.is_some() && f.result.summary.contains_key("load_error_m")).collect();
+    let heave: Vec<(&Finished, &HeaveFigures)> =
+        runs.iter().filter(|f| f.case.is_some()).filter_map(|f| f.heave().map(|h| (f, h))).collect();
     let mut s = String::from(
         "## Comparison\n\n| case | design | load error peak (mm) | load error RMS (mm) | tip error RMS (mm) | pump energy (kWh) | installed pump power (kW) | peak pressure (bar) | stroke used (m) |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n",
     );
-    let val =
-        |f: &Finished, p: &[&str]| if f.result.summary.contains_key(p[0]) { f.result.summary_f64(p) } else { f64::NAN };
-    let peak = |f: &Finished| val(f, &["load_error_m", "max"]).abs().max(val(f, &["load_error_m", "min"]).abs());
     let mut cases: Vec<&str> = Vec::new();
-    for f in &heave {
+    for (f, _) in &heave {
         let c = f.case.as_deref().unwrap();
         if !cases.contains(&c) {
             cases.push(c);
         }
     }
     for c in &cases {
-        for f in heave.iter().filter(|f| f.case.as_deref() == Some(c)) {
+        for (f, h) in heave.iter().filter(|(f, _)| f.case.as_deref() == Some(c)) {
             let _ = writeln!(
                 s,
                 "| {c} | {} | {} | {} | {} | {} | {} | {} | {} |",
                 f.design,
-                sig(peak(f) * 1e3, 3),
-                sig(val(f, &["load_error_m", "rms"]) * 1e3, 3),
-                sig(val(f, &["tip_error_m", "rms"]) * 1e3, 3),
-                sig(val(f, &["pump_energy_kwh"]), 4),
-                sig(val(f, &["peak_pump_power_kw"]), 4),
-                sig(val(f, &["peak_pressure_bar"]), 4),
-                if f.result.summary.contains_key("stroke_used_m") {
-                    sig(val(f, &["stroke_used_m"]), 3)
-                } else {
-                    "–".into()
-                },
+                sig(h.load_error_peak_m() * 1e3, 3),
+                sig(h.load_error_m.rms * 1e3, 3),
+                sig(h.tip_error_m.rms * 1e3, 3),
+                sig(f.result.summary.pump_energy_kwh, 4),
+                sig(h.peak_pump_power_kw, 4),
+                sig(h.peak_pressure_bar, 4),
+                h.stroke_used_m().map_or("–".into(), |x| sig(x, 3)),
             );
         }
     }
@@ -310,17 +308,17 @@ pub fn compare_text(runs: &[Finished]) -> String {
         if d >= 0.0 { format!("{:.1} % {more}", d) } else { format!("{:.1} % {less}", -d) }
     };
     for c in &cases {
-        let on: Vec<&&Finished> = heave.iter().filter(|f| f.case.as_deref() == Some(c)).collect();
-        for (i, a) in on.iter().enumerate() {
-            for b in &on[i + 1..] {
+        let on: Vec<&(&Finished, &HeaveFigures)> = heave.iter().filter(|(f, _)| f.case.as_deref() == Some(c)).collect();
+        for (i, (a, ha)) in on.iter().enumerate() {
+            for (b, hb) in &on[i + 1..] {
                 let _ = writeln!(
                     s,
                     "- On `{c}`, `{}` uses {} pump energy than `{}`; its load-error RMS is {} and its installed pump power {}.",
                     a.design,
-                    rel(val(a, &["pump_energy_kwh"]), val(b, &["pump_energy_kwh"]), "more", "less"),
+                    rel(a.result.summary.pump_energy_kwh, b.result.summary.pump_energy_kwh, "more", "less"),
                     b.design,
-                    rel(val(a, &["load_error_m", "rms"]), val(b, &["load_error_m", "rms"]), "higher", "lower"),
-                    rel(val(a, &["peak_pump_power_kw"]), val(b, &["peak_pump_power_kw"]), "higher", "lower"),
+                    rel(ha.load_error_m.rms, hb.load_error_m.rms, "higher", "lower"),
+                    rel(ha.peak_pump_power_kw, hb.peak_pump_power_kw, "higher", "lower"),
                 );
             }
         }

@@ -4,7 +4,7 @@
 //! accumulator or the variable motor.
 
 use super::requirements::{CaseTension, DesignHeave};
-use crate::gas::{AnyGas, GasModel};
+use crate::gas::GasModel;
 use crate::hydraulics::accumulator::{balancing_pressure_pa, gas_volume_for_pressure_ratio, isentropic_temperature};
 use crate::mechanics::Drum;
 use crate::study::schema::{DesignKind, SizingSpec};
@@ -38,7 +38,7 @@ pub struct CaseLoad {
 /// The accumulator of a translational design (chapter 4).
 #[derive(Debug, Clone, PartialEq)]
 pub struct AccumulatorSizing {
-    pub gas_model: String,
+    pub gas_model: crate::gas::GasModelKind,
     /// Force the passive cylinder carries at mid stroke: the mean of the cases' static loads, N.
     pub balance_force_n: f64,
     pub passive_area_m2: f64,
@@ -273,7 +273,7 @@ fn accumulator(
     stroke_m: f64,
     p_t: f64,
 ) -> Result<AccumulatorSizing, String> {
-    let gas = AnyGas::by_name(&a.gas_model)?;
+    let gas = a.gas_model.model();
     let t_a = a.ambient_temperature_k;
     let (lo, hi) =
         loads.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |m, l| (m.0.min(l.load_static), m.1.max(l.load_static)));
@@ -295,7 +295,7 @@ fn accumulator(
     let push = loads.iter().map(|l| l.load_max - f_lo).fold(f64::NEG_INFINITY, f64::max);
     let pull = loads.iter().map(|l| f_hi - l.load_min).fold(f64::NEG_INFINITY, f64::max);
     Ok(AccumulatorSizing {
-        gas_model: a.gas_model.clone(),
+        gas_model: a.gas_model,
         balance_force_n: balance,
         passive_area_m2: area,
         passive_bore_m: (4.0 * area / PI).sqrt(),

@@ -5,7 +5,9 @@
 pub mod classical;
 pub mod convex;
 pub mod gp;
+pub mod patch;
 pub mod requirements;
+pub mod summary;
 
 use crate::study::schema::{DesignKind, SizingSpec};
 use crate::study::{Design, Study};

@@ -3,7 +3,9 @@
 //! A model implements [`OdeSystem`]: a fixed-size state and its derivative function. The
 //! integrator only sees numbers; the model may fill a `Probe` with the intermediate signals it
 //! computed at the start of a step (flows, forces, commands), so outputs cost no extra
-//! evaluation.
+//! evaluation. [`block`] gives components named blocks of the state vector.
+
+pub mod block;
 
 /// A first-order ODE `dy/dt = f(t, y)` with a fixed-size, stack-allocated state.
 pub trait OdeSystem {

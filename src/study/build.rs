@@ -1,13 +1,13 @@
 //! From resolved study tables (study units) to components and systems (SI).
 
-use super::load::{Case, Design, RigDef, Study};
+use super::model::{Case, Design, RigDef, Study};
 use super::schema::*;
 use crate::control::{Controller, InverseValve, TensionFeedback};
 use crate::crane::{Crane, tip_table::TipTable};
-use crate::gas::{AnyGas, GasModel};
+use crate::gas::GasModel;
 use crate::hydraulics::accumulator::{PassiveUnit, balancing_pressure_pa};
 use crate::hydraulics::{Cylinder, Fluid, Motor, PowerUnit, Relief, Valve};
-use crate::mechanics::{Cable, CableSpan, Drum, DrumState, GRAVITY_M_S2, Load};
+use crate::mechanics::{Cable, CableSpan, Drum, DrumState, GRAVITY_M_S2, Load, Suspension};
 use crate::sea::{Calm, Harmonics, SpectralSea, Spectrum, VesselMotion};
 use crate::system::heave::Passive;
 use crate::system::rig::{Rig, RigControl, Signal};
@@ -100,9 +100,10 @@ pub fn motor(m: &MotorSpec, extra_inertia: f64) -> Motor {
     }
 }
 
-/// Relief valves: cracking at the set pressure (default 1.15 p_s), rated flow at 10 % override.
+/// Relief valves: cracking at the set pressure ([`SupplySpec::relief_set_bar`]), rated flow at
+/// 10 % override.
 pub fn relief(s: &SupplySpec) -> Relief {
-    let set = s.relief_pressure_bar.unwrap_or(1.15 * s.supply_pressure_bar) * 1e5;
+    let set = s.relief_set_bar() * 1e5;
     Relief { set_pressure_pa: set, gradient_m3_s_per_pa: s.relief_rated_flow_lpm / 6e4 / (0.1 * set) }
 }
 
@@ -144,20 +145,9 @@ pub fn crane(c: &CraneSpec) -> Crane {
 pub struct OperatingPoint {
     /// Cable metres per actuator unit i (5.5): the sheave ratio, or D_dr/2.
     pub ratio: f64,
-    pub span: CableSpan,
+    /// The cable and load as the system carries them.
+    pub suspension: Suspension,
     pub drum: Option<DrumState>,
-    pub load: Load,
-    /// M_tot of (2.7), kg.
-    pub load_end_mass_kg: f64,
-    /// Submerged weight of load plus lower half cable, N.
-    pub load_weight_n: f64,
-    pub top_mass_kg: f64,
-    /// The upper half moves with the cable (else it sits at the crane tip).
-    pub top_moves_with_cable: bool,
-    pub cable_gravity_m_s2: f64,
-    /// Static tension at the tip, N.
-    pub static_tension_n: f64,
-    pub static_stretch_m: f64,
     /// Static force (N) or torque (N·m) on the active actuator (the load less the passive share).
     pub static_force: f64,
     /// Static force on the active actuator over the chamber displacement it loads (negative
@@ -169,8 +159,6 @@ pub struct OperatingPoint {
     pub passive_force_n: f64,
 }
 
-/// The operating point; Err when the case does not fit the design (depth beyond the cable on
-/// the drum, too many layers).
 /// What a load case hangs on the crane tip, independent of the design.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CaseStatics {
@@ -185,11 +173,11 @@ pub struct CaseStatics {
     pub static_tension_n: f64,
 }
 
-/// The case's cable span, load and static tension (2.6–2.7).
+/// The case's cable span, load and static tension (2.6–2.7), in the study's sea water.
 pub fn case_statics(c: &Case) -> CaseStatics {
     let cab = cable(&c.cable);
     let span = cab.span(c.spec.depth_m);
-    let water = 1025.0;
+    let water = c.water_density_kg_m3;
     let l = &c.load;
     let load = Load {
         mass_kg: l.mass_t * 1e3,
@@ -211,32 +199,53 @@ pub fn case_statics(c: &Case) -> CaseStatics {
     }
 }
 
+impl CaseStatics {
+    /// The suspension the actuator carries: the lower cable half at the load (2.7), the upper
+    /// half at the tip or moving with the cable.
+    pub fn suspension(&self, top_moves_with_cable: bool) -> Suspension {
+        let weight = self.load.submerged_weight_n() + self.half_cable_kg * self.cable_gravity_m_s2;
+        Suspension {
+            span: self.span,
+            load: self.load,
+            load_end_mass_kg: self.load.mass_kg + self.load.added_mass_kg + self.half_cable_kg,
+            load_weight_n: weight,
+            top_mass_kg: self.half_cable_kg,
+            top_moves_with_cable,
+            cable_gravity_m_s2: self.cable_gravity_m_s2,
+            static_tension_n: weight,
+            static_stretch_m: weight / self.span.stiffness_n_per_m,
+        }
+    }
+}
+
+/// The operating point; Err when the case does not fit the design (depth beyond the cable on
+/// the drum, too many layers, a gas outside its model's range).
 pub fn operating_point(d: &Design, c: &Case) -> Result<OperatingPoint, String> {
-    let CaseStatics { cable: cab, span, load, half_cable_kg: half, cable_gravity_m_s2: cable_gravity, .. } =
-        case_statics(c);
+    let statics = case_statics(c);
+    let suspension = statics.suspension(c.cable.top_half_mass == TopHalfMass::MovesWithCable);
     let depth = c.spec.depth_m;
-    let load_weight = load.submerged_weight_n() + half * cable_gravity;
-    let static_tension = load_weight;
-    let top_moves = c.cable.top_half_mass == TopHalfMass::MovesWithCable;
-    let block_force = |ratio: f64| ratio * (static_tension + if top_moves { half * cable_gravity } else { 0.0 });
+    let block_force = |ratio: f64| {
+        ratio * (suspension.static_tension_n + suspension.top_mass_on_actuator() * suspension.cable_gravity_m_s2)
+    };
     let p_t = d.supply.tank_pressure_bar * 1e5;
     let (ratio, drum_state, displacements, motor_displacement, passive) = match d.head.kind {
         DesignKind::Translational => {
-            let cy = cylinder(d.cylinder.as_ref().ok_or("no cylinder")?, 0.0);
+            let spec = d.cylinder.as_ref().ok_or("no cylinder")?;
+            let cy = cylinder(spec, 0.0);
             let passive = match &d.accumulator {
                 None => None,
                 Some(a) => {
-                    let gas = AnyGas::by_name(&a.gas_model)?;
+                    let gas = a.gas_model.model();
                     let area = PI / 4.0 * (a.passive_bore_mm * 1e-3).powi(2);
-                    let f = block_force(d.cylinder.as_ref().unwrap().sheave_ratio);
+                    let f = block_force(spec.sheave_ratio);
                     let p_mid = a.gas_pressure_mid_bar.map_or(balancing_pressure_pa(f, area, p_t), |b| b * 1e5);
                     let rho = gas.density(a.ambient_temperature_k, p_mid)?;
                     gas.check_range(a.ambient_temperature_k, rho)
                         .map_err(|e| format!("accumulator at mid-stroke: {e}"))?;
-                    Some((gas, area, p_mid, rho))
+                    Some((area, p_mid))
                 }
             };
-            (d.cylinder.as_ref().unwrap().sheave_ratio, None, (cy.area_piston_m2, cy.area_rod_side_m2), None, passive)
+            (spec.sheave_ratio, None, (cy.area_piston_m2, cy.area_rod_side_m2), None, passive)
         }
         DesignKind::Rotational => {
             let ds = d.drum.as_ref().ok_or("no drum")?;
@@ -247,14 +256,14 @@ pub fn operating_point(d: &Design, c: &Case) -> Result<OperatingPoint, String> {
                     ds.cable_capacity_m
                 ));
             }
-            let full = dr.state(&cab, ds.cable_capacity_m);
+            let full = dr.state(&statics.cable, ds.cable_capacity_m);
             if full.layers as u64 > ds.max_layers {
                 return Err(format!(
                     "{} m of {} mm cable needs {} layers, more than max_layers = {}",
                     ds.cable_capacity_m, c.cable.diameter_mm, full.layers, ds.max_layers
                 ));
             }
-            let st = dr.state(&cab, ds.cable_capacity_m - depth);
+            let st = dr.state(&statics.cable, ds.cable_capacity_m - depth);
             let ratio = 0.5 * st.effective_diameter_m;
             let m = d.motor.as_ref().ok_or("no motor")?;
             let d_max = m.displacement_l_per_rad * 1e-3;
@@ -282,20 +291,12 @@ pub fn operating_point(d: &Design, c: &Case) -> Result<OperatingPoint, String> {
         }
     };
     let load_force = block_force(ratio);
-    let passive_force = passive.map_or(0.0, |(_, area, p_mid, _)| area * (p_mid - p_t));
+    let passive_force = passive.map_or(0.0, |(area, p_mid)| area * (p_mid - p_t));
     let static_force = load_force - passive_force;
     Ok(OperatingPoint {
         ratio,
-        span,
+        suspension,
         drum: drum_state,
-        load,
-        load_end_mass_kg: load.mass_kg + load.added_mass_kg + half,
-        load_weight_n: load_weight,
-        top_mass_kg: half,
-        top_moves_with_cable: top_moves,
-        cable_gravity_m_s2: cable_gravity,
-        static_tension_n: static_tension,
-        static_stretch_m: static_tension / span.stiffness_n_per_m,
         static_force,
         static_load_pressure_pa: if static_force >= 0.0 {
             static_force / displacements.0
@@ -441,9 +442,7 @@ fn assemble<A: crate::hydraulics::Actuator>(
         inverse = inverse.with_leakage(q_leak, a1);
     }
     if d.controller.dynamic_feedforward {
-        let inertia = actuator.inertia()
-            + extra_inertia
-            + op.ratio.powi(2) * if op.top_moves_with_cable { op.top_mass_kg } else { 0.0 };
+        let inertia = actuator.inertia() + extra_inertia + op.ratio.powi(2) * op.suspension.top_mass_on_actuator();
         inverse = inverse.with_dynamics(inertia, actuator.friction(1.0) - actuator.friction(0.0));
     }
     let q0 = actuator.initial_position();
@@ -455,15 +454,7 @@ fn assemble<A: crate::hydraulics::Actuator>(
         inverse,
         ratio: op.ratio,
         extra_inertia,
-        span: op.span,
-        load: op.load,
-        load_end_mass_kg: op.load_end_mass_kg,
-        load_weight_n: op.load_weight_n,
-        top_mass_kg: op.top_mass_kg,
-        top_moves_with_cable: op.top_moves_with_cable,
-        cable_gravity_m_s2: op.cable_gravity_m_s2,
-        static_tension_n: op.static_tension_n,
-        static_stretch_m: op.static_stretch_m,
+        suspension: op.suspension,
         q0,
         tip,
         passive: None,
@@ -472,7 +463,7 @@ fn assemble<A: crate::hydraulics::Actuator>(
 
 /// The passive cylinder and accumulator of a translational design on one case.
 pub fn passive_unit(d: &Design, a: &AccumulatorSpec, op: &OperatingPoint) -> Result<Passive, String> {
-    let gas = AnyGas::by_name(&a.gas_model)?;
+    let gas = a.gas_model.model();
     let p_t = d.supply.tank_pressure_bar * 1e5;
     let area = PI / 4.0 * (a.passive_bore_mm * 1e-3).powi(2);
     let p_mid = p_t + op.passive_force_n / area;

@@ -1,6 +1,6 @@
 //! Rules across keys and tables, checked before any work.
 
-use super::load::{Case, Design};
+use super::model::{Case, Design};
 use super::params::KeyError;
 use super::schema::*;
 use std::path::Path;

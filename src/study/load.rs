@@ -3,10 +3,14 @@
 //! and the key path, and happens before any work.
 
 use super::checks::*;
+use super::model::{Case, Design, RigDef, Study};
 use super::params::{KeyError, defaulted, optional, required};
 use super::schema::*;
 use std::fmt;
 use std::path::{Path, PathBuf};
+
+/// Sea-water density when a study has no `[sea]` (rigs only), kg/m³.
+const DEFAULT_WATER_DENSITY_KG_M3: f64 = 1025.0;
 
 /// A study that failed to load.
 #[derive(Debug, Clone, PartialEq)]
@@ -33,69 +37,6 @@ impl fmt::Display for StudyError {
 
 impl std::error::Error for StudyError {}
 
-/// A resolved design.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Design {
-    pub head: DesignHead,
-    pub supply: SupplySpec,
-    pub fluid: FluidSpec,
-    pub valve: ValveSpec,
-    pub cylinder: Option<CylinderSpec>,
-    pub motor: Option<MotorSpec>,
-    pub drum: Option<DrumSpec>,
-    pub accumulator: Option<AccumulatorSpec>,
-    pub controller: ControllerSpec,
-    /// How the design is sized (`heavecomp size`).
-    pub sizing: Option<SizingSpec>,
-}
-
-/// A resolved load case.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Case {
-    pub spec: CaseSpec,
-    pub load: LoadSpec,
-    pub cable: CableSpec,
-}
-
-/// A resolved rig.
-#[derive(Debug, Clone, PartialEq)]
-pub struct RigDef {
-    pub head: RigHead,
-    pub supply: SupplySpec,
-    pub fluid: FluidSpec,
-    pub valve: ValveSpec,
-    pub cylinder: Option<CylinderSpec>,
-    pub motor: Option<MotorSpec>,
-    pub load: RigLoadSpec,
-    pub control: RigControlSpec,
-}
-
-/// A loaded, checked study.
-#[derive(Debug, Clone)]
-pub struct Study {
-    pub path: PathBuf,
-    /// File stem, the default output folder name.
-    pub stem: String,
-    pub meta: StudyMeta,
-    pub simulation: Simulation,
-    pub sea: Option<Sea>,
-    pub crane: CraneSpec,
-    /// Design requirements from the sea for sizing.
-    pub requirements: Requirements,
-    /// The optimiser's settings and variables.
-    pub optimise: Option<OptimiseSpec>,
-    pub variables: Vec<VariableSpec>,
-    /// Figures of the specification to compare against in the report.
-    pub references: Vec<ReferenceSpec>,
-    /// The frequency sweep of the `bode` task.
-    pub bode: Option<BodeSpec>,
-    pub designs: Vec<Design>,
-    pub cases: Vec<Case>,
-    pub rigs: Vec<RigDef>,
-    /// The MRU record, read during checking when the sea is `mru-file`.
-    pub mru: Option<crate::sea::MruRecord>,
-}
-
 /// Reads and checks a study file.
 pub fn load(path: &Path) -> Result<Study, StudyError> {
     let fail = |key: &str, msg: String| StudyError { file: path.to_path_buf(), errors: vec![KeyError::new(key, msg)] };
@@ -103,23 +44,25 @@ pub fn load(path: &Path) -> Result<Study, StudyError> {
     parse(path, &text)
 }
 
-/// The study file as a TOML table with `based_on` entries merged (what `parse` deserialises).
-pub fn merged_document(path: &Path) -> Result<toml::Table, StudyError> {
-    let fail = |msg: String| StudyError { file: path.to_path_buf(), errors: vec![KeyError::new("", msg)] };
-    let text = std::fs::read_to_string(path).map_err(|e| fail(format!("cannot read study file: {e}")))?;
-    let mut doc: toml::Table = toml::from_str(&text).map_err(|e| fail(format!("not valid TOML: {e}")))?;
-    super::merge::merge_based_on(&mut doc).map_err(|e| StudyError { file: path.to_path_buf(), errors: vec![e] })?;
-    Ok(doc)
-}
-
 /// Parses and checks study text; `path` names the file in errors and anchors relative paths.
 pub fn parse(path: &Path, text: &str) -> Result<Study, StudyError> {
+    let fail = |msg: String| StudyError { file: path.to_path_buf(), errors: vec![KeyError::new("", msg)] };
+    let doc: toml::Table =
+        toml::from_str(text).map_err(|e| fail(format!("not valid TOML: {}", e.to_string().trim())))?;
+    resolve_document(path, doc, text.to_string())
+}
+
+/// Checks a study given as a TOML document (as [`parse`] does with text).
+pub fn from_document(path: &Path, doc: toml::Table) -> Result<Study, StudyError> {
+    let text = toml::to_string(&doc).unwrap_or_default();
+    resolve_document(path, doc, text)
+}
+
+fn resolve_document(path: &Path, mut doc: toml::Table, source: String) -> Result<Study, StudyError> {
     let file = path.to_path_buf();
     let fail = |key: String, msg: String| StudyError { file: file.clone(), errors: vec![KeyError::new(key, msg)] };
-    let mut doc: toml::Table =
-        toml::from_str(text).map_err(|e| fail(String::new(), format!("not valid TOML: {}", e.to_string().trim())))?;
     super::merge::merge_based_on(&mut doc).map_err(|e| StudyError { file: file.clone(), errors: vec![e] })?;
-    let raw: RawStudy = serde_path_to_error::deserialize(toml::Value::Table(doc)).map_err(|e| {
+    let raw: RawStudy = serde_path_to_error::deserialize(toml::Value::Table(doc.clone())).map_err(|e| {
         let key = e.path().to_string();
         let msg = e.into_inner().to_string();
         fail(if key == "." { String::new() } else { key }, msg.trim().to_string())
@@ -127,7 +70,11 @@ pub fn parse(path: &Path, text: &str) -> Result<Study, StudyError> {
     let mut errs = Vec::new();
     let study = resolve(path, &raw, &mut errs);
     match study {
-        Some(s) if errs.is_empty() => Ok(s),
+        Some(mut s) if errs.is_empty() => {
+            s.document = doc;
+            s.source = source;
+            Ok(s)
+        }
         _ => Err(StudyError { file, errors: errs }),
     }
 }
@@ -236,11 +183,6 @@ fn resolve(path: &Path, raw: &RawStudy, errs: &mut Vec<KeyError>) -> Option<Stud
         if let Some(s) = &sizing {
             check_sizing(&format!("{p}.sizing"), s, errs);
         }
-        if let Some(a) = &accumulator
-            && let Err(e) = crate::gas::AnyGas::by_name(&a.gas_model)
-        {
-            errs.push(KeyError::new(format!("{p}.accumulator.gas_model"), e));
-        }
         if let Some(head) = &head {
             check_name(&format!("{p}.name"), &head.name, errs);
             let rotational = head.kind == DesignKind::Rotational;
@@ -300,7 +242,8 @@ fn resolve(path: &Path, raw: &RawStudy, errs: &mut Vec<KeyError>) -> Option<Stud
             check_name(&format!("{p}.name"), &s.name, errs);
         }
         if let (Some(spec), Some(load), Some(cable)) = (spec, load, cable) {
-            cases.push(Case { spec, load, cable });
+            let water_density_kg_m3 = sea.as_ref().map_or(DEFAULT_WATER_DENSITY_KG_M3, |s| s.water_density_kg_m3);
+            cases.push(Case { spec, load, cable, water_density_kg_m3 });
         }
     }
 
@@ -395,6 +338,8 @@ fn resolve(path: &Path, raw: &RawStudy, errs: &mut Vec<KeyError>) -> Option<Stud
     Some(Study {
         path: path.to_path_buf(),
         stem,
+        document: toml::Table::new(),
+        source: String::new(),
         meta: meta?,
         simulation: simulation?,
         sea,

@@ -4,12 +4,14 @@ pub mod build;
 mod checks;
 pub mod load;
 mod merge;
+pub mod model;
 pub mod params;
 pub mod schema;
 pub mod schema_optimise;
 pub mod schema_sizing;
 
-pub use load::{Case, Design, RigDef, Study, StudyError, load, merged_document, parse};
+pub use load::{StudyError, from_document, load, parse};
+pub use model::{Case, Design, RigDef, Study};
 
 /// The study-file reference (Markdown), generated from the parameter declarations; it is
 /// `docs/study-reference.md` (regenerate with `heavecomp reference > docs/study-reference.md`).

@@ -4,6 +4,7 @@
 use super::params::Check::*;
 pub use super::schema_optimise::*;
 pub use super::schema_sizing::*;
+pub use crate::gas::GasModelKind;
 use crate::params;
 use serde::{Deserialize, Serialize};
 
@@ -267,6 +268,16 @@ params! {
     }
 }
 
+/// Relief cracking pressure over the supply pressure when the study gives none.
+pub const RELIEF_OVER_SUPPLY: f64 = 1.15;
+
+impl SupplySpec {
+    /// Relief-valve cracking pressure (absolute), bar: the study's, or 1.15 p_s.
+    pub fn relief_set_bar(&self) -> f64 {
+        self.relief_pressure_bar.unwrap_or(RELIEF_OVER_SUPPLY * self.supply_pressure_bar)
+    }
+}
+
 params! {
     /// Hydraulic oil.
     pub struct FluidSpec / RawFluid ("design.fluid") {
@@ -378,7 +389,7 @@ params! {
     pub struct AccumulatorSpec / RawAccumulator ("design.accumulator") {
         /// `bender-refit` (default; fitted to Span et al. 2000), `bender-report` (table 4 as
         /// printed: it reads high, +4.99 % at 350 bar and 250 K against Span et al. 2000) or `ideal`.
-        gas_model: String ["-"] = "bender-refit";
+        gas_model: GasModelKind ["-"] = GasModelKind::BenderRefit;
         /// Gas volume at mid-stroke V_N2 (the report's example: 5 × the swept volume).
         gas_volume_l: f64 ["L"], check Positive;
         /// Gas pressure at mid-stroke (absolute); unset: the pressure at which the passive

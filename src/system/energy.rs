@@ -1,7 +1,8 @@
 //! Energy bookkeeping: where the pump's energy went.
 //!
-//! Every dissipation is integrated as an extra state by the same integrator; stored energies
-//! are evaluated as functions of the state. The balance
+//! Every dissipation is integrated as an extra state, in the block of the component that
+//! dissipates it, by the same integrator; each component adds its entries to the account.
+//! Stored energies are evaluated as functions of the state. The balance
 //! pump + vessel work = losses + oil compression + Δ(kinetic + elastic + potential)
 //! then closes to the integrator's accuracy, which checks that the equations of motion conserve
 //! energy (a missing or wrong-signed force shows up as a residual).
@@ -20,7 +21,7 @@ pub struct Stored {
 
 /// Energy over a run, J.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
-pub struct EnergyBreakdown {
+pub struct EnergyAccount {
     /// Hydraulic energy (p_s − p_t)∫q_P dt delivered by the pump.
     pub pump_hydraulic_j: f64,
     /// Pump shaft energy, hydraulic energy over the pump efficiency.
@@ -50,7 +51,15 @@ pub struct EnergyBreakdown {
     pub gas_stored_change_j: f64,
 }
 
-impl EnergyBreakdown {
+impl EnergyAccount {
+    /// Records the change of the stored energies from `s0` to `s1`.
+    pub fn add_stored_change(&mut self, s0: &Stored, s1: &Stored) {
+        self.kinetic_change_j += s1.kinetic_j - s0.kinetic_j;
+        self.elastic_change_j += s1.elastic_j - s0.elastic_j;
+        self.potential_change_j += s1.potential_j - s0.potential_j;
+        self.gas_stored_change_j += s1.gas_j - s0.gas_j;
+    }
+
     /// Inputs minus everything accounted for, J.
     pub fn residual_j(&self) -> f64 {
         self.pump_hydraulic_j + self.vessel_work_j

@@ -5,10 +5,12 @@ pub mod heave;
 pub mod rig;
 pub mod run;
 pub mod stats;
+pub mod summary;
 
-pub use energy::EnergyBreakdown;
+pub use energy::EnergyAccount;
 pub use heave::{HeaveSystem, SystemKind};
 pub use run::{Integrator, RunResult, RunSettings, run, run_from};
+pub use summary::{HeaveFigures, PlantFigures, RigFigures, RunSummary};
 
 use crate::solver::OdeSystem;
 
@@ -24,11 +26,19 @@ pub struct StepCheck {
 }
 
 impl StepCheck {
-    /// Err when a state is non-finite or a chamber pressure is negative or beyond the limit.
-    pub fn state_and_pressures(&self, t: f64, y: &[f64], pressures: [(&str, f64); 2]) -> Result<(), String> {
-        if let Some(k) = y.iter().position(|v| !v.is_finite()) {
-            return Err(format!("state {k} became non-finite at t = {t:.4} s (numerical divergence)"));
+    /// Err naming the first non-finite state (`names` gives the state names).
+    pub fn finite(&self, t: f64, y: &[f64], names: &dyn Fn() -> Vec<String>) -> Result<(), String> {
+        match y.iter().position(|v| !v.is_finite()) {
+            None => Ok(()),
+            Some(k) => {
+                let name = names().get(k).cloned().unwrap_or_else(|| format!("state {k}"));
+                Err(format!("{name} became non-finite at t = {t:.4} s (numerical divergence)"))
+            }
         }
+    }
+
+    /// Err when a chamber pressure is negative or beyond the limit.
+    pub fn pressures(&self, t: f64, pressures: [(&str, f64); 2]) -> Result<(), String> {
         for (name, p) in pressures {
             if p > self.max_pressure_pa {
                 return Err(format!(
@@ -53,7 +63,7 @@ pub trait Plant: OdeSystem + Sync {
     /// Adds the step starting at (t, y), of length `dt`, with signals `p`.
     fn observe(&self, stats: &mut Self::Stats, t: f64, dt: f64, y: &Self::State, p: &Self::Probe);
     /// The plant's part of `summary.json`.
-    fn summarize(&self, stats: &Self::Stats) -> serde_json::Map<String, serde_json::Value>;
+    fn summarize(&self, stats: &Self::Stats) -> PlantFigures;
     /// The state at t = 0.
     fn initial_state(&self) -> Self::State;
     /// Output column names (units in the names).
@@ -63,7 +73,9 @@ pub trait Plant: OdeSystem + Sync {
     /// Err with the reason when the state is diverging or unphysical.
     fn check(&self, t: f64, y: &Self::State, limits: &StepCheck) -> Result<(), String>;
     /// Energy account between two states.
-    fn energy(&self, t0: f64, y0: &Self::State, t1: f64, y1: &Self::State) -> EnergyBreakdown;
+    fn energy(&self, t0: f64, y0: &Self::State, t1: f64, y1: &Self::State) -> EnergyAccount;
     /// The actuator coordinate (m or rad).
     fn actuator_position(&self, y: &Self::State) -> f64;
+    /// Names of the states, `component.state`, in vector order.
+    fn state_names(&self) -> Vec<String>;
 }

@@ -3,13 +3,15 @@
 //! under an open-loop spool command or a P/PD position or speed loop. Rigs check the hydraulic
 //! components against the transfer functions of chapter 3 and against other simulators.
 
-use super::energy::EnergyBreakdown;
+use super::energy::{EnergyAccount, Stored};
 use super::stats::MinMaxRms;
+use super::summary::{PlantFigures, RigFigures};
 use super::{Plant, StepCheck};
 use crate::control::InverseValve;
+use crate::hydraulics::actuator::{self, ActuatorLoads, ActuatorState};
+use crate::hydraulics::power::PowerUnitState;
 use crate::hydraulics::{Actuator, PowerUnit};
 use crate::solver::OdeSystem;
-use serde_json::{Map, Value, json};
 use std::f64::consts::TAU;
 
 /// A test signal.
@@ -77,23 +79,16 @@ pub enum RigControl {
     Speed { kp: f64, reference: Signal },
 }
 
-/// State layout.
-pub mod idx {
-    pub const Q: usize = 0;
-    pub const QD: usize = 1;
-    pub const P1: usize = 2;
-    pub const P2: usize = 3;
-    pub const XS: usize = 4;
-    pub const XSD: usize = 5;
-    pub const E_PUMP: usize = 6;
-    pub const E_THROTTLE: usize = 7;
-    pub const E_LEAK: usize = 8;
-    pub const E_RELIEF: usize = 9;
-    pub const E_COMPRESS: usize = 10;
-    pub const E_FRICTION: usize = 11;
-    pub const E_STOP: usize = 12;
-    pub const N: usize = 13;
+crate::state_layout! {
+    /// The rig's state: the actuator's block and the power unit's.
+    pub struct RigState {
+        actuator: ActuatorState,
+        power: PowerUnitState,
+    }
 }
+
+/// Length of the rig's state vector.
+pub const N: usize = RigState::LEN;
 
 /// A test rig.
 #[derive(Debug, Clone)]
@@ -171,52 +166,37 @@ impl<A: Actuator> Rig<A> {
 }
 
 impl<A: Actuator> OdeSystem for Rig<A> {
-    type State = [f64; idx::N];
+    type State = [f64; N];
     type Probe = RigProbe;
 
-    fn is_admissible(&self, y: &[f64; idx::N]) -> bool {
-        y[idx::P1] >= 0.0 && y[idx::P2] >= 0.0
+    fn is_admissible(&self, y: &[f64; N]) -> bool {
+        let a = RigState::read(y).actuator;
+        a.p1_pa >= 0.0 && a.p2_pa >= 0.0
     }
 
-    fn absolute_tolerances(&self) -> Option<[f64; idx::N]> {
-        use idx::*;
-        let mut a = [f64::INFINITY; N];
-        a[Q] = 1e-7;
-        a[QD] = 1e-6;
-        a[P1] = 1e2;
-        a[P2] = 1e2;
-        a[XS] = 1e-6;
-        a[XSD] = 1e-4;
+    fn absolute_tolerances(&self) -> Option<[f64; N]> {
+        let mut a = RigState::default_tolerances();
+        a[0] = 1e-7; // rig actuators are small: the position to 0.1 µm (or µrad)
         Some(a)
     }
 
     #[inline]
-    fn derivatives(&self, t: f64, y: &[f64; idx::N], dy: &mut [f64; idx::N], probe: Option<&mut RigProbe>) {
-        use idx::*;
-        let (q, qd, p1, p2) = (y[Q], y[QD], y[P1], y[P2]);
-        let (u, reference) = self.command(t, q, qd);
+    fn derivatives(&self, t: f64, y: &[f64; N], dy: &mut [f64; N], probe: Option<&mut RigProbe>) {
+        let s = RigState::read(y);
+        let a = &s.actuator;
+        let (u, reference) = self.command(t, a.q, a.q_dot);
         let u = u.clamp(-10.0, 10.0);
-        let dr = self.power.drive(&self.actuator, y[XS], q, qd, p1, p2);
-        let (f, ch) = (dr.flows, dr.chambers);
-        let fh = dr.force;
-        let fric = self.actuator.friction(qd) + self.load_damping * qd;
-        let stop = self.actuator.end_stop(q, qd);
-        let spring = self.load_stiffness * (q - self.q0());
-        let inertia = self.actuator.inertia() + self.load_inertia;
-        dy[Q] = qd;
-        dy[QD] = (fh - fric + stop.force - spring - self.load_force) / inertia; // (3.12), (3.26)
-        dy[P1] = ch.dp1_pa_s;
-        dy[P2] = ch.dp2_pa_s;
-        dy[XS] = y[XSD];
-        dy[XSD] = self.power.valve.spool_acceleration(u, y[XS], y[XSD]);
-        dy[E_PUMP] = dr.pump_power_w;
-        dy[E_THROTTLE] = f.throttle_power_w;
-        dy[E_LEAK] = ch.leakage_power_w;
-        dy[E_RELIEF] = dr.relief_power_w;
-        dy[E_COMPRESS] = ch.compression_power_w;
-        dy[E_FRICTION] = fric * qd;
-        dy[E_STOP] = stop.damping_power_w;
+        let drive = self.power.drive(&self.actuator, s.power.spool, a.q, a.q_dot, a.p1_pa, a.p2_pa);
+        let loads = ActuatorLoads {
+            push: 0.0,
+            extra_friction: self.load_damping * a.q_dot,
+            pull: self.load_stiffness * (a.q - self.q0()) + self.load_force,
+            inertia: self.actuator.inertia() + self.load_inertia,
+        };
+        let motion = actuator::motion(&self.actuator, a, &drive, loads); // (3.12), (3.26)
+        RigState { actuator: motion.rates, power: self.power.rates(&s.power, u, &drive) }.write(dy);
         if let Some(p) = probe {
+            let f = drive.flows;
             *p = RigProbe { reference, q1_m3_s: f.q_a, q2_m3_s: f.q_b, pump_flow_m3_s: f.q_p, valve_v: u };
         }
     }
@@ -225,14 +205,15 @@ impl<A: Actuator> OdeSystem for Rig<A> {
 impl<A: Actuator> Plant for Rig<A> {
     type Stats = RigStats;
 
-    fn observe(&self, st: &mut RigStats, _t: f64, dt: f64, y: &[f64; idx::N], p: &RigProbe) {
-        st.position.add(y[idx::Q], dt);
-        st.velocity.add(y[idx::QD], dt);
-        st.pressure.add(y[idx::P1].max(y[idx::P2]), dt);
-        st.pressure.add(y[idx::P1].min(y[idx::P2]), 0.0);
+    fn observe(&self, st: &mut RigStats, _t: f64, dt: f64, y: &[f64; N], p: &RigProbe) {
+        let a = RigState::read(y).actuator;
+        st.position.add(a.q, dt);
+        st.velocity.add(a.q_dot, dt);
+        st.pressure.add(a.p1_pa.max(a.p2_pa), dt);
+        st.pressure.add(a.p1_pa.min(a.p2_pa), 0.0);
         let measured = match self.control {
-            RigControl::Speed { .. } => y[idx::QD],
-            _ => y[idx::Q] - self.q0(),
+            RigControl::Speed { .. } => a.q_dot,
+            _ => a.q - self.q0(),
         };
         if !matches!(self.control, RigControl::OpenLoop(_)) {
             st.tracking.add(p.reference - measured, dt);
@@ -240,24 +221,26 @@ impl<A: Actuator> Plant for Rig<A> {
         st.pump_flow_max = st.pump_flow_max.max(p.pump_flow_m3_s);
     }
 
-    fn summarize(&self, st: &RigStats) -> Map<String, Value> {
-        let mut m = Map::new();
+    fn summarize(&self, st: &RigStats) -> PlantFigures {
         let p = st.pressure.finish();
-        m.insert("system".into(), json!("rig"));
-        m.insert(self.position_names.0.into(), json!(st.position.finish()));
-        m.insert(self.position_names.1.into(), json!(st.velocity.finish()));
-        m.insert("tracking_error".into(), json!(st.tracking.finish()));
-        m.insert("peak_pressure_bar".into(), json!(p.max * 1e-5));
-        m.insert("min_pressure_bar".into(), json!(p.min * 1e-5));
-        m.insert("peak_flow_lpm".into(), json!(st.pump_flow_max * 6e4));
-        m
+        PlantFigures::Rig(RigFigures {
+            system: "rig",
+            motion: [(self.position_names.0, st.position.finish()), (self.position_names.1, st.velocity.finish())]
+                .into_iter()
+                .collect(),
+            tracking_error: st.tracking.finish(),
+            peak_pressure_bar: p.max * 1e-5,
+            min_pressure_bar: p.min * 1e-5,
+            peak_flow_lpm: st.pump_flow_max * 6e4,
+        })
     }
 
-    fn initial_state(&self) -> [f64; idx::N] {
-        let mut y = [0.0; idx::N];
-        y[idx::Q] = self.q0();
-        y[idx::P1] = self.initial_pressures_pa.0;
-        y[idx::P2] = self.initial_pressures_pa.1;
+    fn initial_state(&self) -> [f64; N] {
+        let mut s = RigState::default();
+        s.actuator.q = self.q0();
+        (s.actuator.p1_pa, s.actuator.p2_pa) = self.initial_pressures_pa;
+        let mut y = [0.0; N];
+        s.write(&mut y);
         y
     }
 
@@ -277,54 +260,58 @@ impl<A: Actuator> Plant for Rig<A> {
         ]
     }
 
-    fn row(&self, t: f64, y: &[f64; idx::N], p: &RigProbe, out: &mut Vec<f64>) {
+    fn row(&self, t: f64, y: &[f64; N], p: &RigProbe, out: &mut Vec<f64>) {
+        let s = RigState::read(y);
+        let a = &s.actuator;
         out.extend_from_slice(&[
             t,
             p.reference,
-            y[idx::Q],
-            y[idx::QD],
-            y[idx::P1] * 1e-5,
-            y[idx::P2] * 1e-5,
+            a.q,
+            a.q_dot,
+            a.p1_pa * 1e-5,
+            a.p2_pa * 1e-5,
             p.q1_m3_s * 6e4,
             p.q2_m3_s * 6e4,
             p.valve_v,
-            y[idx::XS].clamp(-1.0, 1.0),
+            s.power.spool.clamp(-1.0, 1.0),
             self.power.shaft_power_w(p.pump_flow_m3_s) * 1e-3,
         ]);
     }
 
-    fn check(&self, t: f64, y: &[f64; idx::N], limits: &StepCheck) -> Result<(), String> {
-        limits.state_and_pressures(t, y, [("p1", y[idx::P1]), ("p2", y[idx::P2])])?;
-        Ok(())
+    fn check(&self, t: f64, y: &[f64; N], limits: &StepCheck) -> Result<(), String> {
+        let a = RigState::read(y).actuator;
+        limits.finite(t, y, &RigState::names)?;
+        limits.pressures(t, [("p1", a.p1_pa), ("p2", a.p2_pa)])
     }
 
-    fn energy(&self, t0: f64, y0: &[f64; idx::N], t1: f64, y1: &[f64; idx::N]) -> EnergyBreakdown {
-        use idx::*;
-        let _ = (t0, t1);
-        let d = |k: usize| y1[k] - y0[k];
-        let inertia = self.actuator.inertia() + self.load_inertia;
-        let kin = |y: &[f64; N]| 0.5 * inertia * y[QD] * y[QD];
-        let el = |y: &[f64; N]| {
-            0.5 * self.load_stiffness * (y[Q] - self.q0()).powi(2) + self.actuator.end_stop(y[Q], 0.0).energy_j
-        };
-        let pot = |y: &[f64; N]| self.load_force * (y[Q] - self.q0());
-        EnergyBreakdown {
-            pump_hydraulic_j: d(E_PUMP),
-            pump_shaft_j: d(E_PUMP) / self.power.pump_efficiency,
-            valve_throttling_j: d(E_THROTTLE),
-            leakage_j: d(E_LEAK),
-            relief_j: d(E_RELIEF),
-            friction_j: d(E_FRICTION),
-            end_stop_j: d(E_STOP),
-            oil_compression_j: d(E_COMPRESS),
-            kinetic_change_j: kin(y1) - kin(y0),
-            elastic_change_j: el(y1) - el(y0),
-            potential_change_j: pot(y1) - pot(y0),
-            ..Default::default()
+    fn energy(&self, _t0: f64, y0: &[f64; N], _t1: f64, y1: &[f64; N]) -> EnergyAccount {
+        let (a, b) = (RigState::read(y0), RigState::read(y1));
+        let mut acc = EnergyAccount::default();
+        self.power.account(&a.power, &b.power, &mut acc);
+        b.actuator.account(&a.actuator, &mut acc);
+        acc.add_stored_change(&self.stored(&a.actuator), &self.stored(&b.actuator));
+        acc
+    }
+
+    fn actuator_position(&self, y: &[f64; N]) -> f64 {
+        RigState::read(y).actuator.q
+    }
+
+    fn state_names(&self) -> Vec<String> {
+        RigState::names()
+    }
+}
+
+impl<A: Actuator> Rig<A> {
+    /// Kinetic energy of the moving inertia, elastic energy of the load spring and the end
+    /// stops, and the potential of the constant load force, at actuator state `a`.
+    fn stored(&self, a: &ActuatorState) -> Stored {
+        let dq = a.q - self.q0();
+        Stored {
+            kinetic_j: 0.5 * (self.actuator.inertia() + self.load_inertia) * a.q_dot * a.q_dot,
+            elastic_j: 0.5 * self.load_stiffness * dq.powi(2) + self.actuator.end_stop(a.q, 0.0).energy_j,
+            potential_j: self.load_force * dq,
+            gas_j: 0.0,
         }
-    }
-
-    fn actuator_position(&self, y: &[f64; idx::N]) -> f64 {
-        y[idx::Q]
     }
 }

@@ -1,8 +1,8 @@
 //! The simulation loop: integrate, check, record, summarise.
 
-use super::{EnergyBreakdown, Plant, StepCheck};
+use super::summary::{EnergyKwh, RunSummary};
+use super::{EnergyAccount, Plant, StepCheck};
 use crate::solver::{Advance, DormandPrince, Rk4};
-use serde_json::{Map, Value, json};
 
 /// How to run a plant.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -33,29 +33,25 @@ pub struct RunResult {
     /// Output rows, flattened (`columns.len()` values per row).
     pub rows: Vec<f64>,
     /// `summary.json` contents.
-    pub summary: Map<String, Value>,
+    pub summary: RunSummary,
     pub stable: bool,
     pub reason: Option<String>,
-    pub energy: EnergyBreakdown,
+    pub energy: EnergyAccount,
     /// Integration steps taken.
     pub steps: u64,
 }
 
 impl RunResult {
-    /// Values of one output column.
-    pub fn column(&self, name: &str) -> Vec<f64> {
+    /// Values of one output column; `None` when the run has no such column.
+    pub fn try_column(&self, name: &str) -> Option<Vec<f64>> {
         let n = self.columns.len();
-        let k = self.columns.iter().position(|c| *c == name).unwrap_or_else(|| panic!("no column {name}"));
-        self.rows.chunks(n).map(|r| r[k]).collect()
+        let k = self.columns.iter().position(|c| *c == name)?;
+        Some(self.rows.chunks(n).map(|r| r[k]).collect())
     }
 
-    /// A summary number by key path, e.g. `["load_error_m", "rms"]`.
-    pub fn summary_f64(&self, path: &[&str]) -> f64 {
-        let mut v = self.summary.get(path[0]).unwrap_or_else(|| panic!("no summary key {}", path[0]));
-        for k in &path[1..] {
-            v = &v[*k];
-        }
-        v.as_f64().unwrap_or(f64::NAN)
+    /// Values of one output column (the column must exist: the plant's own names).
+    pub fn column(&self, name: &str) -> Vec<f64> {
+        self.try_column(name).unwrap_or_else(|| panic!("no column {name}"))
     }
 }
 
@@ -147,48 +143,23 @@ pub fn run_from<P: Plant>(plant: &P, s: &RunSettings, y0: P::State) -> RunResult
     }
     let energy = plant.energy(0.0, &y0, t, &y);
     let stable = reason.is_none();
-    let mut summary = plant.summarize(&stats);
-    summary.insert("stable".into(), json!(stable));
-    summary.insert("reason".into(), json!(reason));
-    summary.insert("simulated_s".into(), json!(t));
-    summary.insert("step_s".into(), json!(s.step_s));
-    summary.insert("steps".into(), json!(steps));
-    summary.insert("rejected_steps".into(), json!(rejected));
-    summary.insert(
-        "integrator".into(),
-        json!(match s.integrator {
+    let summary = RunSummary {
+        figures: plant.summarize(&stats),
+        stable,
+        reason: reason.clone(),
+        simulated_s: t,
+        step_s: s.step_s,
+        steps,
+        rejected_steps: rejected,
+        integrator: match s.integrator {
             Integrator::Rk4 => "rk4".to_string(),
             Integrator::DormandPrince { rtol, .. } => format!("dormand-prince rtol {rtol:e}"),
-        }),
-    );
-    let kwh = |j: f64| j / 3.6e6;
-    summary.insert("pump_energy_kwh".into(), json!(kwh(energy.pump_shaft_j)));
-    summary.insert("pump_hydraulic_energy_kwh".into(), json!(kwh(energy.pump_hydraulic_j)));
-    summary.insert("mean_pump_power_kw".into(), json!(if t > 0.0 { energy.pump_shaft_j / t * 1e-3 } else { 0.0 }));
-    let e = &energy;
-    summary.insert(
-        "energy_kwh".into(),
-        json!({
-            "pump_hydraulic": kwh(e.pump_hydraulic_j),
-            "vessel_work": kwh(e.vessel_work_j),
-            "valve_throttling": kwh(e.valve_throttling_j),
-            "leakage": kwh(e.leakage_j),
-            "relief": kwh(e.relief_j),
-            "friction": kwh(e.friction_j),
-            "end_stop": kwh(e.end_stop_j),
-            "cable_damping": kwh(e.cable_damping_j),
-            "load_drag": kwh(e.load_drag_j),
-            "oil_compression": kwh(e.oil_compression_j),
-            "kinetic_change": kwh(e.kinetic_change_j),
-            "elastic_change": kwh(e.elastic_change_j),
-            "potential_change": kwh(e.potential_change_j),
-            "residual": kwh(e.residual_j()),
-            "work_on_load": kwh(e.work_on_load_j),
-            "gas_heat_loss": kwh(e.gas_heat_loss_j),
-            "accumulator_line": kwh(e.line_loss_j),
-            "gas_stored_change": kwh(e.gas_stored_change_j),
-        }),
-    );
-    summary.insert("energy_closure_error".into(), json!(e.closure_error_fraction()));
+        },
+        pump_energy_kwh: energy.pump_shaft_j / 3.6e6,
+        pump_hydraulic_energy_kwh: energy.pump_hydraulic_j / 3.6e6,
+        mean_pump_power_kw: if t > 0.0 { energy.pump_shaft_j / t * 1e-3 } else { 0.0 },
+        energy_kwh: EnergyKwh::of(&energy),
+        energy_closure_error: energy.closure_error_fraction(),
+    };
     RunResult { columns, rows, summary, stable, reason, energy, steps }
 }

@@ -1,7 +1,6 @@
 //! What a study asks for: `simulate` and `inspect`, and `run` doing the study's task list.
 
 pub mod bode;
-pub mod inspect;
 pub mod optimise;
 pub mod simulate;
 pub mod size;
@@ -20,7 +19,7 @@ pub fn run_all(study: &Study, out: &Path, progress: bool) -> Result<Vec<String>,
     for task in &study.meta.tasks {
         match task {
             Task::Inspect => {
-                let v = inspect::inspect(study)?;
+                let v = serde_json::to_value(crate::analysis::inspect(study)?).expect("plain values");
                 write_atomic(&out.join("inspect.json"), &json_bytes(&v))
                     .map_err(|e| format!("{}: {e}", out.display()))?;
                 lines.push(format!("inspect: {}", out.join("inspect.json").display()));
@@ -32,7 +31,7 @@ pub fn run_all(study: &Study, out: &Path, progress: bool) -> Result<Vec<String>,
                 optimised = Some(o);
             }
             Task::Bode => {
-                let s = bode::sweep(study)?;
+                let s = crate::analysis::frequency::sweep(study)?;
                 write_atomic(&out.join("bode.csv"), &bode::csv(&s)).map_err(|e| format!("{}: {e}", out.display()))?;
                 lines.push(format!("frequency response: {}", out.join("bode.csv").display()));
                 bode_sweeps = Some(s);
@@ -44,7 +43,7 @@ pub fn run_all(study: &Study, out: &Path, progress: bool) -> Result<Vec<String>,
                 sized = Some(s);
             }
             Task::Simulate => {
-                let r = simulate::simulate(study, &simulate::Selection::default(), progress)?;
+                let r = crate::runs::simulate(study, &crate::runs::Selection::default(), progress)?;
                 simulate::write(out, &r).map_err(|e| format!("{}: {e}", out.display()))?;
                 for f in &r {
                     lines.push(describe(f));
@@ -84,8 +83,8 @@ pub fn run_all(study: &Study, out: &Path, progress: bool) -> Result<Vec<String>,
 }
 
 /// One line about a run.
-pub fn describe(f: &simulate::Finished) -> String {
-    let s = &f.result;
+pub fn describe(f: &crate::runs::Finished) -> String {
+    let s = &f.result.summary;
     let name = match &f.case {
         Some(c) => format!("{}/{}", f.design, c),
         None => f.design.clone(),
@@ -93,23 +92,18 @@ pub fn describe(f: &simulate::Finished) -> String {
     if !s.stable {
         return format!("{name}: UNSTABLE: {}", s.reason.clone().unwrap_or_default());
     }
-    if s.summary.contains_key("load_error_m") {
-        format!(
+    match s.heave() {
+        Some(h) => format!(
             "{name}: load error {:+.3}/{:+.3} m (rms {:.3}), tip error {:+.3}/{:+.3} m, pump {:.3} kWh, peak {:.0} bar, {:.0} L/min",
-            s.summary_f64(&["load_error_m", "max"]),
-            s.summary_f64(&["load_error_m", "min"]),
-            s.summary_f64(&["load_error_m", "rms"]),
-            s.summary_f64(&["tip_error_m", "max"]),
-            s.summary_f64(&["tip_error_m", "min"]),
-            s.summary_f64(&["pump_energy_kwh"]),
-            s.summary_f64(&["peak_pressure_bar"]),
-            s.summary_f64(&["peak_flow_lpm"]),
-        )
-    } else {
-        format!(
-            "{name}: pump {:.4} kWh, peak {:.1} bar",
-            s.summary_f64(&["pump_energy_kwh"]),
-            s.summary_f64(&["peak_pressure_bar"])
-        )
+            h.load_error_m.max,
+            h.load_error_m.min,
+            h.load_error_m.rms,
+            h.tip_error_m.max,
+            h.tip_error_m.min,
+            s.pump_energy_kwh,
+            h.peak_pressure_bar,
+            h.peak_flow_lpm,
+        ),
+        None => format!("{name}: pump {:.4} kWh, peak {:.1} bar", s.pump_energy_kwh, s.peak_pressure_bar()),
     }
 }

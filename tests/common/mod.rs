@@ -55,3 +55,34 @@ pub fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
     }
     (h, cols)
 }
+
+/// The heave figures of a heave-compensation run.
+pub fn heave(r: &RunResult) -> &heavecomp::system::HeaveFigures {
+    r.summary.heave().expect("a heave-compensation run")
+}
+
+/// Largest energy residual a run may leave, as a fraction of the gross energy flow: every
+/// shipped run closes to 5e-10 or better with Dormand–Prince at rtol 1e-6 (about 1e-14 with RK4).
+pub const MAX_CLOSURE: f64 = 1e-8;
+
+/// Edits of study text that fail loudly when the text to replace is not there (a shipped study
+/// changed under the test).
+pub trait Edit {
+    /// Every `from` replaced by `to`.
+    fn edit(&self, from: &str, to: &str) -> String;
+    /// The first `from` replaced by `to`.
+    fn edit_once(&self, from: &str, to: &str) -> String;
+}
+
+impl<T: AsRef<str> + ?Sized> Edit for T {
+    fn edit(&self, from: &str, to: &str) -> String {
+        let s = self.as_ref();
+        assert!(s.contains(from), "the study text has no `{from}`");
+        s.replace(from, to)
+    }
+    fn edit_once(&self, from: &str, to: &str) -> String {
+        let s = self.as_ref();
+        assert!(s.contains(from), "the study text has no `{from}`");
+        s.replacen(from, to, 1)
+    }
+}

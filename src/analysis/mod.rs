@@ -1,0 +1,10 @@
+//! Linear analysis of assembled systems, below the tasks: the hydraulic mode and the (5.4)
+//! stability limit ([`hydraulic`]), the static and linear figures of every design × case
+//! ([`inspect`]), and frequency responses with harmonic fits and the transfer functions
+//! (3.18)/(3.28) ([`frequency`]).
+
+pub mod frequency;
+pub mod hydraulic;
+pub mod inspect;
+
+pub use inspect::{InspectFigures, inspect};

@@ -1,0 +1,109 @@
+//! The resolved study: checked values in study units, and the merged document they came from.
+//!
+//! Everything downstream (simulation, sizing, the optimiser, the report, the sized and best
+//! studies) reads a [`Study`], never the file again: a study edited in memory
+//! ([`Study::edited`]) is what every task uses.
+
+use super::load::StudyError;
+use super::schema::*;
+use std::path::{Path, PathBuf};
+
+/// A resolved design.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Design {
+    pub head: DesignHead,
+    pub supply: SupplySpec,
+    pub fluid: FluidSpec,
+    pub valve: ValveSpec,
+    pub cylinder: Option<CylinderSpec>,
+    pub motor: Option<MotorSpec>,
+    pub drum: Option<DrumSpec>,
+    pub accumulator: Option<AccumulatorSpec>,
+    pub controller: ControllerSpec,
+    /// How the design is sized (`heavecomp size`).
+    pub sizing: Option<SizingSpec>,
+}
+
+/// A resolved load case.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Case {
+    pub spec: CaseSpec,
+    pub load: LoadSpec,
+    pub cable: CableSpec,
+    /// Sea-water density of the study's `[sea]` (buoyancy, added mass and drag), kg/m³.
+    pub water_density_kg_m3: f64,
+}
+
+/// A resolved rig.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RigDef {
+    pub head: RigHead,
+    pub supply: SupplySpec,
+    pub fluid: FluidSpec,
+    pub valve: ValveSpec,
+    pub cylinder: Option<CylinderSpec>,
+    pub motor: Option<MotorSpec>,
+    pub load: RigLoadSpec,
+    pub control: RigControlSpec,
+}
+
+/// A loaded, checked study.
+#[derive(Debug, Clone)]
+pub struct Study {
+    /// Where the study came from: names it in messages and anchors relative paths.
+    pub path: PathBuf,
+    /// File stem, the default output folder name.
+    pub stem: String,
+    /// The study as a TOML document with `based_on` merged: what the values below were
+    /// resolved from, and what the sized and best studies are written from.
+    pub document: toml::Table,
+    /// The study text as read (or as written from an edited document), for the report.
+    pub source: String,
+    pub meta: StudyMeta,
+    pub simulation: Simulation,
+    pub sea: Option<Sea>,
+    pub crane: CraneSpec,
+    /// Design requirements from the sea for sizing.
+    pub requirements: Requirements,
+    /// The optimiser's settings and variables.
+    pub optimise: Option<OptimiseSpec>,
+    pub variables: Vec<VariableSpec>,
+    /// Figures of the specification to compare against in the report.
+    pub references: Vec<ReferenceSpec>,
+    /// The frequency sweep of the `bode` task.
+    pub bode: Option<BodeSpec>,
+    pub designs: Vec<Design>,
+    pub cases: Vec<Case>,
+    pub rigs: Vec<RigDef>,
+    /// The MRU record, read during checking when the sea is `mru-file`.
+    pub mru: Option<crate::sea::MruRecord>,
+}
+
+impl Study {
+    /// The study with its document changed by `edit`, checked again as a whole.
+    pub fn edited(&self, edit: impl FnOnce(&mut toml::Table)) -> Result<Study, StudyError> {
+        let mut doc = self.document.clone();
+        edit(&mut doc);
+        super::load::from_document(&self.path, doc)
+    }
+
+    /// The design named `name`.
+    pub fn design(&self, name: &str) -> Option<&Design> {
+        self.designs.iter().find(|d| d.head.name == name)
+    }
+
+    /// The case named `name`.
+    pub fn case(&self, name: &str) -> Option<&Case> {
+        self.cases.iter().find(|c| c.spec.name == name)
+    }
+
+    /// The study file's name (no folder), for headers.
+    pub fn file_name(&self) -> String {
+        self.path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default()
+    }
+
+    /// A path given in the study, relative to the study file.
+    pub fn relative(&self, file: &str) -> PathBuf {
+        self.path.parent().unwrap_or(Path::new(".")).join(file)
+    }
+}

@@ -1,0 +1,214 @@
+//! What a run reports: typed figures, serialised as `summary.json` (the keys are the field
+//! names; units in the names).
+
+use super::energy::EnergyAccount;
+use super::heave::SystemKind;
+use super::stats::Extremes;
+use serde::Serialize;
+use std::collections::BTreeMap;
+
+/// A minimum and a maximum.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct MinMax {
+    pub min: f64,
+    pub max: f64,
+}
+
+/// End-stop contacts of a cylinder.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct EndStopFigures {
+    /// Times the piston entered an end stop.
+    pub hits: u64,
+    /// Time in contact, s.
+    pub contact_s: f64,
+}
+
+/// How far the actuator travelled.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(untagged)]
+pub enum Travel {
+    /// A cylinder: the stroke used and the piston's extremes, m.
+    Stroke { stroke_used_m: f64, piston_position_m: MinMax },
+    /// A motor: the range of drum angle, rad.
+    Drum { drum_angle_range_rad: f64 },
+}
+
+/// Figures of a heave-compensation run, from every integration step.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct HeaveFigures {
+    pub system: SystemKind,
+    pub tip_error_m: Extremes,
+    pub load_error_m: Extremes,
+    pub cable_tension_kn: Extremes,
+    /// Highest chamber pressure (absolute), bar.
+    pub peak_pressure_bar: f64,
+    /// Lowest chamber pressure (absolute), bar.
+    pub min_pressure_bar: f64,
+    /// Peak pump flow, L/min.
+    pub peak_flow_lpm: f64,
+    pub peak_q1_lpm: f64,
+    pub peak_q2_lpm: f64,
+    /// Peak pump shaft power, kW.
+    pub peak_pump_power_kw: f64,
+    #[serde(flatten)]
+    pub travel: Travel,
+    /// Time at a saturated (±10 V) valve command, s.
+    pub valve_saturated_s: f64,
+    pub end_stop: EndStopFigures,
+    /// Time with a slack cable, s.
+    pub slack_cable_s: f64,
+    /// Time with a relief valve open, s.
+    pub relief_open_s: f64,
+    /// Accumulator gas pressure range, bar (designs with an accumulator).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub gas_pressure_bar: Option<MinMax>,
+    /// Accumulator gas temperature range, K.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub gas_temperature_k: Option<MinMax>,
+    pub warnings: Vec<String>,
+}
+
+impl HeaveFigures {
+    /// Largest load excursion either way, m.
+    pub fn load_error_peak_m(&self) -> f64 {
+        self.load_error_m.max.abs().max(self.load_error_m.min.abs())
+    }
+
+    /// Stroke used (m), for a cylinder.
+    pub fn stroke_used_m(&self) -> Option<f64> {
+        match self.travel {
+            Travel::Stroke { stroke_used_m, .. } => Some(stroke_used_m),
+            Travel::Drum { .. } => None,
+        }
+    }
+}
+
+/// Figures of a component-rig run.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RigFigures {
+    /// Always "rig".
+    pub system: &'static str,
+    /// The actuator's position and velocity, under their column names (units in the names).
+    #[serde(flatten)]
+    pub motion: BTreeMap<&'static str, Extremes>,
+    /// Reference minus measurement in a closed loop (zeros open loop).
+    pub tracking_error: Extremes,
+    pub peak_pressure_bar: f64,
+    pub min_pressure_bar: f64,
+    pub peak_flow_lpm: f64,
+}
+
+/// The plant's own figures.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(untagged)]
+pub enum PlantFigures {
+    Heave(HeaveFigures),
+    Rig(RigFigures),
+}
+
+/// The energy account in kWh, under the keys of `summary.json`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct EnergyKwh {
+    pub pump_hydraulic: f64,
+    pub vessel_work: f64,
+    pub valve_throttling: f64,
+    pub leakage: f64,
+    pub relief: f64,
+    pub friction: f64,
+    pub end_stop: f64,
+    pub cable_damping: f64,
+    pub load_drag: f64,
+    pub oil_compression: f64,
+    pub kinetic_change: f64,
+    pub elastic_change: f64,
+    pub potential_change: f64,
+    pub residual: f64,
+    pub work_on_load: f64,
+    pub gas_heat_loss: f64,
+    pub accumulator_line: f64,
+    pub gas_stored_change: f64,
+}
+
+impl EnergyKwh {
+    /// The account in kWh.
+    pub fn of(e: &EnergyAccount) -> Self {
+        let kwh = |j: f64| j / 3.6e6;
+        EnergyKwh {
+            pump_hydraulic: kwh(e.pump_hydraulic_j),
+            vessel_work: kwh(e.vessel_work_j),
+            valve_throttling: kwh(e.valve_throttling_j),
+            leakage: kwh(e.leakage_j),
+            relief: kwh(e.relief_j),
+            friction: kwh(e.friction_j),
+            end_stop: kwh(e.end_stop_j),
+            cable_damping: kwh(e.cable_damping_j),
+            load_drag: kwh(e.load_drag_j),
+            oil_compression: kwh(e.oil_compression_j),
+            kinetic_change: kwh(e.kinetic_change_j),
+            elastic_change: kwh(e.elastic_change_j),
+            potential_change: kwh(e.potential_change_j),
+            residual: kwh(e.residual_j()),
+            work_on_load: kwh(e.work_on_load_j),
+            gas_heat_loss: kwh(e.gas_heat_loss_j),
+            accumulator_line: kwh(e.line_loss_j),
+            gas_stored_change: kwh(e.gas_stored_change_j),
+        }
+    }
+}
+
+/// `summary.json` of one run.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RunSummary {
+    #[serde(flatten)]
+    pub figures: PlantFigures,
+    pub stable: bool,
+    /// Why the run stopped early, when it did.
+    pub reason: Option<String>,
+    /// Simulated time reached, s.
+    pub simulated_s: f64,
+    /// The fixed step of RK4 (the study's `step_s`), s.
+    pub step_s: f64,
+    pub steps: u64,
+    pub rejected_steps: u64,
+    pub integrator: String,
+    /// Pump shaft energy, kWh.
+    pub pump_energy_kwh: f64,
+    /// Hydraulic energy from the supply, kWh.
+    pub pump_hydraulic_energy_kwh: f64,
+    /// Mean pump shaft power, kW.
+    pub mean_pump_power_kw: f64,
+    pub energy_kwh: EnergyKwh,
+    /// Energy residual over the gross energy flow.
+    pub energy_closure_error: f64,
+}
+
+impl RunSummary {
+    /// The heave figures, for a heave-compensation run.
+    pub fn heave(&self) -> Option<&HeaveFigures> {
+        match &self.figures {
+            PlantFigures::Heave(h) => Some(h),
+            PlantFigures::Rig(_) => None,
+        }
+    }
+
+    /// Peak pressure of any run kind, bar.
+    pub fn peak_pressure_bar(&self) -> f64 {
+        match &self.figures {
+            PlantFigures::Heave(h) => h.peak_pressure_bar,
+            PlantFigures::Rig(r) => r.peak_pressure_bar,
+        }
+    }
+
+    /// Peak pump flow of any run kind, L/min.
+    pub fn peak_flow_lpm(&self) -> f64 {
+        match &self.figures {
+            PlantFigures::Heave(h) => h.peak_flow_lpm,
+            PlantFigures::Rig(r) => r.peak_flow_lpm,
+        }
+    }
+
+    /// The summary as JSON (keys sorted).
+    pub fn to_value(&self) -> serde_json::Value {
+        serde_json::to_value(self).expect("a summary of plain values")
+    }
+}
