@@ -8,6 +8,7 @@
 pub mod analysis;
 pub mod control;
 pub mod crane;
+pub mod error;
 pub mod gas;
 pub mod hydraulics;
 pub mod mechanics;
@@ -21,3 +22,5 @@ pub mod solver;
 pub mod study;
 pub mod system;
 pub mod tasks;
+
+pub use error::{Error, Result};

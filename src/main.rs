@@ -1,17 +1,32 @@
 //! `heavecomp`: the command line to the library. Study files in, outputs out.
+//!
+//! Exit codes: 0 done; 1 the work failed (a run diverged or ended unstable, an output could not
+//! be written, a design could not be analysed); 2 usage errors and invalid input (a bad study
+//! file, an unknown design or case, an argument out of range); 130 interrupted (Ctrl-C), with
+//! what was finished kept.
 
 use clap::{Parser, Subcommand, ValueEnum};
-use heavecomp::gas::GasModel;
-use heavecomp::runs;
+use heavecomp::Error;
+use heavecomp::gas::{GasModel, GasModelKind};
+use heavecomp::optimise::RunOptions;
+use heavecomp::runs::{self, Finished};
 use heavecomp::sea::Spectrum;
+use heavecomp::study::Study;
 use heavecomp::tasks::{self, simulate};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 #[derive(Parser)]
-#[command(name = "heavecomp", version, about = "Design, sizing and simulation of hydraulic heave compensation")]
+#[command(
+    name = "heavecomp",
+    version,
+    about = "Design, sizing and simulation of hydraulic heave compensation",
+    after_help = "Exit codes: 0 done; 1 the work failed (a run ended unstable, an output could not be written); \
+                  2 usage errors and invalid input; 130 interrupted (Ctrl-C)."
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -19,91 +34,121 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Run every task of one or more studies (default output: reports/<study file stem>/).
+    /// Run every task of one or more studies (default output: reports/<study file stem>/,
+    /// which for a shipped study rewrites the committed example).
     Run {
-        #[arg(required = true)]
+        /// Study files (TOML); each is checked before any work starts.
+        #[arg(required = true, value_name = "STUDY")]
         studies: Vec<PathBuf>,
-        #[arg(long)]
+        /// Output folder (one study only).
+        #[arg(long, value_name = "DIR")]
         out: Option<PathBuf>,
+        /// Go on from the checkpoint of an interrupted optimisation in the output folder.
+        #[arg(long)]
+        resume: bool,
     },
-    /// Simulate design × load case (and rigs): timeseries.csv and summary.json per run.
+    /// Simulate design × load case (and rigs): timeseries.csv and summary.json per run, runs.csv.
     Simulate {
+        /// Study file (TOML).
+        #[arg(value_name = "STUDY")]
         study: PathBuf,
-        #[arg(long)]
+        /// Only this design (or rig).
+        #[arg(long, value_name = "NAME")]
         design: Option<String>,
-        #[arg(long)]
+        /// Only this load case.
+        #[arg(long, value_name = "NAME")]
         case: Option<String>,
-        #[arg(long)]
+        /// Output folder (default: reports/<study file stem>/).
+        #[arg(long, value_name = "DIR")]
         out: Option<PathBuf>,
     },
-    /// Static figures of every design × load case.
+    /// Static and linear figures of every design × load case, with the closed-loop modes.
     Inspect {
+        /// Study file (TOML).
+        #[arg(value_name = "STUDY")]
         study: PathBuf,
-        /// Print JSON (the only format so far).
+        /// Print the figures as JSON (inspect.json's content) instead of a table.
         #[arg(long)]
         json: bool,
     },
-    /// Size every design with a [design.sizing] table: a table per design, sizing.json and
-    /// sized_study.toml (default output: reports/<study file stem>/).
+    /// Size every design with a [design.sizing] table: a table per design, sizing.json,
+    /// sizing.txt and sized_study.toml (default output: reports/<study file stem>/).
     Size {
+        /// Study file (TOML).
+        #[arg(value_name = "STUDY")]
         study: PathBuf,
         /// Print sizing.json to stdout instead of the tables.
         #[arg(long)]
         json: bool,
-        #[arg(long)]
+        /// Output folder (default: reports/<study file stem>/).
+        #[arg(long, value_name = "DIR")]
         out: Option<PathBuf>,
     },
     /// Optimise a design over its load cases and seas ([optimise], [[variable]]): writes
-    /// evaluations.csv, pareto.csv, convergence.csv, optimise.json and best.toml.
+    /// evaluations.csv, pareto.csv, convergence.csv, optimise.json and best.toml (no figures:
+    /// `run` draws them).
     Optimise {
+        /// Study file (TOML).
+        #[arg(value_name = "STUDY")]
         study: PathBuf,
-        #[arg(long)]
+        /// Output folder (default: reports/<study file stem>/).
+        #[arg(long, value_name = "DIR")]
         out: Option<PathBuf>,
         /// Worker threads (default: all cores). The results do not depend on it.
-        #[arg(long)]
+        #[arg(long, value_name = "N")]
         threads: Option<usize>,
         /// Go on from the checkpoint of an interrupted run in the output folder.
         #[arg(long)]
         resume: bool,
         /// Stop after this many new evaluations, as Ctrl-C would (for checking resume).
-        #[arg(long)]
+        #[arg(long, value_name = "N")]
         stop_after: Option<usize>,
     },
     /// Run every design on every load case and write a side-by-side comparison: compare.md,
-    /// compare.csv (runs.csv) and the grouped bar chart compare.png/svg.
+    /// compare.csv (one row per design × case), runs.csv and the bar chart compare.png/svg.
     Compare {
+        /// Study file (TOML).
+        #[arg(value_name = "STUDY")]
         study: PathBuf,
-        #[arg(long)]
+        /// Output folder (default: reports/<study file stem>/).
+        #[arg(long, value_name = "DIR")]
         out: Option<PathBuf>,
     },
     /// Print a wave spectrum as CSV: omega_rad_s,s_m2s_per_rad.
     Spectrum {
+        /// Spectrum: JONSWAP (DNV-RP-C205) or Pierson–Moskowitz.
         #[arg(long, value_enum)]
         kind: SpectrumKind,
-        #[arg(long = "hs-m")]
+        /// Significant wave height H_s, m (write negative values as --hs-m=-1).
+        #[arg(long = "hs-m", value_name = "M")]
         hs_m: f64,
-        #[arg(long = "tp-s")]
+        /// Peak period T_p, s.
+        #[arg(long = "tp-s", value_name = "S")]
         tp_s: f64,
-        #[arg(long, default_value_t = 3.3)]
+        /// JONSWAP peak enhancement γ, 1 … 10.
+        #[arg(long, default_value_t = 3.3, value_name = "GAMMA")]
         gamma: f64,
         /// Frequencies in rad/s, comma separated (default 0.1 … 3.0 step 0.01).
-        #[arg(long = "omega-rad-s", value_delimiter = ',')]
+        #[arg(long = "omega-rad-s", value_delimiter = ',', value_name = "W1,W2,…")]
         omega_rad_s: Vec<f64>,
     },
-    /// Nitrogen properties from a gas model, as one JSON object.
+    /// Nitrogen properties from a gas model at one state.
     #[command(group(clap::ArgGroup::new("state").required(true).args(["pressure_bar", "density_kg_m3"])))]
     Gas {
-        /// `bender-refit` (default, fitted to Span et al. 2000), `bender-report` (table 4 as
-        /// printed) or `ideal`.
-        #[arg(long, value_enum, default_value_t = heavecomp::gas::GasModelKind::BenderRefit)]
-        model: heavecomp::gas::GasModelKind,
-        #[arg(long = "temperature-k")]
+        /// Equation of state: bender-refit (default, fitted to Span et al. 2000), bender-report
+        /// (table 4 as printed) or ideal.
+        #[arg(long, value_enum, default_value_t = GasModelKind::BenderRefit)]
+        model: GasModelKind,
+        /// Temperature, K.
+        #[arg(long = "temperature-k", value_name = "K")]
         temperature_k: f64,
-        #[arg(long = "pressure-bar")]
+        /// Pressure (absolute), bar.
+        #[arg(long = "pressure-bar", value_name = "BAR")]
         pressure_bar: Option<f64>,
-        #[arg(long = "density-kg-m3")]
+        /// Density, kg/m³ (instead of the pressure).
+        #[arg(long = "density-kg-m3", value_name = "KG_M3")]
         density_kg_m3: Option<f64>,
-        /// Print JSON (the only format).
+        /// Print one JSON object instead of text.
         #[arg(long)]
         json: bool,
     },
@@ -117,8 +162,7 @@ enum SpectrumKind {
     Pm,
 }
 
-fn default_out(study: &Path, stem: &str) -> PathBuf {
-    let _ = study;
+fn default_out(stem: &str) -> PathBuf {
     PathBuf::from("reports").join(stem)
 }
 
@@ -127,82 +171,135 @@ fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e}");
-            ExitCode::from(2)
+            ExitCode::from(e.exit_code())
         }
     }
 }
 
-fn real_main() -> Result<(), String> {
+/// Prints to stdout; a closed pipe (`| head`) ends the output quietly.
+fn print(text: &str) -> heavecomp::Result<()> {
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|_| out.flush()) {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(Error::Failed(format!("stdout: {e}"))),
+        _ => Ok(()),
+    }
+}
+
+fn load(path: &Path) -> heavecomp::Result<Study> {
+    Ok(heavecomp::study::load(path)?)
+}
+
+/// Ctrl-C sets the returned flag (the optimiser and `run` stop at the next safe point and keep
+/// what is finished); a second Ctrl-C ends the process at once with 130.
+fn stop_flag() -> heavecomp::Result<Arc<AtomicBool>> {
+    let stop = Arc::new(AtomicBool::new(false));
+    let flag = stop.clone();
+    ctrlc::set_handler(move || {
+        if flag.swap(true, Ordering::SeqCst) {
+            std::process::exit(130);
+        }
+        eprintln!("\nstopping after the current evaluation or task (Ctrl-C again to quit at once)");
+    })
+    .map_err(|e| Error::Failed(format!("cannot install the Ctrl-C handler: {e}")))?;
+    Ok(stop)
+}
+
+/// Err (exit 1) naming every run that ended unstable.
+fn unstable(runs: &[Finished]) -> heavecomp::Result<()> {
+    let bad: Vec<String> = runs
+        .iter()
+        .filter(|f| !f.result.stable)
+        .map(|f| format!("{}: {}", f.folder().display(), f.result.reason.clone().unwrap_or_default()))
+        .collect();
+    if bad.is_empty() {
+        Ok(())
+    } else {
+        Err(Error::Failed(format!("{} run(s) ended unstable:\n  {}", bad.len(), bad.join("\n  "))))
+    }
+}
+
+fn real_main() -> heavecomp::Result<()> {
     let cli = Cli::parse();
     match cli.command {
-        Command::Run { studies, out } => {
+        Command::Run { studies, out, resume } => {
             if out.is_some() && studies.len() > 1 {
-                return Err("--out takes one study; without it each study writes reports/<stem>/".into());
+                return Err(Error::Invalid(
+                    "--out takes one study; without it each study writes reports/<stem>/".into(),
+                ));
             }
             // every study is checked before any work
-            let loaded: Vec<_> = studies
-                .iter()
-                .map(|p| heavecomp::study::load(p).map_err(|e| e.to_string()))
-                .collect::<Result<_, _>>()?;
-            for (study, s) in studies.iter().zip(&loaded) {
-                let out = out.clone().unwrap_or_else(|| default_out(study, &s.stem));
+            let loaded: Vec<Study> = studies.iter().map(|p| load(p)).collect::<Result<_, _>>()?;
+            let opts = RunOptions { resume, stop: Some(stop_flag()?), progress: true, ..Default::default() };
+            let mut failed = Vec::new();
+            for s in &loaded {
+                let out = out.clone().unwrap_or_else(|| default_out(&s.stem));
                 let t0 = std::time::Instant::now();
-                for line in tasks::run_all(s, &out, true)? {
-                    println!("{line}");
+                match tasks::run_all(s, &out, &opts) {
+                    Ok(lines) => print(&lines.iter().map(|l| format!("{l}\n")).collect::<String>())?,
+                    Err(e @ (Error::Interrupted(_) | Error::Write(_))) => return Err(e),
+                    Err(e) => {
+                        eprintln!("error: {e}");
+                        failed.push((s.file_name(), e));
+                        continue;
+                    }
                 }
                 eprintln!("done in {:.1} s; outputs in {}", t0.elapsed().as_secs_f64(), out.display());
             }
-        }
-        Command::Simulate { study, design, case, out } => {
-            let s = heavecomp::study::load(&study).map_err(|e| e.to_string())?;
-            let out = out.unwrap_or_else(|| default_out(&study, &s.stem));
-            let runs = runs::simulate(&s, &runs::Selection { design, case }, true)?;
-            simulate::write(&out, &runs).map_err(|e| format!("{}: {e}", out.display()))?;
-            for f in &runs {
-                println!("{}", tasks::describe(f));
+            match failed.len() {
+                0 => {}
+                1 => return Err(failed.pop().unwrap().1),
+                n => {
+                    let code_2 = failed.iter().all(|(_, e)| e.exit_code() == 2);
+                    let names: Vec<String> = failed.iter().map(|(f, _)| f.clone()).collect();
+                    let msg = format!("{n} studies failed: {}", names.join(", "));
+                    return Err(if code_2 { Error::Invalid(msg) } else { Error::Failed(msg) });
+                }
             }
         }
-        Command::Inspect { study, json: _ } => {
-            let s = heavecomp::study::load(&study).map_err(|e| e.to_string())?;
-            let v = heavecomp::analysis::inspect(&s)?;
-            println!("{}", serde_json::to_string_pretty(&v).map_err(|e| e.to_string())?);
+        Command::Simulate { study, design, case, out } => {
+            let s = load(&study)?;
+            let out = out.unwrap_or_else(|| default_out(&s.stem));
+            let runs = runs::simulate(&s, &runs::Selection { design, case }, true)?;
+            simulate::write(&out, &runs)?;
+            print(&runs.iter().map(|f| format!("{}\n", tasks::describe(f))).collect::<String>())?;
+            unstable(&runs)?;
+        }
+        Command::Inspect { study, json } => {
+            let s = load(&study)?;
+            let v = heavecomp::analysis::inspect(&s).map_err(Error::Failed)?;
+            if json {
+                print(&format!("{}\n", serde_json::to_string_pretty(&v).expect("plain values")))?;
+            } else {
+                print(&heavecomp::analysis::inspect::text(&v))?;
+            }
         }
         Command::Size { study, json, out } => {
-            let s = heavecomp::study::load(&study).map_err(|e| e.to_string())?;
-            let out = out.unwrap_or_else(|| default_out(&study, &s.stem));
-            let sized = heavecomp::sizing::size_study(&s)?;
+            let s = load(&study)?;
+            let out = out.unwrap_or_else(|| default_out(&s.stem));
+            let sized = tasks::size::size(&s)?;
             let lines = tasks::size::write(&out, &s, &sized)?;
             if json {
-                print!("{}", String::from_utf8_lossy(&heavecomp::output::json_bytes(&tasks::size::to_json(&sized))));
+                print(&String::from_utf8_lossy(&heavecomp::output::json_bytes(&tasks::size::to_json(&sized))))?;
             } else {
-                print!("{}", tasks::size::report_text(&sized));
+                print(&tasks::size::report_text(&sized))?;
                 for l in lines {
                     eprintln!("{l}");
                 }
             }
         }
         Command::Optimise { study, out, threads, resume, stop_after } => {
-            let s = heavecomp::study::load(&study).map_err(|e| e.to_string())?;
-            let out = out.unwrap_or_else(|| default_out(&study, &s.stem));
-            let stop = Arc::new(AtomicBool::new(false));
-            let flag = stop.clone();
-            // Ctrl-C stops between evaluations; the checkpoint keeps every finished one
-            ctrlc::set_handler(move || flag.store(true, Ordering::SeqCst)).map_err(|e| e.to_string())?;
-            let opts = heavecomp::optimise::RunOptions {
-                resume,
-                stop_after,
-                stop: Some(stop),
-                progress: true,
-                ..Default::default()
-            };
-            let pool =
-                rayon::ThreadPoolBuilder::new().num_threads(threads.unwrap_or(0)).build().map_err(|e| e.to_string())?;
+            let s = load(&study)?;
+            let out = out.unwrap_or_else(|| default_out(&s.stem));
+            let opts =
+                RunOptions { resume, stop_after, stop: Some(stop_flag()?), progress: true, ..Default::default() };
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads.unwrap_or(0))
+                .build()
+                .map_err(|e| Error::Failed(e.to_string()))?;
             let t0 = std::time::Instant::now();
             let (o, lines) = pool.install(|| tasks::optimise::optimise_study(&s, &out, &opts))?;
             let dt = t0.elapsed().as_secs_f64();
-            for l in lines {
-                println!("{l}");
-            }
+            print(&lines.iter().map(|l| format!("{l}\n")).collect::<String>())?;
             eprintln!(
                 "{} evaluations ({} new, {} runs each) in {dt:.1} s on {} threads: {:.2} new evaluations/s",
                 o.rows.len(),
@@ -212,30 +309,38 @@ fn real_main() -> Result<(), String> {
                 o.fresh_evaluations as f64 / dt
             );
             if o.interrupted {
-                return Err("interrupted".into());
+                return Err(Error::Interrupted(format!(
+                    "{} evaluations kept in {}; run again with --resume",
+                    o.rows.len(),
+                    heavecomp::optimise::checkpoint_path(&out).display()
+                )));
             }
         }
         Command::Compare { study, out } => {
-            let s = heavecomp::study::load(&study).map_err(|e| e.to_string())?;
-            let out = out.unwrap_or_else(|| default_out(&study, &s.stem));
+            let s = load(&study)?;
+            let out = out.unwrap_or_else(|| default_out(&s.stem));
             let runs = runs::simulate(&s, &runs::Selection::default(), true)?;
-            simulate::write(&out, &runs).map_err(|e| format!("{}: {e}", out.display()))?;
+            simulate::write(&out, &runs)?;
             let text = heavecomp::report::compare_text(&runs);
-            heavecomp::output::write_atomic(&out.join("compare.md"), text.as_bytes())
-                .map_err(|e| format!("{}: {e}", out.display()))?;
-            heavecomp::report::figures::compare_figure(&out, &runs)?;
-            print!("{text}");
-            eprintln!("comparison: {}", out.join("compare.md").display());
+            heavecomp::output::write_atomic(&out.join("compare.md"), text.as_bytes())?;
+            heavecomp::output::write_atomic(&out.join("compare.csv"), &heavecomp::report::compare_csv(&runs))?;
+            heavecomp::report::figures::compare_figure(&out, &runs).map_err(Error::Failed)?;
+            print(&text)?;
+            eprintln!("comparison: {} and {}", out.join("compare.md").display(), out.join("compare.csv").display());
+            unstable(&runs)?;
         }
         Command::Spectrum { kind, hs_m, tp_s, gamma, omega_rad_s } => {
-            if !(hs_m > 0.0 && tp_s > 0.0 && hs_m.is_finite() && tp_s.is_finite()) {
-                return Err("--hs-m and --tp-s must be positive".into());
+            if !(hs_m > 0.0 && hs_m.is_finite()) {
+                return Err(Error::Invalid(format!("--hs-m {hs_m} must be a positive wave height in m")));
+            }
+            if !(tp_s > 0.0 && tp_s.is_finite()) {
+                return Err(Error::Invalid(format!("--tp-s {tp_s} must be a positive period in s")));
             }
             if !(1.0..=10.0).contains(&gamma) {
-                return Err(format!("--gamma {gamma} is outside 1 … 10"));
+                return Err(Error::Invalid(format!("--gamma {gamma} is outside 1 … 10")));
             }
             if let Some(w) = omega_rad_s.iter().find(|w| !(w.is_finite() && **w > 0.0)) {
-                return Err(format!("--omega-rad-s: {w} is not a positive frequency"));
+                return Err(Error::Invalid(format!("--omega-rad-s: {w} is not a positive frequency")));
             }
             let s = match kind {
                 SpectrumKind::Jonswap => Spectrum::Jonswap { hs_m, tp_s, gamma },
@@ -243,41 +348,51 @@ fn real_main() -> Result<(), String> {
             };
             let grid: Vec<f64> =
                 if omega_rad_s.is_empty() { (10..=300).map(|i| i as f64 * 0.01).collect() } else { omega_rad_s };
-            println!("omega_rad_s,s_m2s_per_rad");
+            let mut text = String::from("omega_rad_s,s_m2s_per_rad\n");
             for w in grid {
-                println!("{w},{:e}", s.density(w));
+                text.push_str(&format!("{w},{:e}\n", s.density(w)));
             }
+            print(&text)?;
         }
-        Command::Gas { model, temperature_k, pressure_bar, density_kg_m3, json: _ } => {
+        Command::Gas { model, temperature_k, pressure_bar, density_kg_m3, json } => {
             let g = model.model();
             let t = temperature_k;
             if !(t.is_finite() && t > 0.0) {
-                return Err(format!("--temperature-k {t} must be a positive temperature"));
+                return Err(Error::Invalid(format!("--temperature-k {t} must be a positive temperature")));
             }
             let rho = match (pressure_bar, density_kg_m3) {
                 (Some(p), None) => {
                     if !(p.is_finite() && p > 0.0) {
-                        return Err(format!("--pressure-bar {p} must be positive"));
+                        return Err(Error::Invalid(format!("--pressure-bar {p} must be positive")));
                     }
-                    g.density(t, p * 1e5)?
+                    g.density(t, p * 1e5).map_err(Error::Invalid)?
                 }
                 (None, Some(r)) if r.is_finite() && r > 0.0 => r,
-                (None, Some(r)) => return Err(format!("--density-kg-m3 {r} must be positive")),
-                _ => return Err("give one of --pressure-bar and --density-kg-m3".into()),
+                (None, Some(r)) => return Err(Error::Invalid(format!("--density-kg-m3 {r} must be positive"))),
+                _ => return Err(Error::Invalid("give one of --pressure-bar and --density-kg-m3".into())),
             };
-            g.check_range(t, rho)?;
-            let v = serde_json::json!({
-                "model": g.name(),
-                "temperature_k": t,
-                "pressure_bar": g.pressure_pa(t, rho) * 1e-5,
-                "density_kg_m3": rho,
-                "dpdt_v_pa_per_k": g.dpdt_v(t, rho),
-                "cv_j_per_kg_k": g.cv(t, rho),
-            });
-            println!("{v}");
+            g.check_range(t, rho).map_err(Error::Invalid)?;
+            let (p, dpdt, cv) = (g.pressure_pa(t, rho), g.dpdt_v(t, rho), g.cv(t, rho));
+            if json {
+                let v = serde_json::json!({
+                    "model": g.name(),
+                    "temperature_k": t,
+                    "pressure_bar": p * 1e-5,
+                    "density_kg_m3": rho,
+                    "dpdt_v_pa_per_k": dpdt,
+                    "cv_j_per_kg_k": cv,
+                });
+                print(&format!("{v}\n"))?;
+            } else {
+                print(&format!(
+                    "nitrogen, {} model, at {t} K: pressure {:.4} bar, density {rho:.4} kg/m³, (∂p/∂T)_v {dpdt:.2} Pa/K, c_v {cv:.2} J/(kg·K)\n",
+                    g.name(),
+                    p * 1e-5
+                ))?;
+            }
         }
         Command::Reference => {
-            print!("{}", heavecomp::study::reference_document());
+            print(&heavecomp::study::reference_document())?;
         }
     }
     Ok(())

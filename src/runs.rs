@@ -62,7 +62,29 @@ enum Job<'a> {
 }
 
 /// Runs the selected design × case combinations and rigs. Errors only for a bad selection.
-pub fn simulate(study: &Study, sel: &Selection, progress: bool) -> Result<Vec<Finished>, String> {
+pub fn simulate(study: &Study, sel: &Selection, progress: bool) -> crate::Result<Vec<Finished>> {
+    let names = |v: Vec<&String>| v.iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", ");
+    let designs =
+        || names(study.designs.iter().map(|d| &d.head.name).chain(study.rigs.iter().map(|r| &r.head.name)).collect());
+    if let Some(n) = &sel.design
+        && study.design(n).is_none()
+        && !study.rigs.iter().any(|r| &r.head.name == n)
+    {
+        return Err(crate::Error::Invalid(format!(
+            "{}: no design or rig named `{n}`; the study has {}",
+            study.path.display(),
+            designs()
+        )));
+    }
+    if let Some(n) = &sel.case
+        && study.case(n).is_none()
+    {
+        return Err(crate::Error::Invalid(format!(
+            "{}: no case named `{n}`; the study has {}",
+            study.path.display(),
+            names(study.cases.iter().map(|c| &c.spec.name).collect())
+        )));
+    }
     let duration = study.simulation.duration_s;
     let mut jobs = Vec::new();
     let tip = build::tip_table(study, duration);
@@ -74,7 +96,8 @@ pub fn simulate(study: &Study, sel: &Selection, progress: bool) -> Result<Vec<Fi
             if sel.case.as_ref().is_some_and(|n| n != &c.spec.name) {
                 continue;
             }
-            jobs.push(Job::Heave { design: &d.head.name, case: &c.spec.name, sys: build::system(d, c, tip.clone())? });
+            let sys = build::system(d, c, tip.clone()).map_err(crate::Error::Failed)?;
+            jobs.push(Job::Heave { design: &d.head.name, case: &c.spec.name, sys });
         }
     }
     for r in &study.rigs {
@@ -88,12 +111,11 @@ pub fn simulate(study: &Study, sel: &Selection, progress: bool) -> Result<Vec<Fi
         });
     }
     if jobs.is_empty() {
-        return Err(format!(
-            "nothing selected: designs {:?}, cases {:?}, rigs {:?}",
-            study.designs.iter().map(|d| &d.head.name).collect::<Vec<_>>(),
-            study.cases.iter().map(|c| &c.spec.name).collect::<Vec<_>>(),
-            study.rigs.iter().map(|r| &r.head.name).collect::<Vec<_>>()
-        ));
+        return Err(crate::Error::Invalid(format!(
+            "{}: nothing to simulate for this selection: designs and rigs {}; a rig has no case",
+            study.path.display(),
+            designs()
+        )));
     }
     let bar = if progress { indicatif::ProgressBar::new(jobs.len() as u64) } else { indicatif::ProgressBar::hidden() };
     bar.set_style(
@@ -106,9 +128,10 @@ pub fn simulate(study: &Study, sel: &Selection, progress: bool) -> Result<Vec<Fi
             let f = match job {
                 Job::Heave { design, case, sys } => {
                     let s = build::run_settings(study, duration);
+                    let band = sea_band_hz(study);
                     let result = match &sys {
-                        AnySystem::Translational(p) => run(p, &s),
-                        AnySystem::Rotational(p) => run(p, &s),
+                        AnySystem::Translational(p) => run_heave(p, &s, band),
+                        AnySystem::Rotational(p) => run_heave(p, &s, band),
                     };
                     Finished { design: design.into(), case: Some(case.into()), result }
                 }
@@ -127,4 +150,49 @@ pub fn simulate(study: &Study, sel: &Selection, progress: bool) -> Result<Vec<Fi
         .collect();
     bar.finish_and_clear();
     Ok(out)
+}
+
+/// Frequencies (Hz) where the response to the study's sea is narrow-band enough to look like a
+/// sustained oscillation: half to twice the peak frequency of a spectral sea, ±25 % around a
+/// regular wave; `None` for a calm sea or a measured record.
+fn sea_band_hz(study: &Study) -> Option<(f64, f64)> {
+    use crate::study::schema::SeaKind;
+    let sea = study.sea.as_ref()?;
+    match sea.kind {
+        SeaKind::Jonswap | SeaKind::PiersonMoskowitz => sea.tp_s.map(|tp| (0.5 / tp, 2.0 / tp)),
+        SeaKind::Regular => sea.period_s.map(|t| (0.8 / t, 1.25 / t)),
+        SeaKind::Calm | SeaKind::MruFile => None,
+    }
+}
+
+/// Runs a heave system and adds what the run says about the closed loop's linear modes (see
+/// [`crate::analysis::oscillation::oscillation_warnings`]) to its warnings.
+fn run_heave<A: crate::hydraulics::Actuator + Clone>(
+    sys: &crate::system::HeaveSystem<A>,
+    settings: &crate::system::RunSettings,
+    sea_band_hz: Option<(f64, f64)>,
+) -> RunResult {
+    use crate::analysis::modes;
+    let mut r = run(sys, settings);
+    let extra = match modes::heave_modes(sys) {
+        Err(e) => vec![format!("linear analysis: {e}")],
+        Ok(m) => {
+            let velocity = r.columns[8];
+            let column = |state: &str| -> Option<(&'static str, Vec<f64>)> {
+                let name = match state.split('.').next()? {
+                    "suspension" | "tension" => "cable_tension_kn",
+                    "actuator" => velocity,
+                    "power" => "valve_command_v",
+                    "passive" => "gas_pressure_bar",
+                    _ => return None,
+                };
+                r.try_column(name).map(|x| (name, x))
+            };
+            crate::analysis::oscillation::oscillation_warnings(&m, &r.column("time_s"), &column, sea_band_hz)
+        }
+    };
+    if let crate::system::PlantFigures::Heave(h) = &mut r.summary.figures {
+        h.warnings.extend(extra);
+    }
+    r
 }

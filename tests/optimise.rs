@@ -57,7 +57,7 @@ fn same_bytes_with_one_and_two_threads_and_after_an_interruption() {
     let constrained: Vec<&str> = ev.lines().filter(|l| l.split(',').nth(3) == Some("constraint")).collect();
     assert!(!constrained.is_empty());
     assert!(
-        constrained.iter().all(|l| l.contains("bar >") || l.contains("bar <") || l.contains("margin")),
+        constrained.iter().all(|l| l.contains("bar >") || l.contains("bar <") || l.contains("closed-loop mode")),
         "{constrained:?}"
     );
 }
@@ -88,8 +88,10 @@ fn the_chosen_design_is_a_study_that_simulates_to_the_same_figures() {
     assert!((energy - m.pump_energy_kwh).abs() < 1e-12 * m.pump_energy_kwh, "{energy} vs {}", m.pump_energy_kwh);
 }
 
-/// One gain, minimising the load error of a PD controller: the error falls with the gain, so
-/// the optimum sits on the stability limit (5.4) (margin 1). Brute force against the search.
+/// One gain, minimising the load error of a PD controller (feedforward and tension feedback
+/// off in the study the optimiser is given, in memory): the error falls with the gain, so the
+/// optimum sits on the stability limit (5.4) (margin 1), here at K_p ≈ 62 V/m with a load-error
+/// RMS of about 60.6 mm. Brute force against the search.
 #[test]
 fn a_one_variable_gain_optimum_is_found_within_one_percent() {
     let path = studies().join("optimise_quick.toml");
@@ -107,6 +109,8 @@ duration_s = 40.0
 seeds = [5]
 objective = "load-error"
 min_pressure_bar = 0.0
+min_stability_margin = 1.0
+min_loop_damping_ratio = -1.0
 swarm_size = 8
 swarm_iterations = 6
 polish_iterations = 25
@@ -151,8 +155,12 @@ max = 120.0
     );
     // the optimum is the stability limit, inside the bounds
     assert!(kp_brute > 1.5 && kp_brute < 119.0, "{kp_brute}");
-    let margin = fine_e[j].metrics.unwrap().stability_margin;
-    assert!((1.0..1.01).contains(&margin), "{margin}");
+    let m = fine_e[j].metrics.unwrap();
+    assert!((1.0..1.01).contains(&m.stability_margin), "{}", m.stability_margin);
+    // PD only: tens of millimetres, not the fraction of a millimetre the full controller gets
+    assert!((0.0595..0.0615).contains(&m.load_error_m), "{}", m.load_error_m);
+    // the whole loop is linearly stable there, lightly damped (the cable–load mode)
+    assert!(m.loop_damping_ratio > 0.0 && m.loop_damping_ratio < 0.01, "{}", m.loop_damping_ratio);
 }
 
 #[test]
@@ -170,7 +178,7 @@ fn bad_optimiser_settings_fail_before_any_work() {
         let t = text.edit_once(from, to);
         let msg = match study::parse(&path, &t) {
             Err(e) => e.to_string(),
-            Ok(s) => optimise::prepare(&s).err().expect("refused"),
+            Ok(s) => optimise::prepare(&s).err().expect("refused").to_string(),
         };
         assert!(msg.contains(want), "`{want}` not in: {msg}");
         eprintln!("{msg}");

@@ -42,10 +42,22 @@ fn spectrum_command_prints_the_same_numbers() {
         let v: f64 = line.split(',').nth(1).unwrap().parse().unwrap();
         assert!((v - p.density(w)).abs() / p.density(w) < 1e-12);
     }
-    let bad = std::process::Command::new(env!("CARGO_BIN_EXE_heavecomp"))
+    // the program's own range check, not the argument parser: `--hs-m=-1` reaches it
+    for bad in ["--hs-m=-1", "--hs-m=0", "--hs-m=NaN", "--hs-m=inf"] {
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_heavecomp"))
+            .args(["spectrum", "--kind", "jonswap", bad, "--tp-s", "8"])
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{bad}: {err}");
+        assert!(err.contains("--hs-m") && err.contains("must be a positive wave height"), "{bad}: {err}");
+        assert!(o.stdout.is_empty(), "{bad}: printed a spectrum");
+    }
+    // and the parser's own refusal of a flag-like value is a usage error, also 2
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_heavecomp"))
         .args(["spectrum", "--kind", "jonswap", "--hs-m", "-1", "--tp-s", "8"])
         .output()
         .unwrap();
-    assert!(!bad.status.success());
-    assert!(String::from_utf8_lossy(&bad.stderr).contains("hs-m"));
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("Usage"));
 }

@@ -1,5 +1,5 @@
 //! Malformed study files: each fails before any work, with the file, the key path and what is
-//! allowed, a non-zero exit, and no output.
+//! allowed, exit code 2, and no output.
 
 mod common;
 use common::Edit;
@@ -15,7 +15,12 @@ fn check(name: &str, text: &str, expect: &[&str]) {
     let o =
         Command::new(env!("CARGO_BIN_EXE_heavecomp")).arg("run").arg(&study).arg("--out").arg(&out).output().unwrap();
     let err = String::from_utf8_lossy(&o.stderr);
-    assert!(!o.status.success(), "{name}: accepted");
+    assert_eq!(
+        o.status.code(),
+        Some(2),
+        "{name}: accepted or not refused as invalid input: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
     assert!(err.contains(&format!("{name}.toml")), "{name}: no file name in: {err}");
     for e in expect {
         assert!(err.contains(e), "{name}: `{e}` not in: {err}");

@@ -2,6 +2,7 @@
 //! simulation.
 
 use super::hydraulic::hydraulic_mode;
+use super::modes::{LoopModes, heave_modes};
 use crate::hydraulics::Actuator;
 use crate::study::build::{self, AnySystem, OperatingPoint};
 use crate::study::schema::DesignKind;
@@ -68,16 +69,29 @@ pub struct InspectFigures {
     pub drum_wound_length_m: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub drum_inertia_kg_m2: Option<f64>,
+    /// The modes of the whole closed loop (controller, valve, actuator, cable, load,
+    /// accumulator) linearised at the static operating point, least damped first.
+    pub loop_modes: LoopModes,
 }
 
 impl InspectFigures {
+    /// Damping ratio of the least-damped closed-loop mode (infinite without modes).
+    pub fn loop_damping_ratio(&self) -> f64 {
+        self.loop_modes.least_damping_ratio()
+    }
+
     /// The (5.4) margin 2ζ_hω_h/K_v (infinite without feedback).
     pub fn stability_margin(&self) -> f64 {
         if self.loop_gain_per_s > 0.0 { self.stability_limit_per_s / self.loop_gain_per_s } else { f64::INFINITY }
     }
 }
 
-fn figures<A: Actuator>(d: &Design, c: &Case, op: &OperatingPoint, sys: &HeaveSystem<A>) -> InspectFigures {
+fn figures<A: Actuator + Clone>(
+    d: &Design,
+    c: &Case,
+    op: &OperatingPoint,
+    sys: &HeaveSystem<A>,
+) -> Result<InspectFigures, String> {
     let m = hydraulic_mode(sys);
     let sp = &op.suspension;
     let mass_tot = sp.load_end_mass_kg;
@@ -86,7 +100,9 @@ fn figures<A: Actuator>(d: &Design, c: &Case, op: &OperatingPoint, sys: &HeaveSy
     let vpo = sys.inverse.velocity_per_opening();
     let rot = d.head.kind == DesignKind::Rotational;
     let drum = if rot { op.drum } else { None };
-    InspectFigures {
+    let loop_modes =
+        heave_modes(sys).map_err(|e| format!("design `{}` on case `{}`: {e}", d.head.name, c.spec.name))?;
+    Ok(InspectFigures {
         design: d.head.name.clone(),
         case: c.spec.name.clone(),
         kind: d.head.kind,
@@ -119,7 +135,8 @@ fn figures<A: Actuator>(d: &Design, c: &Case, op: &OperatingPoint, sys: &HeaveSy
         drum_effective_diameter_m: drum.map(|s| s.effective_diameter_m),
         drum_wound_length_m: drum.map(|s| s.wound_length_m),
         drum_inertia_kg_m2: drum.map(|s| s.inertia_kg_m2),
-    }
+        loop_modes,
+    })
 }
 
 /// The figures of every design × case.
@@ -130,10 +147,54 @@ pub fn inspect(study: &Study) -> Result<Vec<InspectFigures>, String> {
         for c in &study.cases {
             let op = build::operating_point(d, c)?;
             out.push(match build::system(d, c, tip.clone())? {
-                AnySystem::Translational(s) => figures(d, c, &op, &s),
-                AnySystem::Rotational(s) => figures(d, c, &op, &s),
+                AnySystem::Translational(s) => figures(d, c, &op, &s)?,
+                AnySystem::Rotational(s) => figures(d, c, &op, &s)?,
             });
         }
     }
     Ok(out)
+}
+
+/// The figures as a table for people: one block per design × case.
+pub fn text(figures: &[InspectFigures]) -> String {
+    use std::fmt::Write as _;
+    let mut s = String::new();
+    for e in figures {
+        let _ = writeln!(s, "== design `{}` on case `{}` ({} m) ==", e.design, e.case, e.depth_m);
+        let row = |s: &mut String, what: &str, value: String| {
+            let _ = writeln!(s, "  {what:<52} {value}");
+        };
+        row(&mut s, "ratio i (5.5)", format!("{:.4}", e.ratio_i));
+        row(&mut s, "static tension", format!("{:.1} kN", e.static_tension_kn));
+        row(&mut s, "static load pressure", format!("{:.1} bar", e.static_load_pressure_bar));
+        row(&mut s, "cable stiffness k_c (2.1)", format!("{:.0} N/m", e.cable_stiffness_n_per_m));
+        row(&mut s, "cable–load natural frequency (2.5)", format!("{:.4} Hz", e.cable_natural_frequency_hz));
+        row(
+            &mut s,
+            "hydraulic mode ω_h, ζ_h (3.19, 3.29)",
+            format!("{:.2} rad/s, {:.4}", e.hydraulic_natural_frequency_rad_s, e.hydraulic_damping_ratio),
+        );
+        row(
+            &mut s,
+            "(5.4): 2ζ_hω_h against the loop gain K_v",
+            format!("{:.3} 1/s against {:.3} 1/s", e.stability_limit_per_s, e.loop_gain_per_s),
+        );
+        let loop_state = if e.loop_modes.stable { "linearly stable" } else { "LINEARLY UNSTABLE" };
+        row(
+            &mut s,
+            "whole closed loop at rest",
+            format!("{loop_state}, {} neutral mode(s)", e.loop_modes.neutral_modes),
+        );
+        for m in e.loop_modes.modes.iter().take(3) {
+            let states: Vec<String> =
+                m.dominant_states.iter().map(|p| format!("{} {:.0} %", p.state, 100.0 * p.share)).collect();
+            row(
+                &mut s,
+                &format!("  mode {:.3} Hz", m.frequency_hz),
+                format!("damping ratio {:.4}: {}", m.damping_ratio, states.join(", ")),
+            );
+        }
+        s.push('\n');
+    }
+    s
 }

@@ -65,6 +65,20 @@ impl TipTable {
         t
     }
 
+    /// A tip that stays still at height `z0_m` (the operating point of a linearisation).
+    pub fn still(z0_m: f64) -> Self {
+        let zeros = vec![0.0; 3];
+        TipTable {
+            dt_s: 1.0,
+            z: zeros.clone(),
+            v: zeros.clone(),
+            a: zeros.clone(),
+            heave: zeros.clone(),
+            heave_rate: zeros,
+            z0_m,
+        }
+    }
+
     /// Interpolated tip motion at `t_s` (clamped to the table).
     #[inline]
     pub fn at(&self, t_s: f64) -> TipVertical {

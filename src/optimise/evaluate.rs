@@ -4,7 +4,7 @@
 use super::variables::Variable;
 use crate::crane::tip_table::TipTable;
 use crate::study::schema::{CaseAggregate, DesignKind, ErrorMeasure, OptimiseSpec};
-use crate::study::{Study, build};
+use crate::study::{Study, StudyError, build};
 use crate::system::run;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -39,6 +39,8 @@ pub struct Metrics {
     pub peak_pump_flow_lpm: f64,
     /// (5.4): 2ζ_hω_h over the loop gain, smallest over the cases.
     pub stability_margin: f64,
+    /// Damping ratio of the least-damped mode of the whole closed loop, smallest over the cases.
+    pub loop_damping_ratio: f64,
 }
 
 /// Outcome of a candidate.
@@ -91,7 +93,7 @@ impl Evaluator {
         cases: Vec<(String, f64)>,
         spec: OptimiseSpec,
         base: &Study,
-    ) -> Result<Self, String> {
+    ) -> Self {
         let (cases, weights) = cases.into_iter().unzip();
         let mut scenarios = Vec::new();
         for &h in &spec.hs_factors {
@@ -108,7 +110,7 @@ impl Evaluator {
             let tips = ev.scenarios.iter().map(|s| build::tip_table(&ev.scenario_study(base, s), duration_s)).collect();
             ev.tips = Some(tips);
         }
-        Ok(ev)
+        ev
     }
 
     /// The study document of candidate `x` (values already snapped).
@@ -121,10 +123,12 @@ impl Evaluator {
     }
 
     /// The checked study of candidate `x`.
-    pub fn study(&self, x: &[f64]) -> Result<Study, String> {
-        let doc = self.document(x)?;
+    pub fn study(&self, x: &[f64]) -> Result<Study, StudyError> {
+        let doc = self.document(x).map_err(|m| StudyError {
+            file: self.path.clone(),
+            errors: vec![crate::study::params::KeyError::value("variable", m)],
+        })?;
         crate::study::from_document(&self.path, doc)
-            .map_err(|e| e.errors.iter().map(|k| format!("{}: {}", k.key, k.message)).collect::<Vec<_>>().join("; "))
     }
 
     fn scenario_study(&self, s: &Study, sc: &Scenario) -> Study {
@@ -146,7 +150,7 @@ impl Evaluator {
     /// Evaluates `xs` (snapped), every run of every candidate in parallel; the result order is
     /// that of `xs` and does not depend on the thread count.
     pub fn evaluate_all(&self, xs: &[Vec<f64>]) -> Vec<Evaluation> {
-        let studies: Vec<Result<Study, String>> = xs.par_iter().map(|x| self.study(x)).collect();
+        let studies: Vec<Result<Study, StudyError>> = xs.par_iter().map(|x| self.study(x)).collect();
         let runs_per = self.cases.len() * self.scenarios.len();
         let jobs: Vec<(usize, usize, usize)> = (0..xs.len())
             .filter(|&i| studies[i].is_ok())
@@ -165,7 +169,7 @@ impl Evaluator {
                 Err(e) => Evaluation {
                     x: x.clone(),
                     status: Status::Failed,
-                    reason: format!("not a valid design: {e}"),
+                    reason: format!("not a valid design: {}", e.brief()),
                     metrics: None,
                     violation: 0.0,
                 },
@@ -240,7 +244,7 @@ impl Evaluator {
         let rms = agg(per_case(|r| r.load_rms), a);
         let peak = agg(per_case(|r| r.load_peak), a);
         let max_of = |f: fn(&Run) -> f64| runs.iter().map(f).fold(f64::NEG_INFINITY, f64::max);
-        let margin = stability_margin(st, &self.design);
+        let (margin, loop_damping) = stability(st, &self.design);
         let m = Metrics {
             load_error_m: match self.spec.load_error {
                 ErrorMeasure::Rms => rms,
@@ -256,6 +260,7 @@ impl Evaluator {
             stroke_fraction: max_of(|r| r.stroke),
             peak_pump_flow_lpm: max_of(|r| r.flow),
             stability_margin: margin,
+            loop_damping_ratio: loop_damping,
         };
         let d = st.designs.iter().find(|d| d.head.name == self.design).expect("design present");
         let p_max = self.spec.max_pressure_bar.unwrap_or_else(|| d.supply.relief_set_bar());
@@ -285,6 +290,14 @@ impl Evaluator {
         );
         if let Some(q) = s.max_pump_flow_lpm {
             push("flow", m.peak_pump_flow_lpm / q - 1.0, format!("pump flow {:.0} L/min > {q}", m.peak_pump_flow_lpm));
+        }
+        if m.loop_damping_ratio < s.min_loop_damping_ratio {
+            // in damping ratio itself: it crosses zero where a design turns unstable
+            push(
+                "loop stability",
+                s.min_loop_damping_ratio - m.loop_damping_ratio,
+                format!("least-damped closed-loop mode ζ {:.4} < {}", m.loop_damping_ratio, s.min_loop_damping_ratio),
+            );
         }
         if s.min_stability_margin > 0.0 {
             push(
@@ -321,8 +334,11 @@ struct Run {
     flow: f64,
 }
 
-/// Smallest 2ζ_hω_h/K_v (5.4) of the design over the study's cases.
-fn stability_margin(st: &Study, design: &str) -> f64 {
-    let Ok(v) = crate::analysis::inspect(st) else { return 0.0 };
-    v.iter().filter(|e| e.design == design).map(|e| e.stability_margin()).fold(f64::INFINITY, f64::min)
+/// Smallest 2ζ_hω_h/K_v (5.4) and smallest closed-loop damping ratio of the design over the
+/// study's cases; a design the analysis cannot linearise has no margin.
+fn stability(st: &Study, design: &str) -> (f64, f64) {
+    let Ok(v) = crate::analysis::inspect(st) else { return (0.0, f64::NEG_INFINITY) };
+    v.iter()
+        .filter(|e| e.design == design)
+        .fold((f64::INFINITY, f64::INFINITY), |(m, z), e| (m.min(e.stability_margin()), z.min(e.loop_damping_ratio())))
 }

@@ -61,9 +61,13 @@ pub struct Outcome {
 }
 
 /// The optimiser's evaluator for `study`, checked before any work.
-pub fn prepare(study: &Study) -> Result<Evaluator, String> {
-    let spec = study.optimise.clone().ok_or("the study has no [optimise] table")?;
-    let here = |k: &str, m: String| format!("{}: `optimise.{k}`: {m}", study.path.display());
+pub fn prepare(study: &Study) -> crate::Result<Evaluator> {
+    use crate::Error::Invalid;
+    let spec = study
+        .optimise
+        .clone()
+        .ok_or_else(|| Invalid(format!("{}: the study has no [optimise] table", study.path.display())))?;
+    let here = |k: &str, m: String| Invalid(format!("{}: `optimise.{k}`: {m}", study.path.display()));
     if !study.designs.iter().any(|d| d.head.name == spec.design) {
         return Err(here("design", format!("no design named `{}`", spec.design)));
     }
@@ -79,11 +83,13 @@ pub fn prepare(study: &Study) -> Result<Evaluator, String> {
         return Err(here("case_weights", format!("{} weights for {} cases", weights.len(), cases.len())));
     }
     if study.variables.is_empty() {
-        return Err(format!("{}: `variable`: no [[variable]] to optimise", study.path.display()));
+        return Err(Invalid(format!("{}: `variable`: no [[variable]] to optimise", study.path.display())));
     }
     let mut vars = Vec::new();
     for (i, v) in study.variables.iter().enumerate() {
-        vars.push(Variable::new(v).map_err(|e| format!("{}: `variable[{i}].key`: {e}", study.path.display()))?);
+        vars.push(
+            Variable::new(v).map_err(|e| Invalid(format!("{}: `variable[{i}].key`: {e}", study.path.display())))?,
+        );
     }
     let mut doc = study.document.clone();
     if spec.start_from_sizing {
@@ -91,7 +97,7 @@ pub fn prepare(study: &Study) -> Result<Evaluator, String> {
         if d.sizing.is_none() {
             return Err(here("start_from_sizing", format!("design `{}` has no [design.sizing] table", spec.design)));
         }
-        let sized = crate::sizing::size_study(study)?;
+        let sized = crate::sizing::size_study(study).map_err(crate::Error::Failed)?;
         let sd = sized.iter().find(|s| s.design == spec.design).unwrap();
         let entry = doc
             .get_mut("design")
@@ -116,36 +122,35 @@ pub fn prepare(study: &Study) -> Result<Evaluator, String> {
         sim.insert("duration_s".into(), toml::Value::Float(d));
     }
     let cw = cases.into_iter().zip(weights).collect();
-    let ev = Evaluator::new(study.path.clone(), doc, spec.design.clone(), vars, cw, spec, study)?;
+    let ev = Evaluator::new(study.path.clone(), doc, spec.design.clone(), vars, cw, spec, study);
     // every key must be set, and both corners of the box must be valid studies
     for (i, v) in ev.variables.iter().enumerate() {
         if v.get(&ev.doc, &ev.design).is_none() {
-            return Err(format!(
+            return Err(Invalid(format!(
                 "{}: `variable[{i}].key`: `{}` is not set in design `{}`; give it a starting value",
                 study.path.display(),
                 v.spec.key,
                 ev.design
-            ));
+            )));
         }
     }
     // the start must be a valid design; each bound must be a value its key admits (a design
     // that cannot work there is only a failed candidate)
     let x0 = start_point(&ev);
-    ev.study(&x0).map_err(|e| format!("{}: the start design: {e}", study.path.display()))?;
+    ev.study(&x0).map_err(|e| Invalid(format!("{}: the start design: {}", study.path.display(), e.brief())))?;
     for (i, v) in ev.variables.iter().enumerate() {
         for (bound, val) in [("min", v.spec.min), ("max", v.spec.max)] {
             let mut x = x0.clone();
             x[i] = val;
             if let Err(e) = ev.study(&x)
-                && ["unknown field", "not allowed", "invalid type", "is a whole number", "not a number"]
-                    .iter()
-                    .any(|k| e.contains(k))
+                && e.has_value_error()
             {
-                return Err(format!(
-                    "{}: `variable[{i}].{bound}` = {val} for `{}`: {e}",
+                return Err(Invalid(format!(
+                    "{}: `variable[{i}].{bound}` = {val} for `{}`: {}",
                     study.path.display(),
-                    v.spec.key
-                ));
+                    v.spec.key,
+                    e.brief()
+                )));
             }
         }
     }
@@ -158,36 +163,37 @@ pub fn start_point(ev: &Evaluator) -> Vec<f64> {
 }
 
 /// Runs the optimisation of a prepared study.
-pub fn run(ev: &Evaluator, opts: &RunOptions) -> Result<Outcome, String> {
+pub fn run(ev: &Evaluator, opts: &RunOptions) -> crate::Result<Outcome> {
+    let io = |p: &Path, e: std::io::Error| crate::Error::Failed(format!("{}: {e}", p.display()));
     let spec = &ev.spec;
     let mut preload: Vec<Evaluation> = Vec::new();
     if let Some(cp) = &opts.checkpoint {
         if opts.resume && cp.exists() {
-            let text = std::fs::read_to_string(cp).map_err(|e| format!("{}: {e}", cp.display()))?;
+            let text = std::fs::read_to_string(cp).map_err(|e| io(cp, e))?;
             for (n, line) in text.lines().enumerate() {
                 // a line cut short by the interruption is dropped
                 match serde_json::from_str::<Evaluation>(line) {
                     Ok(e) if e.x.len() == ev.variables.len() => preload.push(e),
                     _ if n + 1 == text.lines().count() => {}
-                    _ => return Err(format!("{}: line {}: not an evaluation of this study", cp.display(), n + 1)),
+                    _ => {
+                        return Err(crate::Error::Failed(format!(
+                            "{}: line {}: not an evaluation of this study",
+                            cp.display(),
+                            n + 1
+                        )));
+                    }
                 }
             }
         } else if cp.exists() {
-            std::fs::remove_file(cp).map_err(|e| format!("{}: {e}", cp.display()))?;
+            std::fs::remove_file(cp).map_err(|e| io(cp, e))?;
         }
     }
     let file = match &opts.checkpoint {
         Some(cp) => {
             if let Some(dir) = cp.parent() {
-                std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+                std::fs::create_dir_all(dir).map_err(|e| io(dir, e))?;
             }
-            Some(
-                std::fs::OpenOptions::new()
-                    .create(true)
-                    .append(true)
-                    .open(cp)
-                    .map_err(|e| format!("{}: {e}", cp.display()))?,
-            )
+            Some(std::fs::OpenOptions::new().create(true).append(true).open(cp).map_err(|e| io(cp, e))?)
         }
         None => None,
     };

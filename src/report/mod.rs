@@ -25,6 +25,8 @@ pub struct Parts<'a> {
     pub sized: Option<&'a [SizedDesign]>,
     pub sizing_text: Option<String>,
     pub optimised: Option<&'a Outcome>,
+    /// The `inspect` figures, with the closed-loop modes.
+    pub inspected: Option<&'a [crate::analysis::InspectFigures]>,
     pub figures: Vec<Figure>,
 }
 
@@ -130,7 +132,7 @@ fn optimise_section(o: &Outcome) -> String {
         o.runs_per_evaluation,
         o.pareto.len()
     );
-    s.push_str("| | load-error limit (m) | feasible | pump energy (kWh) | load error (m) | installed power (kW) | peak pressure (bar) | stability margin | variables |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
+    s.push_str("| | load-error limit (m) | feasible | pump energy (kWh) | load error (m) | installed power (kW) | peak pressure (bar) | (5.4) margin | least closed-loop damping ratio | variables |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
     let line = |s: &mut String, what: String, lim: Option<f64>, feas: &str, i: usize| {
         let r = &o.rows[i];
         let vars: Vec<String> =
@@ -138,13 +140,14 @@ fn optimise_section(o: &Outcome) -> String {
         if let Some(m) = r.eval.metrics {
             let _ = writeln!(
                 s,
-                "| {what} | {} | {feas} | {} | {} | {} | {} | {} | {} |",
+                "| {what} | {} | {feas} | {} | {} | {} | {} | {} | {} | {} |",
                 lim.map_or("–".into(), |l| sig(l, 4)),
                 sig(m.pump_energy_kwh, 4),
                 sig(m.load_error_m, 4),
                 sig(m.installed_power_kw, 4),
                 sig(m.peak_pressure_bar, 4),
                 sig(m.stability_margin, 3),
+                sig(m.loop_damping_ratio, 3),
                 vars.join(", ")
             );
         }
@@ -162,6 +165,31 @@ fn optimise_section(o: &Outcome) -> String {
                 b,
             );
         }
+    }
+    s.push('\n');
+    s
+}
+
+/// The closed-loop modes of every design × case: the least-damped mode and the (5.4) margin.
+fn modes_section(inspected: &[crate::analysis::InspectFigures]) -> String {
+    let mut s = String::from(
+        "## Closed-loop modes\n\nThe whole loop (controller, valve, actuator, cable, load, accumulator) linearised at rest, against the valve–actuator criterion (5.4) alone; every mode is in `inspect.json`.\n\n| design | case | least-damped mode (Hz) | damping ratio | dominant states | linearly stable | (5.4) margin 2ζ_hω_h/K_v |\n| --- | --- | --- | --- | --- | --- | --- |\n",
+    );
+    for e in inspected {
+        let Some(m) = e.loop_modes.least_damped() else { continue };
+        let states: Vec<String> =
+            m.dominant_states.iter().map(|p| format!("{} ({:.0} %)", p.state, 100.0 * p.share)).collect();
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {} | {} | {} |",
+            e.design,
+            e.case,
+            sig(m.frequency_hz, 3),
+            sig(m.damping_ratio, 3),
+            states.join(", "),
+            if e.loop_modes.stable { "yes" } else { "**no**" },
+            sig(e.stability_margin(), 3)
+        );
     }
     s.push('\n');
     s
@@ -203,7 +231,7 @@ fn parameters(study: &Study) -> String {
 }
 
 /// Writes `report.md` and `report.html` into `out`.
-pub fn write(out: &Path, study: &Study, p: &Parts) -> Result<Vec<String>, String> {
+pub fn write(out: &Path, study: &Study, p: &Parts) -> crate::Result<Vec<String>> {
     let file = study.file_name();
     let mut md = format!("# {}\n\n{}\n\n", study.meta.name, study.meta.description);
     let _ = writeln!(
@@ -221,6 +249,9 @@ pub fn write(out: &Path, study: &Study, p: &Parts) -> Result<Vec<String>, String
         if designs.len() > 1 {
             md.push_str(&compare_text(runs));
         }
+    }
+    if let Some(i) = p.inspected {
+        md.push_str(&modes_section(i));
     }
     if let Some(t) = &p.sizing_text {
         md.push_str("## Sizing\n\nThe classical dimensioning with each quantity's equation, the convex sizing with its active constraints and sensitivities (`sizing.json`, `sized_study.toml`).\n\n```text\n");
@@ -240,9 +271,9 @@ pub fn write(out: &Path, study: &Study, p: &Parts) -> Result<Vec<String>, String
     }
     md.push_str(&parameters(study));
     let _ = write!(md, "## The study file\n\n```toml\n{}\n```\n", study.source.trim_end());
-    write_atomic(&out.join("report.md"), md.as_bytes()).map_err(|e| format!("{}: {e}", out.display()))?;
-    let html = html(out, &study.meta.name, &md)?;
-    write_atomic(&out.join("report.html"), html.as_bytes()).map_err(|e| format!("{}: {e}", out.display()))?;
+    write_atomic(&out.join("report.md"), md.as_bytes())?;
+    let html = html(out, &study.meta.name, &md).map_err(crate::Error::Failed)?;
+    write_atomic(&out.join("report.html"), html.as_bytes())?;
     Ok(vec![format!("report: {}", out.join("report.md").display())])
 }
 
@@ -325,4 +356,41 @@ pub fn compare_text(runs: &[Finished]) -> String {
     }
     s.push('\n');
     s
+}
+
+/// `compare.csv`: one row per design × case with the columns of the comparison table (units in
+/// the names), for pandas or Excel.
+pub fn compare_csv(runs: &[Finished]) -> Vec<u8> {
+    let f = crate::output::format_number;
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record([
+        "case",
+        "design",
+        "stable",
+        "load_error_peak_mm",
+        "load_error_rms_mm",
+        "tip_error_rms_mm",
+        "pump_energy_kwh",
+        "installed_pump_power_kw",
+        "peak_pressure_bar",
+        "stroke_used_m",
+    ])
+    .expect("in-memory");
+    for r in runs.iter().filter(|r| r.case.is_some()) {
+        let Some(h) = r.heave() else { continue };
+        w.write_record([
+            r.case.clone().unwrap_or_default(),
+            r.design.clone(),
+            r.result.stable.to_string(),
+            f(h.load_error_peak_m() * 1e3),
+            f(h.load_error_m.rms * 1e3),
+            f(h.tip_error_m.rms * 1e3),
+            f(r.result.summary.pump_energy_kwh),
+            f(h.peak_pump_power_kw),
+            f(h.peak_pressure_bar),
+            h.stroke_used_m().map(f).unwrap_or_default(),
+        ])
+        .expect("in-memory");
+    }
+    w.into_inner().expect("in-memory")
 }

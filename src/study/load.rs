@@ -37,6 +37,18 @@ impl fmt::Display for StudyError {
 
 impl std::error::Error for StudyError {}
 
+impl StudyError {
+    /// True when some value is not one its key admits (not merely a combination that fails).
+    pub fn has_value_error(&self) -> bool {
+        self.errors.iter().any(|e| e.kind == super::params::ErrorKind::Value)
+    }
+
+    /// The errors on one line, `key: message; …` (without the file).
+    pub fn brief(&self) -> String {
+        self.errors.iter().map(|k| format!("{}: {}", k.key, k.message)).collect::<Vec<_>>().join("; ")
+    }
+}
+
 /// Reads and checks a study file.
 pub fn load(path: &Path) -> Result<Study, StudyError> {
     let fail = |key: &str, msg: String| StudyError { file: path.to_path_buf(), errors: vec![KeyError::new(key, msg)] };
@@ -46,7 +58,7 @@ pub fn load(path: &Path) -> Result<Study, StudyError> {
 
 /// Parses and checks study text; `path` names the file in errors and anchors relative paths.
 pub fn parse(path: &Path, text: &str) -> Result<Study, StudyError> {
-    let fail = |msg: String| StudyError { file: path.to_path_buf(), errors: vec![KeyError::new("", msg)] };
+    let fail = |msg: String| StudyError { file: path.to_path_buf(), errors: vec![KeyError::value("", msg)] };
     let doc: toml::Table =
         toml::from_str(text).map_err(|e| fail(format!("not valid TOML: {}", e.to_string().trim())))?;
     resolve_document(path, doc, text.to_string())
@@ -60,7 +72,7 @@ pub fn from_document(path: &Path, doc: toml::Table) -> Result<Study, StudyError>
 
 fn resolve_document(path: &Path, mut doc: toml::Table, source: String) -> Result<Study, StudyError> {
     let file = path.to_path_buf();
-    let fail = |key: String, msg: String| StudyError { file: file.clone(), errors: vec![KeyError::new(key, msg)] };
+    let fail = |key: String, msg: String| StudyError { file: file.clone(), errors: vec![KeyError::value(key, msg)] };
     super::merge::merge_based_on(&mut doc).map_err(|e| StudyError { file: file.clone(), errors: vec![e] })?;
     let raw: RawStudy = serde_path_to_error::deserialize(toml::Value::Table(doc.clone())).map_err(|e| {
         let key = e.path().to_string();

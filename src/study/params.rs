@@ -87,7 +87,7 @@ pub trait Resolve: Default {
 pub fn required<R: Resolve>(raw: &Option<R>, path: &str, errs: &mut Vec<KeyError>) -> Option<R::Resolved> {
     match raw {
         None => {
-            errs.push(KeyError::new(path, "missing table"));
+            errs.push(KeyError::value(path, "missing table"));
             None
         }
         Some(r) => r.resolve(path).map_err(|e| errs.push(e)).ok(),
@@ -129,16 +129,34 @@ pub struct TableDoc {
     pub params: &'static [ParamDoc],
 }
 
+/// What kind of mistake a key error is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ErrorKind {
+    /// The value itself is not one its key admits: missing, of the wrong type, out of range, an
+    /// unknown key.
+    Value,
+    /// Values that are each admissible but do not work together (a rod wider than its bore, a
+    /// load the actuator cannot hold).
+    Rule,
+}
+
 /// A study-file error: the key path and what is wrong.
 #[derive(Debug, Clone, PartialEq)]
 pub struct KeyError {
     pub key: String,
     pub message: String,
+    pub kind: ErrorKind,
 }
 
 impl KeyError {
+    /// A rule across keys or tables that the values break.
     pub fn new(key: impl Into<String>, message: impl Into<String>) -> Self {
-        KeyError { key: key.into(), message: message.into() }
+        KeyError { key: key.into(), message: message.into(), kind: ErrorKind::Rule }
+    }
+
+    /// A value its key does not admit.
+    pub fn value(key: impl Into<String>, message: impl Into<String>) -> Self {
+        KeyError { key: key.into(), message: message.into(), kind: ErrorKind::Value }
     }
 }
 
@@ -180,8 +198,8 @@ macro_rules! params {
                 Ok($name { $( $field: {
                     let key = if path.is_empty() { stringify!($field).to_string() } else { format!("{}.{}", path, stringify!($field)) };
                     let v: Option<$ty> = self.$field.clone().or_else(|| $crate::params!(@default $ty $(, $default)?));
-                    let v = v.ok_or_else(|| $crate::study::params::KeyError::new(key.clone(), format!("missing value ({})", $unit)))?;
-                    $( v.check($check).map_err(|m| $crate::study::params::KeyError::new(key.clone(), m))?; )?
+                    let v = v.ok_or_else(|| $crate::study::params::KeyError::value(key.clone(), format!("missing value ({})", $unit)))?;
+                    $( v.check($check).map_err(|m| $crate::study::params::KeyError::value(key.clone(), m))?; )?
                     v
                 }, )* })
             }

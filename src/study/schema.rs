@@ -111,6 +111,19 @@ pub enum Task {
     Bode,
 }
 
+impl Task {
+    /// The task's name in a study file.
+    pub fn name(self) -> &'static str {
+        match self {
+            Task::Simulate => "simulate",
+            Task::Inspect => "inspect",
+            Task::Size => "size",
+            Task::Optimise => "optimise",
+            Task::Bode => "bode",
+        }
+    }
+}
+
 params! {
     /// Study identity and the tasks `heavecomp run` performs.
     pub struct StudyMeta / RawStudyMeta ("study") {

@@ -69,8 +69,13 @@ params! {
         max_stroke_fraction: f64 ["-"] = 0.95, check AboveUpTo(0.0, 1.0);
         /// Largest pump flow (pump capacity); unset: no limit.
         max_pump_flow_lpm: Option<f64> ["L/min"] = None, check Positive;
-        /// Smallest stability margin (5.4): 2ζ_hω_h over the loop gain K_v.
-        min_stability_margin: f64 ["-"] = 1.0, check NonNegative;
+        /// Smallest damping ratio of the least-damped mode of the whole closed loop (controller,
+        /// valve, actuator, cable, load, accumulator) linearised at rest; 0 admits any design
+        /// that is linearly stable.
+        min_loop_damping_ratio: f64 ["-"] = 0.01, check Range(-1.0, 1.0);
+        /// Smallest stability margin (5.4) of the valve–actuator loop alone, 2ζ_hω_h over the
+        /// loop gain K_v; 0: not a constraint.
+        min_stability_margin: f64 ["-"] = 0.0, check NonNegative;
         /// Weight of a constraint violation (relative to the start design's objective).
         penalty: f64 ["-"] = 10.0, check Positive;
         /// Particles of the swarm.

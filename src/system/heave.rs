@@ -151,6 +151,14 @@ impl<A: Actuator> HeaveSystem<A> {
     }
 }
 
+impl<A: Actuator + Clone> HeaveSystem<A> {
+    /// The same system with the crane tip held still: the operating point of the linear
+    /// analysis.
+    pub fn with_still_tip(&self) -> Self {
+        HeaveSystem { tip: Arc::new(TipTable::still(self.tip.z0_m)), ..self.clone() }
+    }
+}
+
 impl<A: Actuator> OdeSystem for HeaveSystem<A> {
     type State = [f64; N];
     type Probe = HeaveProbe;
@@ -164,7 +172,16 @@ impl<A: Actuator> OdeSystem for HeaveSystem<A> {
     }
 
     fn absolute_tolerances(&self) -> Option<[f64; N]> {
-        Some(HeaveState::default_tolerances())
+        let mut a = HeaveState::default_tolerances();
+        // an absent component's states are not part of the system
+        let mut absent = |block: &str| a[HeaveState::block_of(block).expect("a block").range()].fill(f64::INFINITY);
+        if self.passive.is_none() {
+            absent("passive");
+        }
+        if self.controller.tension.is_none() {
+            absent("tension");
+        }
+        Some(a)
     }
 
     #[inline]

@@ -5,46 +5,62 @@ pub mod optimise;
 pub mod simulate;
 pub mod size;
 
+use crate::Error;
 use crate::output::{json_bytes, write_atomic};
 use crate::study::Study;
 use crate::study::schema::Task;
 use std::path::Path;
 
 /// Runs every task of the study into `out`, then writes the figures and the report. Returns
-/// the lines to print.
-pub fn run_all(study: &Study, out: &Path, progress: bool) -> Result<Vec<String>, String> {
+/// the lines to print. `opts` carries the progress display and, for the optimiser, the stop flag
+/// and whether to resume from its checkpoint; a set stop flag ends the run between tasks.
+pub fn run_all(study: &Study, out: &Path, opts: &crate::optimise::RunOptions) -> crate::Result<Vec<String>> {
+    let progress = opts.progress;
+    let stopped = || opts.stop.as_ref().is_some_and(|s| s.load(std::sync::atomic::Ordering::SeqCst));
     let mut lines = Vec::new();
     let (mut runs, mut sized, mut sizing_text, mut optimised) = (None, None, None, None);
-    let mut bode_sweeps = None;
+    let (mut bode_sweeps, mut inspected) = (None, None);
     for task in &study.meta.tasks {
+        if stopped() {
+            return Err(Error::Interrupted(format!("before the `{}` task", task.name())));
+        }
         match task {
             Task::Inspect => {
-                let v = serde_json::to_value(crate::analysis::inspect(study)?).expect("plain values");
-                write_atomic(&out.join("inspect.json"), &json_bytes(&v))
-                    .map_err(|e| format!("{}: {e}", out.display()))?;
+                let figures = crate::analysis::inspect(study).map_err(Error::Failed)?;
+                let v = serde_json::to_value(&figures).expect("plain values");
+                write_atomic(&out.join("inspect.json"), &json_bytes(&v))?;
                 lines.push(format!("inspect: {}", out.join("inspect.json").display()));
+                inspected = Some(figures);
             }
             Task::Optimise => {
-                let opts = crate::optimise::RunOptions { progress, ..Default::default() };
-                let (o, l) = optimise::optimise_study(study, out, &opts)?;
+                let (o, l) = optimise::optimise_study(study, out, opts)?;
+                if o.interrupted {
+                    return Err(Error::Interrupted(l.join("\n")));
+                }
                 lines.extend(l);
                 optimised = Some(o);
             }
             Task::Bode => {
-                let s = crate::analysis::frequency::sweep(study)?;
-                write_atomic(&out.join("bode.csv"), &bode::csv(&s)).map_err(|e| format!("{}: {e}", out.display()))?;
+                if study.bode.is_none() {
+                    return Err(Error::Invalid(format!(
+                        "{}: the `bode` task needs a [bode] table",
+                        study.path.display()
+                    )));
+                }
+                let s = crate::analysis::frequency::sweep(study).map_err(Error::Failed)?;
+                write_atomic(&out.join("bode.csv"), &bode::csv(&s))?;
                 lines.push(format!("frequency response: {}", out.join("bode.csv").display()));
                 bode_sweeps = Some(s);
             }
             Task::Size => {
-                let s = crate::sizing::size_study(study)?;
+                let s = size::size(study)?;
                 lines.extend(size::write(out, study, &s)?);
                 sizing_text = Some(size::report_text(&s));
                 sized = Some(s);
             }
             Task::Simulate => {
                 let r = crate::runs::simulate(study, &crate::runs::Selection::default(), progress)?;
-                simulate::write(out, &r).map_err(|e| format!("{}: {e}", out.display()))?;
+                simulate::write(out, &r)?;
                 for f in &r {
                     lines.push(describe(f));
                 }
@@ -53,29 +69,31 @@ pub fn run_all(study: &Study, out: &Path, progress: bool) -> Result<Vec<String>,
         }
     }
     let mut figures = Vec::new();
-    if let Some(f) = crate::report::figures::spectrum_figure(out, study)? {
+    let fig = Error::Failed;
+    if let Some(f) = crate::report::figures::spectrum_figure(out, study).map_err(fig)? {
         figures.push(f);
     }
     if let Some(r) = &runs {
-        if let Some(f) = crate::report::figures::compare_figure(out, r)? {
+        if let Some(f) = crate::report::figures::compare_figure(out, r).map_err(fig)? {
             figures.push(f);
         }
         let tip = crate::study::build::tip_table(study, study.simulation.duration_s);
         for f in r {
-            figures.extend(crate::report::figures::run_figures(out, f, Some(&tip))?);
+            figures.extend(crate::report::figures::run_figures(out, f, Some(&tip)).map_err(fig)?);
         }
     }
     if let Some(o) = &optimised {
-        figures.extend(crate::report::figures::optimise_figures(out, o)?);
+        figures.extend(crate::report::figures::optimise_figures(out, o).map_err(fig)?);
     }
     if let Some(s) = &bode_sweeps {
-        figures.extend(crate::report::figures::bode_figures(out, s)?);
+        figures.extend(crate::report::figures::bode_figures(out, s).map_err(fig)?);
     }
     let parts = crate::report::Parts {
         runs: runs.as_deref(),
         sized: sized.as_deref(),
         sizing_text,
         optimised: optimised.as_ref(),
+        inspected: inspected.as_deref(),
         figures,
     };
     lines.extend(crate::report::write(out, study, &parts)?);

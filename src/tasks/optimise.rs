@@ -8,7 +8,7 @@ use crate::study::Study;
 use serde_json::json;
 use std::path::Path;
 
-const METRICS: [&str; 11] = [
+const METRICS: [&str; 12] = [
     "load_error_m",
     "load_error_rms_m",
     "load_error_peak_m",
@@ -20,6 +20,7 @@ const METRICS: [&str; 11] = [
     "stroke_fraction",
     "peak_pump_flow_lpm",
     "stability_margin",
+    "loop_damping_ratio",
 ];
 
 fn table(o: &Outcome, rows: &[usize]) -> Vec<u8> {
@@ -48,6 +49,7 @@ fn table(o: &Outcome, rows: &[usize]) -> Vec<u8> {
                     m.stroke_fraction,
                     m.peak_pump_flow_lpm,
                     m.stability_margin,
+                    m.loop_damping_ratio,
                 ];
                 rec.extend(v.iter().map(|x| format_number(*x)));
             }
@@ -67,10 +69,9 @@ fn row_json(o: &Outcome, i: usize) -> serde_json::Value {
 }
 
 /// Writes the outputs of `o` into `out`. Returns the lines to print.
-pub fn write(out: &Path, study: &Study, o: &Outcome) -> Result<Vec<String>, String> {
-    let io = |e: std::io::Error| format!("{}: {e}", out.display());
+pub fn write(out: &Path, study: &Study, o: &Outcome) -> crate::Result<Vec<String>> {
     let all: Vec<usize> = (0..o.rows.len()).collect();
-    write_atomic(&out.join("evaluations.csv"), &table(o, &all)).map_err(io)?;
+    write_atomic(&out.join("evaluations.csv"), &table(o, &all))?;
     let mut lines = vec![format!("evaluations: {}", out.join("evaluations.csv").display())];
     if o.interrupted {
         lines.push(format!(
@@ -80,7 +81,7 @@ pub fn write(out: &Path, study: &Study, o: &Outcome) -> Result<Vec<String>, Stri
         ));
         return Ok(lines);
     }
-    write_atomic(&out.join("pareto.csv"), &table(o, &o.pareto)).map_err(io)?;
+    write_atomic(&out.join("pareto.csv"), &table(o, &o.pareto))?;
     let mut w = csv::Writer::from_writer(Vec::new());
     w.write_record(["level", "phase", "iteration", "evaluations", "best_cost"]).expect("in-memory");
     for p in &o.convergence {
@@ -93,7 +94,7 @@ pub fn write(out: &Path, study: &Study, o: &Outcome) -> Result<Vec<String>, Stri
         ])
         .expect("in-memory");
     }
-    write_atomic(&out.join("convergence.csv"), &w.into_inner().expect("in-memory")).map_err(io)?;
+    write_atomic(&out.join("convergence.csv"), &w.into_inner().expect("in-memory"))?;
     let summary = json!({
         "study": study.path.file_name().map(|n| n.to_string_lossy().into_owned()),
         "design": study.optimise.as_ref().map(|s| s.design.clone()),
@@ -109,19 +110,19 @@ pub fn write(out: &Path, study: &Study, o: &Outcome) -> Result<Vec<String>, Stri
         "pareto_size": o.pareto.len(),
         "notes": o.solver_notes,
     });
-    write_atomic(&out.join("optimise.json"), &json_bytes(&summary)).map_err(io)?;
+    write_atomic(&out.join("optimise.json"), &json_bytes(&summary))?;
     if let Some(doc) = &o.best_study {
         let head = format!(
             "# Written by `heavecomp optimise` from {}: the chosen design of level 1 (least pump\n# energy at the load-error limit). Run it with `heavecomp simulate`.\n",
             study.path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default()
         );
-        let text = toml::to_string(doc).map_err(|e| e.to_string())?;
-        write_atomic(&out.join("best.toml"), format!("{head}{text}").as_bytes()).map_err(io)?;
+        let text = toml::to_string(doc).map_err(|e| crate::Error::Failed(e.to_string()))?;
+        write_atomic(&out.join("best.toml"), format!("{head}{text}").as_bytes())?;
         lines.push(format!("best design: {}", out.join("best.toml").display()));
     }
     let cp = optimise::checkpoint_path(out);
     if cp.exists() {
-        std::fs::remove_file(&cp).map_err(|e| format!("{}: {e}", cp.display()))?;
+        std::fs::remove_file(&cp).map_err(|e| crate::Error::Failed(format!("{}: {e}", cp.display())))?;
     }
     for l in &o.levels {
         let s = o.rows[0].eval.metrics;
@@ -146,7 +147,7 @@ pub fn write(out: &Path, study: &Study, o: &Outcome) -> Result<Vec<String>, Stri
 }
 
 /// Prepares, runs and writes an optimisation into `out`.
-pub fn optimise_study(study: &Study, out: &Path, opts: &RunOptions) -> Result<(Outcome, Vec<String>), String> {
+pub fn optimise_study(study: &Study, out: &Path, opts: &RunOptions) -> crate::Result<(Outcome, Vec<String>)> {
     let ev = optimise::prepare(study)?;
     let mut opts = opts.clone();
     opts.checkpoint = Some(optimise::checkpoint_path(out));

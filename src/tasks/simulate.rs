@@ -1,13 +1,13 @@
 //! `simulate`: the outputs of every run: `timeseries.csv` and `summary.json` per run, and
 //! `runs.csv`.
 
-use crate::output::{csv_bytes, json_bytes, write_atomic};
+use crate::output::{WriteError, csv_bytes, json_bytes, write_atomic};
 use crate::runs::Finished;
 use std::path::Path;
 
 /// Writes `timeseries.csv` and `summary.json` of every run, and `runs.csv` with one line per
 /// run, under `out`.
-pub fn write(out: &Path, runs: &[Finished]) -> std::io::Result<()> {
+pub fn write(out: &Path, runs: &[Finished]) -> Result<(), WriteError> {
     for f in runs {
         let dir = out.join(f.folder());
         write_atomic(&dir.join("timeseries.csv"), &csv_bytes(&f.result.columns, &f.result.rows))?;

@@ -250,16 +250,15 @@ pub fn driver_sentence(s: &[(String, f64)]) -> String {
 }
 
 /// Writes `sizing.json`, `sizing.txt` and `sized_study.toml` into `out`.
-pub fn write(out: &Path, study: &Study, sized: &[SizedDesign]) -> Result<Vec<String>, String> {
-    let io = |e: std::io::Error| format!("{}: {e}", out.display());
-    write_atomic(&out.join("sizing.json"), &json_bytes(&to_json(sized))).map_err(io)?;
-    write_atomic(&out.join("sizing.txt"), report_text(sized).as_bytes()).map_err(io)?;
-    let toml = crate::sizing::patch::sized_study_toml(study, sized)?;
+pub fn write(out: &Path, study: &Study, sized: &[SizedDesign]) -> crate::Result<Vec<String>> {
+    write_atomic(&out.join("sizing.json"), &json_bytes(&to_json(sized)))?;
+    write_atomic(&out.join("sizing.txt"), report_text(sized).as_bytes())?;
+    let toml = crate::sizing::patch::sized_study_toml(study, sized).map_err(crate::Error::Failed)?;
     let head = format!(
         "# Written by `heavecomp size` from {}: the designs' hardware is the sizing's\n# (catalogue sizes where the study gives a catalogue). Run it with `heavecomp simulate`.\n",
         study.file_name()
     );
-    write_atomic(&out.join("sized_study.toml"), format!("{head}{toml}").as_bytes()).map_err(io)?;
+    write_atomic(&out.join("sized_study.toml"), format!("{head}{toml}").as_bytes())?;
     Ok(vec![
         format!("sizing: {}", out.join("sizing.json").display()),
         format!("sized study: {}", out.join("sized_study.toml").display()),
@@ -269,4 +268,15 @@ pub fn write(out: &Path, study: &Study, sized: &[SizedDesign]) -> Result<Vec<Str
 /// `sizing.json` as JSON.
 pub fn to_json(sized: &[SizedDesign]) -> serde_json::Value {
     serde_json::to_value(crate::sizing::summary::records(sized)).expect("plain values")
+}
+
+/// Sizes every design of the study that has a `[design.sizing]` table.
+pub fn size(study: &Study) -> crate::Result<Vec<SizedDesign>> {
+    if !study.designs.iter().any(|d| d.sizing.is_some()) {
+        return Err(crate::Error::Invalid(format!(
+            "{}: no design has a [design.sizing] table: nothing to size",
+            study.path.display()
+        )));
+    }
+    crate::sizing::size_study(study).map_err(crate::Error::Failed)
 }

@@ -86,3 +86,39 @@ impl<T: AsRef<str> + ?Sized> Edit for T {
         s.replacen(from, to, 1)
     }
 }
+
+/// Asserts that two CSV or JSON files hold the same text with every number equal within `rtol`
+/// (relative, or absolutely for numbers below 1e-12).
+pub fn same_numbers(expected: &Path, actual: &Path, rtol: f64) {
+    let read = |p: &Path| std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+    let (a, b) = (read(expected), read(actual));
+    // split into numbers and the text between them
+    fn tokens(s: &str) -> Vec<String> {
+        let mut out = Vec::new();
+        let mut cur = String::new();
+        let mut number = false;
+        for c in s.chars() {
+            let starts = c.is_ascii_digit() || ((c == '-' || c == '+' || c == '.') && !number);
+            let continues = c.is_ascii_digit() || matches!(c, '.' | 'e' | 'E' | '-' | '+');
+            let is_num = if number { continues } else { starts };
+            if is_num != number && !cur.is_empty() {
+                out.push(std::mem::take(&mut cur));
+            }
+            number = is_num;
+            cur.push(c);
+        }
+        out.push(cur);
+        out
+    }
+    let (ta, tb) = (tokens(&a), tokens(&b));
+    assert_eq!(ta.len(), tb.len(), "{}: different shape from {}", actual.display(), expected.display());
+    for (x, y) in ta.iter().zip(&tb) {
+        match (x.parse::<f64>(), y.parse::<f64>()) {
+            (Ok(u), Ok(v)) => {
+                let ok = (u - v).abs() <= rtol * u.abs().max(v.abs()) || (u - v).abs() < 1e-12;
+                assert!(ok, "{}: {v} where {} has {u}", actual.display(), expected.display());
+            }
+            _ => assert_eq!(x, y, "{}: text differs from {}", actual.display(), expected.display()),
+        }
+    }
+}
