@@ -41,6 +41,11 @@ fn bench(c: &mut Criterion) {
         })
     });
     c.bench_function("tip_table_build_600s", |b| b.iter(|| black_box(build::tip_table(&s, 600.0).z0_m)));
+    // the closed-loop modes: equilibrium, Jacobian and eigenvalues (once per optimiser candidate
+    // and case)
+    c.bench_function("heave_loop_modes", |b| {
+        b.iter(|| black_box(heavecomp::analysis::modes::heave_modes(&p).unwrap().modes.len()))
+    });
 }
 
 /// The accurate gas model per call, and the accumulator's cost in a full run: the improved

@@ -37,6 +37,15 @@ impl fmt::Display for StudyError {
 
 impl std::error::Error for StudyError {}
 
+impl Study {
+    /// The study with its document changed by `edit`, checked again as a whole.
+    pub fn edited(&self, edit: impl FnOnce(&mut toml::Table)) -> Result<Study, StudyError> {
+        let mut doc = self.document.clone();
+        edit(&mut doc);
+        from_document(&self.path, doc)
+    }
+}
+
 impl StudyError {
     /// True when some value is not one its key admits (not merely a combination that fails).
     pub fn has_value_error(&self) -> bool {

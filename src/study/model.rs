@@ -2,9 +2,8 @@
 //!
 //! Everything downstream (simulation, sizing, the optimiser, the report, the sized and best
 //! studies) reads a [`Study`], never the file again: a study edited in memory
-//! ([`Study::edited`]) is what every task uses.
+//! (`Study::edited`, in [`super::load`]) is what every task uses.
 
-use super::load::StudyError;
 use super::schema::*;
 use std::path::{Path, PathBuf};
 
@@ -80,13 +79,6 @@ pub struct Study {
 }
 
 impl Study {
-    /// The study with its document changed by `edit`, checked again as a whole.
-    pub fn edited(&self, edit: impl FnOnce(&mut toml::Table)) -> Result<Study, StudyError> {
-        let mut doc = self.document.clone();
-        edit(&mut doc);
-        super::load::from_document(&self.path, doc)
-    }
-
     /// The design named `name`.
     pub fn design(&self, name: &str) -> Option<&Design> {
         self.designs.iter().find(|d| d.head.name == name)
