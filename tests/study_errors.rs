@@ -188,3 +188,67 @@ fn sizing_unknown_key() {
         &["design[0].sizing", "volumetric_efficency", "expected one of"],
     );
 }
+
+const QUICK: &str = include_str!("../studies/optimise_quick.toml");
+
+#[test]
+fn empty_lists_of_the_optimiser_are_refused() {
+    for (from, to, key) in [
+        ("seeds = [11, 12]", "seeds = []", "optimise.seeds"),
+        ("seeds = [11, 12]", "seeds = [11, 12]\nhs_factors = []", "optimise.hs_factors"),
+        ("seeds = [11, 12]", "seeds = [11, 12]\ntp_factors = []", "optimise.tp_factors"),
+        ("seeds = [11, 12]", "seeds = [11, 12]\ncases = []", "optimise.cases"),
+        ("error_levels = [1.0, 3.0]", "error_levels = []", "optimise.error_levels"),
+    ] {
+        check("empty_list", &QUICK.edit(from, to), &[key, "is empty"]);
+    }
+}
+
+#[test]
+fn values_listed_twice_are_refused() {
+    check("twice_seed", &QUICK.edit("seeds = [11, 12]", "seeds = [11, 11]"), &["optimise.seeds[1]", "listed twice"]);
+    check(
+        "twice_variable",
+        &QUICK.edit("key = \"supply.supply_pressure_bar\"", "key = \"cylinder.bore_mm\""),
+        &["variable[1].key", "`cylinder.bore_mm` is already a variable"],
+    );
+    check("twice_task", &QUICK.edit("tasks = [\"optimise\"]", "tasks = [\"optimise\", \"optimise\"]"), &["study.tasks[1]", "listed twice"]);
+    check("no_task", &QUICK.edit("tasks = [\"optimise\"]", "tasks = []"), &["study.tasks", "is empty"]);
+}
+
+#[test]
+fn a_task_without_its_table_is_refused() {
+    check("no_bode", &GOOD.edit("tasks = [\"inspect\", \"simulate\"]", "tasks = [\"bode\"]"), &["`bode` needs a [bode] table"]);
+    check(
+        "no_optimise",
+        &GOOD.edit("tasks = [\"inspect\", \"simulate\"]", "tasks = [\"optimise\"]"),
+        &["`optimise` needs an [optimise] table"],
+    );
+    check("bad_case", &QUICK.edit("seeds = [11, 12]", "seeds = [11, 12]\ncases = [\"lc9\"]"), &["optimise.cases[0]", "no case named `lc9`", "`lc1-3000m`"]);
+}
+
+const TABLE6: &str = include_str!("../studies/compare_table6.toml");
+
+#[test]
+fn a_typo_in_a_reference_is_an_error_naming_what_exists() {
+    check(
+        "ref_metric",
+        &TABLE6.edit_once("metric = \"pump_energy_kwh\"", "metric = \"pump_energy_kw\""),
+        &["reference[0].metric", "`pump_energy_kw` is not a figure", "`pump_energy_kwh`", "`load_error_m.rms`"],
+    );
+    check(
+        "ref_design",
+        &TABLE6.edit_once("design = \"cylinder\"\ncase = \"lc1-3000m\"\nmetric", "design = \"cylindre\"\ncase = \"lc1-3000m\"\nmetric"),
+        &["reference[0].design", "no design named `cylindre`", "`motor`"],
+    );
+    check(
+        "ref_case",
+        &TABLE6.edit_once("case = \"lc1-3000m\"\nmetric", "case = \"lc3\"\nmetric"),
+        &["reference[0].case", "no case named `lc3`", "`lc2-100m`"],
+    );
+    check(
+        "ref_sizing",
+        &SIZING.edit_once("metric = \"load_force_kn\"", "metric = \"load_force_n\""),
+        &["metric", "`load_force_n` is not a figure", "`load_force_kn`"],
+    );
+}

@@ -394,3 +394,46 @@ pub fn compare_csv(runs: &[Finished]) -> Vec<u8> {
     }
     w.into_inner().expect("in-memory")
 }
+
+/// Checks every `[[reference]]` metric against what its source writes, before any work: the
+/// figures of a run of its design, or the design's sizing record (the sizing is cheap).
+pub fn check_references(study: &Study) -> crate::Result<()> {
+    use crate::system::summary::{RunSummary, number_paths};
+    use crate::system::SystemKind;
+    let mut sized: Option<Vec<crate::sizing::SizedDesign>> = None;
+    for (i, r) in study.references.iter().enumerate() {
+        let Some(d) = study.design(&r.design) else { continue }; // named at load
+        let paths = match r.source {
+            ReferenceSource::Run => {
+                let kind = match d.head.kind {
+                    crate::study::schema::DesignKind::Translational => SystemKind::Translational,
+                    crate::study::schema::DesignKind::Rotational => SystemKind::Rotational,
+                };
+                number_paths(&RunSummary::heave_template(kind, d.accumulator.is_some()).to_value())
+            }
+            ReferenceSource::Sizing => {
+                if sized.is_none() {
+                    sized = Some(crate::sizing::size_study(study).map_err(crate::Error::Failed)?);
+                }
+                let sd = sized.as_ref().unwrap().iter().find(|s| s.design == r.design);
+                let v = sd.map(|sd| serde_json::to_value(crate::sizing::summary::SizingRecord::of(sd)).expect("plain"));
+                v.map(|v| number_paths(&v)).unwrap_or_default()
+            }
+        };
+        if !paths.contains(&r.metric) {
+            let mut list = paths.clone();
+            list.sort();
+            return Err(crate::Error::Invalid(format!(
+                "{}: `reference[{i}].metric`: `{}` is not a figure of the {}; it has {}",
+                study.path.display(),
+                r.metric,
+                match r.source {
+                    ReferenceSource::Run => "run's summary.json",
+                    ReferenceSource::Sizing => "design's sizing.json record",
+                },
+                list.iter().map(|p| format!("`{p}`")).collect::<Vec<_>>().join(", ")
+            )));
+        }
+    }
+    Ok(())
+}

@@ -205,3 +205,74 @@ pub fn check_variable(p: &str, v: &VariableSpec, errs: &mut Vec<KeyError>) {
         errs.push(KeyError::new(format!("{p}.values"), "needs at least one value, increasing, within [min, max]"));
     }
 }
+
+/// Errs at `key` for every value of `values` that is there twice.
+fn unique<T: PartialEq + std::fmt::Debug>(key: &str, values: &[T], errs: &mut Vec<KeyError>) {
+    for (i, v) in values.iter().enumerate() {
+        if values[..i].contains(v) {
+            errs.push(KeyError::value(format!("{key}[{i}]"), format!("{v:?} is listed twice")));
+        }
+    }
+}
+
+/// Lists of `[optimise]` that must not be empty or hold a value twice, and `[[variable]]` keys
+/// that must be distinct.
+pub fn check_optimise(o: &OptimiseSpec, variables: &[VariableSpec], errs: &mut Vec<KeyError>) {
+    let nonempty = |key: &str, n: usize, what: &str, errs: &mut Vec<KeyError>| {
+        if n == 0 {
+            errs.push(KeyError::value(format!("optimise.{key}"), format!("is empty: give at least one {what}")));
+        }
+    };
+    nonempty("seeds", o.seeds.len(), "sea seed", errs);
+    nonempty("hs_factors", o.hs_factors.len(), "H_s factor (1.0 for the study's sea)", errs);
+    nonempty("tp_factors", o.tp_factors.len(), "T_p factor (1.0 for the study's sea)", errs);
+    nonempty("error_levels", o.error_levels.len(), "load-error level (1.0: the start design's)", errs);
+    unique("optimise.seeds", &o.seeds, errs);
+    unique("optimise.hs_factors", &o.hs_factors, errs);
+    unique("optimise.tp_factors", &o.tp_factors, errs);
+    unique("optimise.error_levels", &o.error_levels, errs);
+    if let Some(c) = &o.cases {
+        nonempty("cases", c.len(), "case (or leave `cases` out for all)", errs);
+        unique("optimise.cases", c, errs);
+    }
+    if let Some(l) = &o.error_limits_m {
+        nonempty("error_limits_m", l.len(), "limit", errs);
+        unique("optimise.error_limits_m", l, errs);
+    }
+    if let (Some(w), Some(c)) = (&o.case_weights, &o.cases)
+        && w.len() != c.len()
+    {
+        errs.push(KeyError::value("optimise.case_weights", format!("{} weights for {} cases", w.len(), c.len())));
+    }
+    if variables.is_empty() {
+        errs.push(KeyError::value("variable", "no [[variable]] to optimise: give at least one"));
+    }
+    let keys: Vec<&str> = variables.iter().map(|v| v.key.as_str()).collect();
+    for (i, k) in keys.iter().enumerate() {
+        if keys[..i].contains(k) {
+            errs.push(KeyError::value(format!("variable[{i}].key"), format!("`{k}` is already a variable")));
+        }
+    }
+}
+
+/// The task list: not empty, no task twice, and each task's table present.
+pub fn check_tasks(tasks: &[Task], has: impl Fn(Task) -> bool, errs: &mut Vec<KeyError>) {
+    if tasks.is_empty() {
+        errs.push(KeyError::value(
+            "study.tasks",
+            "is empty: give at least one of `simulate`, `inspect`, `size`, `optimise`, `bode`",
+        ));
+    }
+    unique("study.tasks", tasks, errs);
+    for t in tasks {
+        if !has(*t) {
+            let need = match t {
+                Task::Optimise => "an [optimise] table and [[variable]]s",
+                Task::Bode => "a [bode] table and a [[rig]]",
+                Task::Size => "a [design.sizing] table in some design",
+                Task::Simulate | Task::Inspect => "a [[design]] (or a [[rig]] for simulate)",
+            };
+            errs.push(KeyError::value("study.tasks", format!("`{}` needs {need}", t.name())));
+        }
+    }
+}

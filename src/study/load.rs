@@ -100,6 +100,11 @@ fn resolve_document(path: &Path, mut doc: toml::Table, source: String) -> Result
     }
 }
 
+/// "the study has `a`, `b`" for the cases.
+fn known(cases: &[Case]) -> String {
+    format!("the study has {}", cases.iter().map(|c| format!("`{}`", c.spec.name)).collect::<Vec<_>>().join(", "))
+}
+
 fn label(array: &str, i: usize, name: &Option<String>) -> String {
     match name {
         Some(n) => format!("{array}[{i}]({n})"),
@@ -334,6 +339,61 @@ fn resolve(path: &Path, raw: &RawStudy, errs: &mut Vec<KeyError>) -> Option<Stud
         if raw.sea.is_none() {
             errs.push(KeyError::new("sea", "designs need a [sea] table (use kind = \"calm\" for none)"));
         }
+    }
+    for (i, r) in references.iter().enumerate() {
+        match designs.iter().find(|d| d.head.name == r.design) {
+            None => errs.push(KeyError::value(
+                format!("reference[{i}].design"),
+                format!(
+                    "no design named `{}`; the study has {}",
+                    r.design,
+                    designs.iter().map(|d| format!("`{}`", d.head.name)).collect::<Vec<_>>().join(", ")
+                ),
+            )),
+            Some(d) => match r.source {
+                ReferenceSource::Run => match &r.case {
+                    None => errs.push(KeyError::value(format!("reference[{i}].case"), "a run reference names its case")),
+                    Some(c) if !cases.iter().any(|k| &k.spec.name == c) => errs.push(KeyError::value(
+                        format!("reference[{i}].case"),
+                        format!("no case named `{c}`; {}", known(&cases)),
+                    )),
+                    Some(_) => {}
+                },
+                ReferenceSource::Sizing if d.sizing.is_none() => errs.push(KeyError::value(
+                    format!("reference[{i}].design"),
+                    format!("design `{}` has no [design.sizing] table to take a sizing figure from", r.design),
+                )),
+                ReferenceSource::Sizing => {}
+            },
+        }
+    }
+    if let Some(o) = &optimise {
+        check_optimise(o, &variables, errs);
+        for (i, c) in o.cases.iter().flatten().enumerate() {
+            if !cases.iter().any(|k: &Case| &k.spec.name == c) {
+                errs.push(KeyError::value(format!("optimise.cases[{i}]"), format!("no case named `{c}`; {}", known(&cases))));
+            }
+        }
+        if !designs.iter().any(|d: &Design| d.head.name == o.design) {
+            errs.push(KeyError::value(
+                "optimise.design",
+                format!(
+                    "no design named `{}`; the study has {}",
+                    o.design,
+                    designs.iter().map(|d| format!("`{}`", d.head.name)).collect::<Vec<_>>().join(", ")
+                ),
+            ));
+        }
+    }
+    if let Some(m) = &meta {
+        let has = |t: Task| match t {
+            Task::Optimise => optimise.is_some(),
+            Task::Bode => raw.bode.is_some() && !raw.rig.is_empty(),
+            Task::Size => designs.iter().any(|d| d.sizing.is_some()),
+            Task::Inspect => !raw.design.is_empty(),
+            Task::Simulate => !raw.design.is_empty() || !raw.rig.is_empty(),
+        };
+        check_tasks(&m.tasks, has, errs);
     }
     let mut mru = None;
     if let (Some(sea), Some(sim)) = (&sea, &simulation) {

@@ -212,3 +212,70 @@ impl RunSummary {
         serde_json::to_value(self).expect("a summary of plain values")
     }
 }
+
+impl RunSummary {
+    /// A summary of zeros with the keys a heave run of `kind` writes (with an accumulator's when
+    /// `passive`): the figures a study may name before anything is run.
+    pub fn heave_template(kind: SystemKind, passive: bool) -> Self {
+        let z = Extremes { min: 0.0, max: 0.0, rms: 0.0 };
+        let mm = MinMax { min: 0.0, max: 0.0 };
+        let travel = match kind {
+            SystemKind::Translational => Travel::Stroke { stroke_used_m: 0.0, piston_position_m: mm },
+            SystemKind::Rotational => Travel::Drum { drum_angle_range_rad: 0.0 },
+        };
+        let figures = PlantFigures::Heave(HeaveFigures {
+            system: kind,
+            tip_error_m: z,
+            load_error_m: z,
+            cable_tension_kn: z,
+            peak_pressure_bar: 0.0,
+            min_pressure_bar: 0.0,
+            peak_flow_lpm: 0.0,
+            peak_q1_lpm: 0.0,
+            peak_q2_lpm: 0.0,
+            peak_pump_power_kw: 0.0,
+            travel,
+            valve_saturated_s: 0.0,
+            end_stop: EndStopFigures { hits: 0, contact_s: 0.0 },
+            slack_cable_s: 0.0,
+            relief_open_s: 0.0,
+            gas_pressure_bar: passive.then_some(mm),
+            gas_temperature_k: passive.then_some(mm),
+            warnings: Vec::new(),
+        });
+        RunSummary {
+            figures,
+            stable: true,
+            reason: None,
+            simulated_s: 0.0,
+            step_s: 0.0,
+            steps: 0,
+            rejected_steps: 0,
+            integrator: String::new(),
+            pump_energy_kwh: 0.0,
+            pump_hydraulic_energy_kwh: 0.0,
+            mean_pump_power_kw: 0.0,
+            energy_kwh: EnergyKwh::of(&EnergyAccount::default()),
+            energy_closure_error: 0.0,
+        }
+    }
+}
+
+/// The key paths (`a.b.c`) of every number in `v`.
+pub fn number_paths(v: &serde_json::Value) -> Vec<String> {
+    fn walk(v: &serde_json::Value, prefix: &str, out: &mut Vec<String>) {
+        match v {
+            serde_json::Value::Object(m) => {
+                for (k, x) in m {
+                    let p = if prefix.is_empty() { k.clone() } else { format!("{prefix}.{k}") };
+                    walk(x, &p, out);
+                }
+            }
+            serde_json::Value::Number(_) => out.push(prefix.to_string()),
+            _ => {}
+        }
+    }
+    let mut out = Vec::new();
+    walk(v, "", &mut out);
+    out
+}

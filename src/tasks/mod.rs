@@ -20,6 +20,7 @@ pub fn run_all(study: &Study, out: &Path, opts: &crate::optimise::RunOptions) ->
     let mut lines = Vec::new();
     let (mut runs, mut sized, mut sizing_text, mut optimised) = (None, None, None, None);
     let (mut bode_sweeps, mut inspected) = (None, None);
+    crate::report::check_references(study)?;
     for task in &study.meta.tasks {
         if stopped() {
             return Err(Error::Interrupted(format!("before the `{}` task", task.name())));
