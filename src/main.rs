@@ -185,8 +185,13 @@ fn print(text: &str) -> heavecomp::Result<()> {
     }
 }
 
+/// Loads and checks a study, printing its warnings (values outside their typical range).
 fn load(path: &Path) -> heavecomp::Result<Study> {
-    Ok(heavecomp::study::load(path)?)
+    let s = heavecomp::study::load(path)?;
+    for w in &s.warnings {
+        eprintln!("warning: {}: `{}`: {}", path.display(), w.key, w.message);
+    }
+    Ok(s)
 }
 
 /// Ctrl-C sets the returned flag (the optimiser and `run` stop at the next safe point and keep

@@ -142,3 +142,20 @@ fn committed_reports_regenerate() {
         }
     }
 }
+
+/// A study with a megabyte of comments: the report quotes the first 100 000 characters.
+#[test]
+fn a_huge_study_is_quoted_in_part_in_the_report() {
+    let path = studies().join("tms_rotational.toml");
+    let text = std::fs::read_to_string(&path)
+        .unwrap()
+        .edit("duration_s = 300.0", "duration_s = 2.0")
+        .edit("tasks = [\"inspect\", \"simulate\"]", "tasks = [\"simulate\"]");
+    let text = format!("{text}\n{}", "# a comment line of forty characters....\n".repeat(25_000));
+    let s = heavecomp::study::parse(&path, &text).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    heavecomp::tasks::run_all(&s, dir.path(), &Default::default()).unwrap();
+    let md = std::fs::read_to_string(dir.path().join("report.md")).unwrap();
+    assert!(md.len() < 250_000, "{} bytes", md.len());
+    assert!(md.contains("cut here: the study has"), "no note of the cut");
+}

@@ -77,7 +77,7 @@ fn load_pressure_at_or_above_supply() {
 #[test]
 fn zero_stroke() {
     let t = include_str!("../studies/compare_table6.toml").edit("stroke_m = 3.0", "stroke_m = 0.0");
-    check("zero_stroke", &t, &["design[0](cylinder).cylinder.stroke_m", "> 0"]);
+    check("zero_stroke", &t, &["design[0](cylinder).cylinder.stroke_m", "0.01 … 30"]);
 }
 
 #[test]
@@ -251,4 +251,95 @@ fn a_typo_in_a_reference_is_an_error_naming_what_exists() {
         &SIZING.edit_once("metric = \"load_force_kn\"", "metric = \"load_force_n\""),
         &["metric", "`load_force_n` is not a figure", "`load_force_kn`"],
     );
+}
+
+#[test]
+fn physically_meaningless_values_are_refused_at_their_own_key() {
+    for (name, from, to, key, allowed) in [
+        ("beta", "bulk_modulus_mpa = 1400.0", "bulk_modulus_mpa = 1e-9", "fluid.bulk_modulus_mpa", "50 … 3000"),
+        ("hs", "hs_m = 1.5", "hs_m = 1e6", "sea.hs_m", "≤ 30"),
+        ("tp", "tp_s = 8.0", "tp_s = 1e-6", "sea.tp_s", "1 … 40"),
+        ("depth", "depth_m = 3000.0", "depth_m = 1e9", "case[0](3000m-30t).depth_m", "≤ 12000"),
+        ("mass", "mass_t = 30.0", "mass_t = 1e9", "case[0](3000m-30t).load.mass_t", "≤ 20000"),
+    ] {
+        let text = GOOD.edit_once(from, to);
+        check(name, &text, &[key, allowed]);
+    }
+    let t = TABLE6.edit("stroke_m = 3.0", "stroke_m = 1e-9");
+    check("stroke", &t, &["cylinder.stroke_m", "0.01 … 30"]);
+    let t = TABLE6.edit("sheave_ratio = 2.0", "sheave_ratio = 1e9");
+    check("sheave", &t, &["cylinder.sheave_ratio", "0.1 … 20"]);
+    // a combination that cannot work names the design and the case, not one key of them
+    let e = heavecomp::study::parse(std::path::Path::new("x.toml"), &GOOD.edit("mass_t = 30.0", "mass_t = 60.0"))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("`design[0](pd)`") && e.contains("case `3000m-30t` (60 t at 3000 m)"), "{e}");
+}
+
+#[test]
+fn keys_the_sea_does_not_read_and_runs_that_write_nothing_are_refused() {
+    let calm = GOOD.edit("kind = \"jonswap\"", "kind = \"calm\"");
+    check("calm", &calm, &["sea.hs_m", "a `calm` sea does not use it"]);
+    let regular = GOOD.edit("kind = \"jonswap\"", "kind = \"regular\"\namplitude_m = 1.0\nperiod_s = 8.0");
+    check("regular", &regular, &["sea.hs_m", "a `regular` sea does not use it"]);
+    check(
+        "interval",
+        &GOOD.edit("output_interval_s = 0.1", "output_interval_s = 400.0"),
+        &["simulation.output_interval_s", "longer than the run"],
+    );
+}
+
+#[test]
+fn an_mru_record_beyond_a_vessels_motion_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut csv = String::from("time_s,heave_m\n");
+    for i in 0..=4000 {
+        csv.push_str(&format!("{},{}\n", i as f64 * 0.1, if i == 100 { 1e12 } else { 0.5 }));
+    }
+    std::fs::write(dir.path().join("mru.csv"), csv).unwrap();
+    let text = GOOD
+        .edit("kind = \"jonswap\"", "kind = \"mru-file\"\nfile = \"mru.csv\"")
+        .edit("hs_m = 1.5\n", "")
+        .edit("tp_s = 8.0\n", "");
+    std::fs::write(dir.path().join("mru.toml"), &text).unwrap();
+    let e = heavecomp::study::load(&dir.path().join("mru.toml")).unwrap_err().to_string();
+    assert!(e.contains("sea.file") && e.contains("row 102") && e.contains("beyond ±50"), "{e}");
+}
+
+#[test]
+fn values_outside_their_typical_range_load_with_a_warning() {
+    let s = heavecomp::study::parse(std::path::Path::new("x.toml"), &GOOD.edit("hs_m = 1.5", "hs_m = 20.0")).unwrap();
+    assert_eq!(s.warnings.len(), 1, "{:?}", s.warnings);
+    assert_eq!(s.warnings[0].key, "sea.hs_m");
+    assert!(s.warnings[0].message.contains("outside the typical range"), "{}", s.warnings[0].message);
+    // and the command line prints it, then runs
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("w.toml");
+    std::fs::write(&p, GOOD.edit("hs_m = 1.5", "hs_m = 20.0").edit("duration_s = 300.0", "duration_s = 1.0")).unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_heavecomp")).arg("inspect").arg(&p).output().unwrap();
+    assert!(o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("warning:") && String::from_utf8_lossy(&o.stderr).contains("sea.hs_m"));
+    assert!(heavecomp::study::parse(std::path::Path::new("x.toml"), GOOD).unwrap().warnings.is_empty());
+}
+
+#[test]
+fn a_huge_line_is_quoted_in_part_with_its_line_and_column() {
+    let dir = tempfile::tempdir().unwrap();
+    for (name, text) in [
+        ("syntax", format!("[study]\nname = \"x\" {}\n", "y".repeat(5_000_000))),
+        ("value", format!("{}\n[simulation]\nduration_s = \"{}\"\n", GOOD.lines().take(3).collect::<Vec<_>>().join("\n"), "z".repeat(5_000_000))),
+    ] {
+        let p = dir.path().join(format!("{name}.toml"));
+        std::fs::write(&p, text).unwrap();
+        let o = Command::new(env!("CARGO_BIN_EXE_heavecomp")).arg("run").arg(&p).arg("--out").arg(dir.path().join("o")).output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2));
+        assert!(err.len() < 2000, "{name}: {} bytes of error", err.len());
+        assert!(err.contains(&format!("{name}.toml")), "{err}");
+        if name == "syntax" {
+            assert!(err.contains("line 2, column 12"), "{err}");
+        } else {
+            assert!(err.contains("simulation.duration_s") && err.contains("characters in all"), "{err}");
+        }
+    }
 }

@@ -113,6 +113,7 @@ pub fn prepare(study: &Study) -> crate::Result<Evaluator> {
     }
     doc.remove("optimise");
     doc.remove("variable");
+    doc.remove("reference"); // they name designs the candidate no longer has
     if let Some(toml::Value::Table(meta)) = doc.get_mut("study") {
         meta.insert("tasks".into(), toml::Value::Array(vec!["inspect".into(), "simulate".into()]));
     }

@@ -270,7 +270,19 @@ pub fn write(out: &Path, study: &Study, p: &Parts) -> crate::Result<Vec<String>>
         }
     }
     md.push_str(&parameters(study));
-    let _ = write!(md, "## The study file\n\n```toml\n{}\n```\n", study.source.trim_end());
+    // the study as it was read, up to 100 000 characters (the file itself holds the rest)
+    const MAX_SOURCE: usize = 100_000;
+    let source = study.source.trim_end();
+    let shown = match source.char_indices().nth(MAX_SOURCE) {
+        None => source.to_string(),
+        Some((k, _)) => format!(
+            "{}\n# … cut here: the study has {} characters; see {}",
+            &source[..k],
+            source.chars().count(),
+            study.file_name()
+        ),
+    };
+    let _ = write!(md, "## The study file\n\n```toml\n{shown}\n```\n");
     write_atomic(&out.join("report.md"), md.as_bytes())?;
     let html = html(out, &study.meta.name, &md).map_err(crate::Error::Failed)?;
     write_atomic(&out.join("report.html"), html.as_bytes())?;

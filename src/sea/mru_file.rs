@@ -79,11 +79,27 @@ impl MruRecord {
                     )
                 })
             };
+            // what a vessel's motion can be: heave within ±50 m, roll and pitch within ±45°,
+            // their rates within 50 m/s and 90 °/s
+            let limits = [f64::INFINITY, 50.0, 45.0, 45.0, 50.0, 90.0, 90.0];
+            let bounded = |k: usize, i: usize| -> Result<f64, String> {
+                let v = get(i)?;
+                if v.abs() > limits[k] {
+                    return Err(format!(
+                        "{}: row {}, column `{}`: {v} is beyond ±{} for a vessel's motion",
+                        path.display(),
+                        row + 2,
+                        &headers[i],
+                        limits[k]
+                    ));
+                }
+                Ok(v)
+            };
             cols[0].push(get(it)?);
-            cols[1].push(get(iz)?);
+            cols[1].push(bounded(1, iz)?);
             for (k, c) in opt.iter().enumerate() {
                 if let Some(i) = c {
-                    cols[2 + k].push(get(*i)?);
+                    cols[2 + k].push(bounded(2 + k, *i)?);
                 }
             }
         }

@@ -55,6 +55,28 @@ pub fn check_cylinder(p: &str, c: &CylinderSpec, errs: &mut Vec<KeyError>) {
 }
 
 pub fn check_sea(path: &Path, sea: &Sea, sim: &Simulation, errs: &mut Vec<KeyError>) -> Option<crate::sea::MruRecord> {
+    // keys the sea's kind does not read are mistakes, not silently ignored
+    let given = [
+        ("hs_m", sea.hs_m.is_some()),
+        ("tp_s", sea.tp_s.is_some()),
+        ("amplitude_m", sea.amplitude_m.is_some()),
+        ("period_s", sea.period_s.is_some()),
+        ("file", sea.file.is_some()),
+        ("omega_min_rad_s", sea.omega_min_rad_s.is_some()),
+        ("omega_max_rad_s", sea.omega_max_rad_s.is_some()),
+    ];
+    let reads: &[&str] = match sea.kind {
+        SeaKind::Jonswap | SeaKind::PiersonMoskowitz => &["hs_m", "tp_s", "omega_min_rad_s", "omega_max_rad_s"],
+        SeaKind::Regular => &["amplitude_m", "period_s"],
+        SeaKind::MruFile => &["file"],
+        SeaKind::Calm => &[],
+    };
+    let kind = serde_json::to_value(sea.kind).ok().and_then(|v| v.as_str().map(String::from)).unwrap_or_default();
+    for (k, set) in given {
+        if set && !reads.contains(&k) {
+            errs.push(KeyError::new(format!("sea.{k}"), format!("a `{kind}` sea does not use it; remove it or change `kind`")));
+        }
+    }
     match sea.kind {
         SeaKind::Jonswap | SeaKind::PiersonMoskowitz => {
             for (k, v) in [("hs_m", sea.hs_m), ("tp_s", sea.tp_s)] {
@@ -117,10 +139,12 @@ pub fn check_design_case(di: usize, d: &Design, c: &Case, errs: &mut Vec<KeyErro
     let available = (d.supply.supply_pressure_bar - d.supply.tank_pressure_bar) * 1e5;
     if derived.static_load_pressure_pa.abs() >= available {
         errs.push(KeyError::new(
-            format!("{p}.supply.supply_pressure_bar"),
+            &p,
             format!(
-                "case `{}` needs a static load pressure of {:.1} bar, at or above the available {:.1} bar (p_s − p_t): the actuator cannot hold the load",
+                "with case `{}` ({} t at {} m) the actuator needs a static load pressure of {:.1} bar, at or above the available {:.1} bar (p_s − p_t): it cannot hold the load; lighten the load, enlarge the actuator or raise `supply.supply_pressure_bar`",
                 c.spec.name,
+                c.load.mass_t,
+                c.spec.depth_m,
                 derived.static_load_pressure_pa * 1e-5,
                 available * 1e-5
             ),

@@ -26,9 +26,9 @@ impl fmt::Display for StudyError {
                 writeln!(f)?;
             }
             if e.key.is_empty() {
-                write!(f, "{}: {}", self.file.display(), e.message)?;
+                write!(f, "{}: {}", self.file.display(), cap(&e.message))?;
             } else {
-                write!(f, "{}: `{}`: {}", self.file.display(), e.key, e.message)?;
+                write!(f, "{}: `{}`: {}", self.file.display(), cap(&e.key), cap(&e.message))?;
             }
         }
         Ok(())
@@ -68,9 +68,38 @@ pub fn load(path: &Path) -> Result<Study, StudyError> {
 /// Parses and checks study text; `path` names the file in errors and anchors relative paths.
 pub fn parse(path: &Path, text: &str) -> Result<Study, StudyError> {
     let fail = |msg: String| StudyError { file: path.to_path_buf(), errors: vec![KeyError::value("", msg)] };
-    let doc: toml::Table =
-        toml::from_str(text).map_err(|e| fail(format!("not valid TOML: {}", e.to_string().trim())))?;
+    let doc: toml::Table = toml::from_str(text).map_err(|e| fail(toml_error(text, &e)))?;
     resolve_document(path, doc, text.to_string())
+}
+
+/// Longest piece of the study's own text an error message quotes.
+const QUOTE_CHARS: usize = 120;
+
+/// A TOML syntax error as "line L, column C: what", with at most [`QUOTE_CHARS`] of the line
+/// around it (a one-line 50 MB file must not come back whole).
+fn toml_error(text: &str, e: &toml::de::Error) -> String {
+    let Some(span) = e.span() else { return format!("not valid TOML: {}", cap(e.message())) };
+    let at = span.start.min(text.len());
+    let line_start = text[..at].rfind('\n').map_or(0, |k| k + 1);
+    let line = text[..at].matches('\n').count() + 1;
+    let column = text[line_start..at].chars().count() + 1;
+    let line_end = text[at..].find('\n').map_or(text.len(), |k| at + k);
+    // the quote: up to QUOTE_CHARS characters of the line, centred on the error
+    let chars: Vec<char> = text[line_start..line_end].chars().collect();
+    let from = (column - 1).saturating_sub(QUOTE_CHARS / 2);
+    let to = (from + QUOTE_CHARS).min(chars.len());
+    let quote: String = chars[from..to].iter().collect();
+    let (pre, post) = (if from > 0 { "…" } else { "" }, if to < chars.len() { "…" } else { "" });
+    format!("not valid TOML at line {line}, column {column}: {}: `{pre}{quote}{post}`", cap(e.message()))
+}
+
+/// `s` cut to a few hundred characters.
+pub fn cap(s: &str) -> String {
+    const MAX: usize = 300;
+    match s.char_indices().nth(MAX) {
+        None => s.to_string(),
+        Some((k, _)) => format!("{}… ({} characters in all)", &s[..k], s.chars().count()),
+    }
 }
 
 /// Checks a study given as a TOML document (as [`parse`] does with text).
@@ -81,6 +110,7 @@ pub fn from_document(path: &Path, doc: toml::Table) -> Result<Study, StudyError>
 
 fn resolve_document(path: &Path, mut doc: toml::Table, source: String) -> Result<Study, StudyError> {
     let file = path.to_path_buf();
+    let _ = super::params::take_warnings(); // what an earlier study on this thread left
     let fail = |key: String, msg: String| StudyError { file: file.clone(), errors: vec![KeyError::value(key, msg)] };
     super::merge::merge_based_on(&mut doc).map_err(|e| StudyError { file: file.clone(), errors: vec![e] })?;
     let raw: RawStudy = serde_path_to_error::deserialize(toml::Value::Table(doc.clone())).map_err(|e| {
@@ -94,6 +124,7 @@ fn resolve_document(path: &Path, mut doc: toml::Table, source: String) -> Result
         Some(mut s) if errs.is_empty() => {
             s.document = doc;
             s.source = source;
+            s.warnings = super::params::take_warnings();
             Ok(s)
         }
         _ => Err(StudyError { file, errors: errs }),
@@ -409,10 +440,19 @@ fn resolve(path: &Path, raw: &RawStudy, errs: &mut Vec<KeyError>) -> Option<Stud
         if sim.duration_s < sim.step_s {
             errs.push(KeyError::new("simulation.duration_s", "shorter than one step"));
         }
+        if sim.output_interval_s > sim.duration_s {
+            errs.push(KeyError::new(
+                "simulation.output_interval_s",
+                format!("{} s is longer than the run, {} s: no output row but the first", sim.output_interval_s, sim.duration_s),
+            ));
+        }
     }
-    for (di, d) in designs.iter().enumerate() {
-        for c in &cases {
-            check_design_case(di, d, c, errs);
+    // whether each design works on each case, once every table is valid on its own
+    if errs.is_empty() {
+        for (di, d) in designs.iter().enumerate() {
+            for c in &cases {
+                check_design_case(di, d, c, errs);
+            }
         }
     }
     let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "study".into());
@@ -421,6 +461,7 @@ fn resolve(path: &Path, raw: &RawStudy, errs: &mut Vec<KeyError>) -> Option<Stud
         stem,
         document: toml::Table::new(),
         source: String::new(),
+        warnings: Vec::new(),
         meta: meta?,
         simulation: simulation?,
         sea,

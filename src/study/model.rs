@@ -58,6 +58,9 @@ pub struct Study {
     pub document: toml::Table,
     /// The study text as read (or as written from an edited document), for the report.
     pub source: String,
+    /// Values outside their typical range and other judgements: the study runs, and the
+    /// command line prints these first.
+    pub warnings: Vec<super::params::KeyError>,
     pub meta: StudyMeta,
     pub simulation: Simulation,
     pub sea: Option<Sea>,

@@ -118,6 +118,23 @@ pub struct ParamDoc {
     /// Default as written in the declaration; `None` when the key is required.
     pub default: Option<&'static str>,
     pub check: Option<Check>,
+    /// Where values usually lie: outside it a study loads with a warning.
+    pub typical: Option<Check>,
+}
+
+thread_local! {
+    /// Warnings of the study being resolved on this thread (see [`warn`], [`take_warnings`]).
+    static WARNINGS: std::cell::RefCell<Vec<KeyError>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
+/// Records a warning on `key` for the study being resolved on this thread.
+pub fn warn(key: &str, message: &str) {
+    WARNINGS.with(|w| w.borrow_mut().push(KeyError::new(key, message)));
+}
+
+/// The warnings recorded on this thread since the last call.
+pub fn take_warnings() -> Vec<KeyError> {
+    WARNINGS.with(|w| std::mem::take(&mut *w.borrow_mut()))
 }
 
 /// Documentation of one table.
@@ -166,7 +183,7 @@ macro_rules! params {
     (
         $(#[doc = $sdoc:literal])*
         pub struct $name:ident / $raw:ident ($table:literal) {
-            $( $(#[doc = $fdoc:literal])* $field:ident : $ty:ty [$unit:literal] $( = $default:expr )? $( , check $check:expr )? ; )*
+            $( $(#[doc = $fdoc:literal])* $field:ident : $ty:ty [$unit:literal] $( = $default:expr )? $( , check $check:expr )? $( , typical $typical:expr )? ; )*
         }
     ) => {
         /// Raw study-file table (every key optional at parse time).
@@ -200,6 +217,9 @@ macro_rules! params {
                     let v: Option<$ty> = self.$field.clone().or_else(|| $crate::params!(@default $ty $(, $default)?));
                     let v = v.ok_or_else(|| $crate::study::params::KeyError::value(key.clone(), format!("missing value ({})", $unit)))?;
                     $( v.check($check).map_err(|m| $crate::study::params::KeyError::value(key.clone(), m))?; )?
+                    $( if let Err(m) = v.check($typical) {
+                        $crate::study::params::warn(&key, &m.replace("not allowed; allowed", "outside the typical range"));
+                    } )?
                     v
                 }, )* })
             }
@@ -216,6 +236,7 @@ macro_rules! params {
                     doc: concat!($($fdoc),*),
                     default: $crate::params!(@defstr $($default)?),
                     check: $crate::params!(@check $($check)?),
+                    typical: $crate::params!(@check $($typical)?),
                 } ),* ],
             };
         }
@@ -263,7 +284,7 @@ pub fn reference_markdown(tables: &[TableDoc]) -> String {
     let mut s = String::new();
     for t in tables {
         s.push_str(&format!("### `[{}]`\n\n{}\n\n", t.table, t.doc.trim()));
-        s.push_str("| key | unit | default | allowed | meaning |\n| --- | --- | --- | --- | --- |\n");
+        s.push_str("| key | unit | default | allowed | typical | meaning |\n| --- | --- | --- | --- | --- | --- |\n");
         for p in t.params {
             let def = match p.default {
                 None => "required".to_string(),
@@ -271,12 +292,14 @@ pub fn reference_markdown(tables: &[TableDoc]) -> String {
                 Some(d) => format!("`{}`", pretty_default(d)),
             };
             let chk = p.check.map(|c| c.to_string()).unwrap_or_default();
+            let typ = p.typical.map(|c| c.to_string()).unwrap_or_default();
             s.push_str(&format!(
-                "| `{}` | {} | {} | {} | {} |\n",
+                "| `{}` | {} | {} | {} | {} | {} |\n",
                 p.key,
                 p.unit,
                 def,
                 chk,
+                typ,
                 p.doc.trim().replace('\n', " ")
             ));
         }
@@ -317,6 +340,6 @@ mod tests {
         assert_eq!(super::pretty_default("IntegratorKind::DormandPrince"), "\"dormand-prince\"");
         assert_eq!(super::pretty_default("1u64"), "1");
         assert_eq!(super::pretty_default("\"\""), "\"\"");
-        assert!(super::reference_markdown(&[Demo::DOC]).contains("| `length_m` | m | required | > 0 | Needed. |"));
+        assert!(super::reference_markdown(&[Demo::DOC]).contains("| `length_m` | m | required | > 0 |  | Needed. |"));
     }
 }

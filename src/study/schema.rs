@@ -140,7 +140,7 @@ params! {
     /// Time span, integration and output settings.
     pub struct Simulation / RawSimulation ("simulation") {
         /// Simulated time.
-        duration_s: f64 ["s"], check Positive;
+        duration_s: f64 ["s"], check AboveUpTo(0.0, 1e7);
         /// `dormand-prince` (adaptive, the default) or `rk4` (fixed step).
         integrator: IntegratorKind ["-"] = IntegratorKind::DormandPrince;
         /// Fixed RK4 integration step.
@@ -170,30 +170,31 @@ params! {
     pub struct Sea / RawSea ("sea") {
         /// `jonswap`, `pierson-moskowitz`, `regular`, `mru-file` or `calm`.
         kind: SeaKind ["-"];
-        /// Significant wave height H_s (spectral kinds).
-        hs_m: Option<f64> ["m"] = None, check Positive;
-        /// Peak period T_p (spectral kinds).
-        tp_s: Option<f64> ["s"] = None, check Positive;
+        /// Significant wave height H_s (spectral kinds). Typical: the North Atlantic scatter
+        /// diagram of DNV-RP-C205 (table C-2) ends at H_s 17 m.
+        hs_m: Option<f64> ["m"] = None, check AboveUpTo(0.0, 30.0), typical AboveUpTo(0.0, 17.0);
+        /// Peak period T_p (spectral kinds). Typical: wind seas and swell, 3–25 s (DNV-RP-C205).
+        tp_s: Option<f64> ["s"] = None, check Range(1.0, 40.0), typical Range(3.0, 25.0);
         /// JONSWAP peak enhancement γ.
         gamma: f64 ["-"] = 3.3, check Range(1.0, 10.0);
         /// Number of harmonic components (figure 2 uses 38).
         components: u64 ["-"] = 38u64, check Range(1.0, 10000.0);
         /// Lower edge of the frequency band (default 0.4 ω_p).
-        omega_min_rad_s: Option<f64> ["rad/s"] = None, check Positive;
+        omega_min_rad_s: Option<f64> ["rad/s"] = None, check AboveUpTo(0.0, 100.0);
         /// Upper edge of the frequency band (default 4 ω_p).
-        omega_max_rad_s: Option<f64> ["rad/s"] = None, check Positive;
+        omega_max_rad_s: Option<f64> ["rad/s"] = None, check AboveUpTo(0.0, 100.0);
         /// Significant roll amplitude (twice the standard deviation); 0 for none.
         roll_significant_amplitude_deg: f64 ["deg"] = 0.0, check Range(0.0, 30.0);
         /// Peak period of the roll spectrum (default: the wave T_p).
-        roll_tp_s: Option<f64> ["s"] = None, check Positive;
+        roll_tp_s: Option<f64> ["s"] = None, check Range(1.0, 60.0);
         /// Significant pitch amplitude; 0 for none.
         pitch_significant_amplitude_deg: f64 ["deg"] = 0.0, check Range(0.0, 30.0);
         /// Peak period of the pitch spectrum (default: the wave T_p).
-        pitch_tp_s: Option<f64> ["s"] = None, check Positive;
+        pitch_tp_s: Option<f64> ["s"] = None, check Range(1.0, 60.0);
         /// Amplitude of a `regular` wave.
-        amplitude_m: Option<f64> ["m"] = None, check Positive;
+        amplitude_m: Option<f64> ["m"] = None, check AboveUpTo(0.0, 20.0);
         /// Period of a `regular` wave.
-        period_s: Option<f64> ["s"] = None, check Positive;
+        period_s: Option<f64> ["s"] = None, check Range(1.0, 40.0);
         /// MRU record for `mru-file`, relative to the study file (columns in the README).
         file: Option<String> ["path"] = None;
         /// Sea-water density.
@@ -205,11 +206,11 @@ params! {
     /// Rigid knuckle-boom crane, Denavit–Hartenberg parameters of table 1. The MRU is at its base.
     pub struct CraneSpec / RawCrane ("crane") {
         /// d₁: pedestal height.
-        pedestal_height_m: f64 ["m"] = 3.0, check NonNegative;
+        pedestal_height_m: f64 ["m"] = 3.0, check Range(0.0, 100.0);
         /// a₂: boom length.
-        boom_length_m: f64 ["m"] = 15.0, check NonNegative;
+        boom_length_m: f64 ["m"] = 15.0, check Range(0.0, 200.0);
         /// a₃: jib length.
-        jib_length_m: f64 ["m"] = 12.0, check NonNegative;
+        jib_length_m: f64 ["m"] = 12.0, check Range(0.0, 200.0);
         /// q₁: slew angle from the vessel's x axis (90: over the side).
         slew_deg: f64 ["deg"] = 90.0, check Range(-360.0, 360.0);
         /// q₂: boom angle above horizontal.
@@ -223,11 +224,11 @@ params! {
     /// Hoisting cable (section 2.1).
     pub struct CableSpec / RawCable ("cable") {
         /// Nominal diameter d_c.
-        diameter_mm: f64 ["mm"], check Positive;
+        diameter_mm: f64 ["mm"], check AboveUpTo(0.0, 500.0);
         /// Axial stiffness E·A_c.
-        axial_stiffness_mn: f64 ["MN"], check Positive;
+        axial_stiffness_mn: f64 ["MN"], check AboveUpTo(0.0, 1e5);
         /// Mass per metre ρ·A_c.
-        linear_mass_kg_per_m: f64 ["kg/m"], check Positive;
+        linear_mass_kg_per_m: f64 ["kg/m"], check AboveUpTo(0.0, 1000.0);
         /// Density of the cable material (buoyancy).
         material_density_kg_m3: f64 ["kg/m³"] = 7850.0, check Range(1000.0, 20000.0);
         /// Damping ratio ζ of (2.2).
@@ -240,16 +241,17 @@ params! {
 params! {
     /// Load at the end of the cable (section 2.2).
     pub struct LoadSpec / RawLoad ("case.load") {
-        /// Dry mass M_l.
-        mass_t: f64 ["t"], check Positive;
+        /// Dry mass M_l. Allowed: up to the largest crane vessels' 20 000 t; typical: compensated
+        /// subsea lifts, up to 1000 t.
+        mass_t: f64 ["t"], check AboveUpTo(0.0, 20000.0), typical AboveUpTo(0.0, 1000.0);
         /// Mean density of the load (sets its displaced volume and buoyancy).
         density_kg_m3: f64 ["kg/m³"] = 7850.0, check Range(1030.0, 20000.0);
         /// Hydrodynamic added mass m_a (2.7).
-        added_mass_t: f64 ["t"] = 0.0, check NonNegative;
+        added_mass_t: f64 ["t"] = 0.0, check Range(0.0, 20000.0);
         /// Drag coefficient C_d (2.8).
-        drag_coefficient: f64 ["-"] = 1.0, check NonNegative;
+        drag_coefficient: f64 ["-"] = 1.0, check Range(0.0, 10.0);
         /// Projected area A_f (2.8).
-        projected_area_m2: f64 ["m²"] = 4.0, check NonNegative;
+        projected_area_m2: f64 ["m²"] = 4.0, check Range(0.0, 2000.0);
     }
 }
 
@@ -258,26 +260,29 @@ params! {
     pub struct CaseSpec / RawCaseHead ("case") {
         /// Name used for output folders.
         name: String ["-"];
-        /// Operating depth: unstretched cable length below the crane tip L_c.
-        depth_m: f64 ["m"], check Positive;
+        /// Operating depth: unstretched cable length below the crane tip L_c (the deepest ocean
+        /// is 10.9 km).
+        depth_m: f64 ["m"], check AboveUpTo(0.0, 12000.0);
         /// Displacement of a variable motor for this case, overriding its schedule.
-        motor_displacement_l_per_rad: Option<f64> ["L/rad"] = None, check Positive;
+        motor_displacement_l_per_rad: Option<f64> ["L/rad"] = None, check AboveUpTo(0.0, 1000.0);
     }
 }
 
 params! {
     /// Constant-pressure supply, tank and relief valves.
     pub struct SupplySpec / RawSupply ("design.supply") {
-        /// Supply pressure p_s (absolute).
-        supply_pressure_bar: f64 ["bar"], check AboveUpTo(1.0, 1000.0);
+        /// Supply pressure p_s (absolute). Typical: up to 420 bar, the rating of standard
+        /// industrial hydraulic components (ISO 4413 systems; 350 bar is the common series).
+        supply_pressure_bar: f64 ["bar"], check AboveUpTo(1.0, 1000.0), typical AboveUpTo(1.0, 420.0);
         /// Tank pressure p_t (absolute).
         tank_pressure_bar: f64 ["bar"] = 1.0, check Range(0.0, 50.0);
         /// Overall pump efficiency η in p_s q_P/η.
         pump_efficiency: f64 ["-"] = 0.9, check AboveUpTo(0.0, 1.0);
-        /// Relief-valve cracking pressure on each actuator line (absolute; default 1.15 p_s).
-        relief_pressure_bar: Option<f64> ["bar"] = None, check Positive;
+        /// Relief-valve cracking pressure on each actuator line (absolute; default 1.15 p_s; a
+        /// value far above the supply, such as 10 000 bar, leaves the relief shut).
+        relief_pressure_bar: Option<f64> ["bar"] = None, check AboveUpTo(0.0, 1e4);
         /// Relief flow at 10 % over the cracking pressure.
-        relief_rated_flow_lpm: f64 ["L/min"] = 1000.0, check Positive;
+        relief_rated_flow_lpm: f64 ["L/min"] = 1000.0, check AboveUpTo(0.0, 1e5);
     }
 }
 
@@ -294,12 +299,13 @@ impl SupplySpec {
 params! {
     /// Hydraulic oil.
     pub struct FluidSpec / RawFluid ("design.fluid") {
-        /// Effective bulk modulus β.
-        bulk_modulus_mpa: f64 ["MPa"] = 1400.0, check Positive;
+        /// Effective bulk modulus β. Typical: mineral oil 1.4–2.0 GPa, less with hoses and
+        /// entrained air (Merritt, Hydraulic Control Systems, 1967, §2.4: 0.7–1.4 GPa effective).
+        bulk_modulus_mpa: f64 ["MPa"] = 1400.0, check Range(50.0, 3000.0), typical Range(500.0, 2200.0);
         /// Density ρ.
         density_kg_m3: f64 ["kg/m³"] = 870.0, check Range(500.0, 1500.0);
         /// Below this absolute pressure released air softens the oil (β → 0 at 0 bar).
-        air_release_pressure_bar: f64 ["bar"] = 3.0, check Positive;
+        air_release_pressure_bar: f64 ["bar"] = 3.0, check AboveUpTo(0.0, 50.0);
     }
 }
 
@@ -309,25 +315,26 @@ params! {
     /// (`discharge_coefficient`, `area_gradient_mm`, `spool_stroke_mm`).
     pub struct ValveSpec / RawValve ("design.valve") {
         /// Flow through one metering edge at full opening and the rated pressure drop.
-        rated_flow_lpm: Option<f64> ["L/min"] = None, check Positive;
+        rated_flow_lpm: Option<f64> ["L/min"] = None, check AboveUpTo(0.0, 1e5);
         /// Pressure drop per metering edge at which `rated_flow_lpm` is rated.
-        rated_pressure_drop_bar: Option<f64> ["bar"] = None, check Positive;
+        rated_pressure_drop_bar: Option<f64> ["bar"] = None, check AboveUpTo(0.0, 500.0);
         /// Discharge coefficient C_d (3.2).
         discharge_coefficient: Option<f64> ["-"] = None, check AboveUpTo(0.0, 1.0);
         /// Flow-area gradient b = A_v/x_v (3.9).
-        area_gradient_mm: Option<f64> ["mm"] = None, check Positive;
+        area_gradient_mm: Option<f64> ["mm"] = None, check AboveUpTo(0.0, 1e4);
         /// Spool stroke x_v,max at ±10 V.
-        spool_stroke_mm: Option<f64> ["mm"] = None, check Positive;
+        spool_stroke_mm: Option<f64> ["mm"] = None, check AboveUpTo(0.0, 100.0);
         /// Overlap in percent of the stroke (negative: underlap).
         overlap_percent: f64 ["%"] = 0.0, check Range(-20.0, 20.0);
         /// Laminar leakage of each metering edge (K_c of 3.14 at centre).
-        leakage_lpm_per_bar: f64 ["L/min/bar"] = 0.0, check NonNegative;
-        /// Spool natural frequency (bandwidth).
-        spool_natural_frequency_hz: f64 ["Hz"] = 30.0, check Positive;
+        leakage_lpm_per_bar: f64 ["L/min/bar"] = 0.0, check Range(0.0, 100.0);
+        /// Spool natural frequency (bandwidth). Typical: large proportional valves 5–30 Hz,
+        /// servo valves up to a few hundred Hz (Moog and Bosch Rexroth data sheets).
+        spool_natural_frequency_hz: f64 ["Hz"] = 30.0, check Range(0.1, 2000.0), typical Range(2.0, 500.0);
         /// Spool damping ratio.
-        spool_damping_ratio: f64 ["-"] = 0.8, check Positive;
+        spool_damping_ratio: f64 ["-"] = 0.8, check AboveUpTo(0.0, 10.0);
         /// Pressure drop below which the orifice law is blended to laminar.
-        laminar_transition_bar: f64 ["bar"] = 0.1, check Positive;
+        laminar_transition_bar: f64 ["bar"] = 0.1, check AboveUpTo(0.0, 50.0);
         /// Check valve in the supply line (no back-flow into the pump).
         supply_check_valve: bool ["-"] = true;
     }
@@ -337,33 +344,34 @@ params! {
     /// Asymmetric double-acting cylinder with sheaves (sections 3.1–3.2).
     pub struct CylinderSpec / RawCylinder ("design.cylinder") {
         /// Piston diameter D.
-        bore_mm: f64 ["mm"], check Positive;
+        bore_mm: f64 ["mm"], check AboveUpTo(0.0, 2000.0);
         /// Rod diameter (rod side, chamber 2).
-        rod_mm: f64 ["mm"], check NonNegative;
+        rod_mm: f64 ["mm"], check Range(0.0, 2000.0);
         /// Second rod through chamber 1, for a double-rod cylinder; unset: single rod.
-        second_rod_mm: Option<f64> ["mm"] = None, check NonNegative;
-        /// Stroke.
-        stroke_m: f64 ["m"], check Positive;
+        second_rod_mm: Option<f64> ["mm"] = None, check Range(0.0, 2000.0);
+        /// Stroke (a centimetre to the 30 m of the longest cylinders built).
+        stroke_m: f64 ["m"], check Range(0.01, 30.0);
         /// Dead volume of the piston-side chamber at full retraction, lines included.
-        dead_volume_piston_l: f64 ["L"] = 10.0, check Positive;
+        dead_volume_piston_l: f64 ["L"] = 10.0, check AboveUpTo(0.0, 1e4);
         /// Dead volume of the rod-side chamber at full extension, lines included.
-        dead_volume_rod_l: f64 ["L"] = 10.0, check Positive;
+        dead_volume_rod_l: f64 ["L"] = 10.0, check AboveUpTo(0.0, 1e4);
         /// Internal leakage C_im.
-        internal_leakage_lpm_per_bar: f64 ["L/min/bar"] = 0.0, check NonNegative;
+        internal_leakage_lpm_per_bar: f64 ["L/min/bar"] = 0.0, check Range(0.0, 100.0);
         /// External leakage C_em per chamber.
-        external_leakage_lpm_per_bar: f64 ["L/min/bar"] = 0.0, check NonNegative;
+        external_leakage_lpm_per_bar: f64 ["L/min/bar"] = 0.0, check Range(0.0, 100.0);
         /// Viscous friction B_p.
-        viscous_friction_kn_s_per_m: f64 ["kN·s/m"] = 10.0, check NonNegative;
+        viscous_friction_kn_s_per_m: f64 ["kN·s/m"] = 10.0, check Range(0.0, 1e5);
         /// Coulomb friction.
-        coulomb_friction_kn: f64 ["kN"] = 0.0, check NonNegative;
+        coulomb_friction_kn: f64 ["kN"] = 0.0, check Range(0.0, 1e5);
         /// Mass of piston, rod and sheave block m_t.
-        moving_mass_kg: f64 ["kg"] = 1000.0, check Positive;
-        /// Cable length change per unit piston stroke (2 for the sheave arrangement of figure 6).
-        sheave_ratio: f64 ["-"] = 2.0, check Positive;
+        moving_mass_kg: f64 ["kg"] = 1000.0, check AboveUpTo(0.0, 1e6);
+        /// Cable length change per unit piston stroke (2 for the sheave arrangement of figure 6;
+        /// typical reevings 1–8).
+        sheave_ratio: f64 ["-"] = 2.0, check Range(0.1, 20.0), typical Range(1.0, 8.0);
         /// End-stop contact stiffness.
-        end_stop_stiffness_mn_per_m: f64 ["MN/m"] = 100.0, check Positive;
+        end_stop_stiffness_mn_per_m: f64 ["MN/m"] = 100.0, check AboveUpTo(0.0, 1e6);
         /// End-stop damping ratio (with the moving mass).
-        end_stop_damping_ratio: f64 ["-"] = 0.7, check NonNegative;
+        end_stop_damping_ratio: f64 ["-"] = 0.7, check Range(0.0, 10.0);
     }
 }
 
@@ -371,28 +379,28 @@ params! {
     /// Hydraulic motor on the drum (section 3.4).
     pub struct MotorSpec / RawMotor ("design.motor") {
         /// Displacement D_m.
-        displacement_l_per_rad: f64 ["L/rad"], check Positive;
+        displacement_l_per_rad: f64 ["L/rad"], check AboveUpTo(0.0, 1000.0);
         /// Oil volume on side A (motor half plus lines).
-        volume_a_l: f64 ["L"] = 10.0, check Positive;
+        volume_a_l: f64 ["L"] = 10.0, check AboveUpTo(0.0, 1e4);
         /// Oil volume on side B.
-        volume_b_l: f64 ["L"] = 10.0, check Positive;
+        volume_b_l: f64 ["L"] = 10.0, check AboveUpTo(0.0, 1e4);
         /// Internal (cross-port) leakage.
-        internal_leakage_lpm_per_bar: f64 ["L/min/bar"] = 0.0, check NonNegative;
+        internal_leakage_lpm_per_bar: f64 ["L/min/bar"] = 0.0, check Range(0.0, 100.0);
         /// External (drain) leakage per side.
-        external_leakage_lpm_per_bar: f64 ["L/min/bar"] = 0.0, check NonNegative;
+        external_leakage_lpm_per_bar: f64 ["L/min/bar"] = 0.0, check Range(0.0, 100.0);
         /// Viscous friction B_m.
-        viscous_friction_knm_s_per_rad: f64 ["kN·m·s/rad"] = 0.0, check NonNegative;
+        viscous_friction_knm_s_per_rad: f64 ["kN·m·s/rad"] = 0.0, check Range(0.0, 1e6);
         /// Coulomb friction torque.
-        coulomb_friction_knm: f64 ["kN·m"] = 0.0, check NonNegative;
+        coulomb_friction_knm: f64 ["kN·m"] = 0.0, check Range(0.0, 1e6);
         /// Motor rotors and gearing, referred to the drum shaft.
-        inertia_kg_m2: f64 ["kg·m²"] = 0.0, check NonNegative;
+        inertia_kg_m2: f64 ["kg·m²"] = 0.0, check Range(0.0, 1e8);
         /// Variable displacement (section 7.3): per load case D_m = T_static/(f·(p_s − p_t)),
         /// limited to [min_displacement_l_per_rad, displacement_l_per_rad].
         variable_displacement: bool ["-"] = false;
         /// f: static load pressure aimed at, as a fraction of p_s − p_t.
         target_load_pressure_fraction: f64 ["-"] = 0.85, check AboveUpTo(0.0, 1.0);
         /// Smallest displacement of a variable motor (default: a quarter of the largest).
-        min_displacement_l_per_rad: Option<f64> ["L/rad"] = None, check Positive;
+        min_displacement_l_per_rad: Option<f64> ["L/rad"] = None, check AboveUpTo(0.0, 1000.0);
     }
 }
 
@@ -404,31 +412,31 @@ params! {
         /// printed: it reads high, +4.99 % at 350 bar and 250 K against Span et al. 2000) or `ideal`.
         gas_model: GasModelKind ["-"] = GasModelKind::BenderRefit;
         /// Gas volume at mid-stroke V_N2 (the report's example: 5 × the swept volume).
-        gas_volume_l: f64 ["L"], check Positive;
+        gas_volume_l: f64 ["L"], check AboveUpTo(0.0, 1e6);
         /// Gas pressure at mid-stroke (absolute); unset: the pressure at which the passive
         /// cylinder carries the static load of each case.
-        gas_pressure_mid_bar: Option<f64> ["bar"] = None, check Positive;
+        gas_pressure_mid_bar: Option<f64> ["bar"] = None, check AboveUpTo(0.0, 1000.0);
         /// Ambient and initial gas temperature T_a.
         ambient_temperature_k: f64 ["K"] = 293.15, check Range(200.0, 400.0);
         /// `time-constant`, `adiabatic` or `isothermal`.
         thermal: Thermal ["-"] = Thermal::TimeConstant;
         /// τ = m c_v/(hA) at the initial state (4.22).
-        thermal_time_constant_s: f64 ["s"] = 60.0, check Positive;
+        thermal_time_constant_s: f64 ["s"] = 60.0, check AboveUpTo(0.0, 1e5);
         /// Passive cylinder piston diameter.
-        passive_bore_mm: f64 ["mm"], check Positive;
+        passive_bore_mm: f64 ["mm"], check AboveUpTo(0.0, 2000.0);
         /// Oil volume of the passive chamber at full retraction, line included.
-        passive_dead_volume_l: f64 ["L"] = 10.0, check Positive;
+        passive_dead_volume_l: f64 ["L"] = 10.0, check AboveUpTo(0.0, 1e4);
         /// Passive piston and rod mass.
-        passive_moving_mass_kg: f64 ["kg"] = 500.0, check NonNegative;
+        passive_moving_mass_kg: f64 ["kg"] = 500.0, check Range(0.0, 1e6);
         /// Line loss between accumulator and passive cylinder at `line_rated_flow_lpm` (half
         /// laminar, half turbulent there).
-        line_pressure_drop_bar: f64 ["bar"] = 2.0, check Positive;
+        line_pressure_drop_bar: f64 ["bar"] = 2.0, check AboveUpTo(0.0, 500.0);
         /// Flow at which `line_pressure_drop_bar` is given.
-        line_rated_flow_lpm: f64 ["L/min"] = 1000.0, check Positive;
+        line_rated_flow_lpm: f64 ["L/min"] = 1000.0, check AboveUpTo(0.0, 1e5);
         /// Length of the line (its oil inertance ρ l/A).
-        line_length_m: f64 ["m"] = 10.0, check Positive;
+        line_length_m: f64 ["m"] = 10.0, check AboveUpTo(0.0, 1000.0);
         /// Inner diameter of the line.
-        line_diameter_mm: f64 ["mm"] = 50.0, check Positive;
+        line_diameter_mm: f64 ["mm"] = 50.0, check AboveUpTo(0.0, 1000.0);
     }
 }
 
@@ -436,13 +444,13 @@ params! {
     /// Winch drum (section 2.3).
     pub struct DrumSpec / RawDrum ("design.drum") {
         /// Core (empty) diameter d_D.
-        core_diameter_m: f64 ["m"], check Positive;
+        core_diameter_m: f64 ["m"], check AboveUpTo(0.0, 20.0);
         /// Width between flanges w_D.
-        width_m: f64 ["m"], check Positive;
+        width_m: f64 ["m"], check AboveUpTo(0.0, 20.0);
         /// Inertia of the empty drum J_d0.
-        empty_inertia_kg_m2: f64 ["kg·m²"], check Positive;
+        empty_inertia_kg_m2: f64 ["kg·m²"], check AboveUpTo(0.0, 1e9);
         /// Cable spooled on the drum with nothing paid out.
-        cable_capacity_m: f64 ["m"], check Positive;
+        cable_capacity_m: f64 ["m"], check AboveUpTo(0.0, 20000.0);
         /// Largest number of layers the flanges allow.
         max_layers: u64 ["-"] = 12u64, check Range(1.0, 100.0);
     }
@@ -452,17 +460,17 @@ params! {
     /// Controller (chapter 5): PD on the crane-tip error, feedforward, tension feedback.
     pub struct ControllerSpec / RawController ("design.controller") {
         /// Proportional gain on the crane-tip position error (5.1).
-        kp_v_per_m: f64 ["V/m"], check NonNegative;
+        kp_v_per_m: f64 ["V/m"], check Range(0.0, 1e6);
         /// Derivative gain on the crane-tip error rate (5.1).
-        kd_v_s_per_m: f64 ["V·s/m"] = 0.0, check NonNegative;
+        kd_v_s_per_m: f64 ["V·s/m"] = 0.0, check Range(0.0, 1e5);
         /// Velocity feedforward from the MRU through the inverse valve model (5.5–5.7).
         feedforward: bool ["-"] = false;
         /// Cable-tension feedback (5.8–5.9).
         tension_feedback: bool ["-"] = false;
         /// Multiplier on the actuator acceleration of (5.9).
-        tension_gain: f64 ["-"] = 1.0, check NonNegative;
+        tension_gain: f64 ["-"] = 1.0, check Range(0.0, 100.0);
         /// Leak time constant of the tension loop's velocity integrator.
-        tension_leak_time_s: f64 ["s"] = 20.0, check Positive;
+        tension_leak_time_s: f64 ["s"] = 20.0, check AboveUpTo(0.0, 1e5);
         /// Feed the actuator's static leakage flow forward with the velocity demand (needs
         /// `feedforward` or `tension_feedback`).
         leakage_compensation: bool ["-"] = true;
@@ -493,7 +501,7 @@ params! {
         /// `cylinder` or `motor`.
         kind: RigKind ["-"];
         /// Simulated time (overrides `[simulation]`).
-        duration_s: Option<f64> ["s"] = None, check Positive;
+        duration_s: Option<f64> ["s"] = None, check AboveUpTo(0.0, 1e7);
         /// Initial chamber pressures [p1, p2] (absolute; default: valve centred holding the load).
         initial_pressure_bar: Option<Vec<f64>> ["bar"] = None;
     }
@@ -504,19 +512,19 @@ params! {
     /// rotational keys with a motor.
     pub struct RigLoadSpec / RawRigLoad ("rig.load") {
         /// Mass added to the cylinder's moving mass.
-        mass_kg: f64 ["kg"] = 0.0, check NonNegative;
+        mass_kg: f64 ["kg"] = 0.0, check Range(0.0, 1e7);
         /// Viscous damping on a cylinder.
-        damping_n_s_per_m: f64 ["N·s/m"] = 0.0, check NonNegative;
+        damping_n_s_per_m: f64 ["N·s/m"] = 0.0, check Range(0.0, 1e10);
         /// Spring to the start position, cylinder.
-        stiffness_n_per_m: f64 ["N/m"] = 0.0, check NonNegative;
+        stiffness_n_per_m: f64 ["N/m"] = 0.0, check Range(0.0, 1e12);
         /// Constant force opposing extension, F_L of (3.12).
         force_n: f64 ["N"] = 0.0;
         /// Inertia added to the motor's.
-        inertia_kg_m2: f64 ["kg·m²"] = 0.0, check NonNegative;
+        inertia_kg_m2: f64 ["kg·m²"] = 0.0, check Range(0.0, 1e8);
         /// Viscous damping on a motor.
-        damping_n_m_s_per_rad: f64 ["N·m·s/rad"] = 0.0, check NonNegative;
+        damping_n_m_s_per_rad: f64 ["N·m·s/rad"] = 0.0, check Range(0.0, 1e10);
         /// Torsion spring to the start angle, motor.
-        stiffness_n_m_per_rad: f64 ["N·m/rad"] = 0.0, check NonNegative;
+        stiffness_n_m_per_rad: f64 ["N·m/rad"] = 0.0, check Range(0.0, 1e12);
         /// Constant torque opposing positive rotation, T_L of (3.26).
         torque_n_m: f64 ["N·m"] = 0.0;
     }
@@ -529,9 +537,9 @@ params! {
         /// `open-loop`, `position` or `speed`.
         mode: RigMode ["-"];
         /// Loop gain (V per m or rad; V per m/s or rad/s).
-        kp: f64 ["V/unit"] = 0.0, check NonNegative;
+        kp: f64 ["V/unit"] = 0.0, check Range(0.0, 1e9);
         /// Derivative gain of the position loop.
-        kd: f64 ["V·s/unit"] = 0.0, check NonNegative;
+        kd: f64 ["V·s/unit"] = 0.0, check Range(0.0, 1e9);
         /// `constant`, `step`, `sine` or `chirp`.
         signal: SignalKind ["-"];
         /// Constant value, value before a step, or offset of a sine/chirp.
@@ -539,15 +547,15 @@ params! {
         /// Value after a step.
         final_value: f64 ["V or unit"] = 0.0;
         /// Time of a step; start of a sine.
-        start_s: f64 ["s"] = 0.0, check NonNegative;
+        start_s: f64 ["s"] = 0.0, check Range(0.0, 1e7);
         /// Amplitude of a sine or chirp.
         amplitude: f64 ["V or unit"] = 0.0;
         /// Sine frequency; chirp start frequency.
-        frequency_hz: f64 ["Hz"] = 1.0, check Positive;
+        frequency_hz: f64 ["Hz"] = 1.0, check AboveUpTo(0.0, 1e4);
         /// Chirp end frequency.
-        end_frequency_hz: f64 ["Hz"] = 10.0, check Positive;
+        end_frequency_hz: f64 ["Hz"] = 10.0, check AboveUpTo(0.0, 1e4);
         /// Chirp sweep time.
-        sweep_s: f64 ["s"] = 10.0, check Positive;
+        sweep_s: f64 ["s"] = 10.0, check AboveUpTo(0.0, 1e7);
     }
 }
 
