@@ -97,7 +97,7 @@ fn an_interrupted_optimisation_exits_130_and_keeps_its_checkpoint() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(code(&o), 130, "{err}");
     assert!(err.contains("--resume"), "{err}");
-    assert_eq!(std::fs::read_to_string(out.join("checkpoint.jsonl")).unwrap().lines().count(), 5);
+    assert_eq!(std::fs::read_to_string(out.join("checkpoint.jsonl")).unwrap().lines().count(), 6);
     // a real Ctrl-C (SIGINT) on a long optimisation: it stops between evaluations
     let out2 = dir.path().join("o2");
     let child = Command::new(env!("CARGO_BIN_EXE_heavecomp"))

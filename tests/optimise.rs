@@ -33,8 +33,12 @@ fn same_bytes_with_one_and_two_threads_and_after_an_interruption() {
     assert!(!o.status.success());
     assert!(String::from_utf8_lossy(&o.stdout).contains("--resume"), "{}", String::from_utf8_lossy(&o.stdout));
     let journal = std::fs::read_to_string(Path::new(&cut).join("checkpoint.jsonl")).unwrap();
-    assert_eq!(journal.lines().count(), 20);
+    assert_eq!(journal.lines().count(), 21, "the fingerprint and 20 evaluations");
     assert!(!Path::new(&cut).join("best.toml").exists());
+    // an interrupted run writes its table under its own name: evaluations.csv is always whole
+    assert!(!Path::new(&cut).join("evaluations.csv").exists());
+    let so_far = std::fs::read_to_string(Path::new(&cut).join("evaluations-so-far.csv")).unwrap();
+    assert!(so_far.lines().count() > 10, "{}", so_far.lines().count());
     let o = run_cli(&["optimise", q, "--out", &cut, "--threads", "1", "--resume"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert!(String::from_utf8_lossy(&o.stderr).contains("new"), "{}", String::from_utf8_lossy(&o.stderr));
@@ -44,6 +48,7 @@ fn same_bytes_with_one_and_two_threads_and_after_an_interruption() {
         assert_eq!(a, std::fs::read(Path::new(&cut).join(f)).unwrap(), "{f}: interrupted and resumed");
     }
     assert!(!Path::new(&cut).join("checkpoint.jsonl").exists(), "checkpoint left after completion");
+    assert!(!Path::new(&cut).join("evaluations-so-far.csv").exists());
     // the search improved on the start: less energy at no more load error
     let s: serde_json::Value =
         serde_json::from_slice(&std::fs::read(Path::new(&one).join("optimise.json")).unwrap()).unwrap();
@@ -217,4 +222,37 @@ max = 250.0
     let o = optimise::run(&ev, &RunOptions::default()).unwrap();
     assert_eq!(o.rows.len(), 1);
     assert_eq!(o.rows[0].phase, "start");
+}
+
+/// A checkpoint written for another study is refused with what changed, never mixed in.
+#[test]
+fn a_checkpoint_of_another_study_is_refused_naming_what_changed() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(studies().join("optimise_quick.toml")).unwrap();
+    let study = dir.path().join("q.toml");
+    let out = dir.path().join("out");
+    let (s, o) = (study.to_str().unwrap(), out.to_str().unwrap());
+    std::fs::write(&study, &text).unwrap();
+    let first = run_cli(&["optimise", s, "--out", o, "--stop-after", "3"]);
+    assert_eq!(first.status.code(), Some(130));
+    for (from, to, changed) in [
+        ("seeds = [11, 12]", "seeds = [11, 13]", "optimise.seeds"),
+        ("min = 260.0", "min = 265.0", "variable.0.min"),
+        ("kp_v_per_m = 12.0", "kp_v_per_m = 12.5", "design.cylinder.controller.kp_v_per_m"),
+    ] {
+        std::fs::write(&study, text.edit(from, to)).unwrap();
+        let r = run_cli(&["optimise", s, "--out", o, "--resume"]);
+        let err = String::from_utf8_lossy(&r.stderr);
+        assert_eq!(r.status.code(), Some(2), "{err}");
+        assert!(err.contains("different optimisation") && err.contains(changed), "`{changed}` not in: {err}");
+        assert!(!out.join("best.toml").exists());
+    }
+    // the same study resumes; a name or description change is not a change of the evaluations
+    std::fs::write(&study, text.edit("name = \"Quick optimisation check\"", "name = \"renamed\"")).unwrap();
+    let r = run_cli(&["optimise", s, "--out", o, "--resume"]);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    // and without --resume an old checkpoint is started afresh
+    let r = run_cli(&["optimise", s, "--out", o, "--stop-after", "2"]);
+    assert_eq!(r.status.code(), Some(130));
+    assert_eq!(std::fs::read_to_string(out.join("checkpoint.jsonl")).unwrap().lines().count(), 3);
 }

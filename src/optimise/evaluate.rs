@@ -81,6 +81,8 @@ pub struct Evaluator {
     pub duration_s: f64,
     /// Crane-tip tables per scenario, shared when no variable moves the sea.
     tips: Option<Vec<Arc<TipTable>>>,
+    /// What determines the evaluations (the checkpoint's first line).
+    pub fingerprint: serde_json::Value,
 }
 
 impl Evaluator {
@@ -104,8 +106,19 @@ impl Evaluator {
             }
         }
         let duration_s = spec.duration_s.unwrap_or(base.simulation.duration_s);
-        let mut ev =
-            Evaluator { path, doc, design, variables, cases, weights, scenarios, spec, duration_s, tips: None };
+        let mut ev = Evaluator {
+            path,
+            doc,
+            design,
+            variables,
+            cases,
+            weights,
+            scenarios,
+            spec,
+            duration_s,
+            tips: None,
+            fingerprint: serde_json::Value::Null,
+        };
         if !ev.variables.iter().any(|v| v.moves_the_sea()) {
             let tips = ev.scenarios.iter().map(|s| build::tip_table(&ev.scenario_study(base, s), duration_s)).collect();
             ev.tips = Some(tips);

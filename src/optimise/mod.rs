@@ -123,7 +123,8 @@ pub fn prepare(study: &Study) -> crate::Result<Evaluator> {
         sim.insert("duration_s".into(), toml::Value::Float(d));
     }
     let cw = cases.into_iter().zip(weights).collect();
-    let ev = Evaluator::new(study.path.clone(), doc, spec.design.clone(), vars, cw, spec, study);
+    let mut ev = Evaluator::new(study.path.clone(), doc, spec.design.clone(), vars, cw, spec, study);
+    ev.fingerprint = fingerprint(study);
     // every key must be set, and both corners of the box must be valid studies
     for (i, v) in ev.variables.iter().enumerate() {
         if v.get(&ev.doc, &ev.design).is_none() {
@@ -158,6 +159,20 @@ pub fn prepare(study: &Study) -> crate::Result<Evaluator> {
     Ok(ev)
 }
 
+/// What determines an optimisation's evaluations: the program's version and the study as
+/// merged, without what does not reach a candidate (its name, description and task list, the
+/// report's references, rigs and the frequency sweep).
+fn fingerprint(study: &Study) -> serde_json::Value {
+    let mut doc = study.document.clone();
+    for k in ["study", "reference", "rig", "bode"] {
+        doc.remove(k);
+    }
+    serde_json::json!({
+        "heavecomp": env!("CARGO_PKG_VERSION"),
+        "study": serde_json::to_value(&doc).expect("a TOML table is JSON"),
+    })
+}
+
 /// The start point: the design's own values, snapped.
 pub fn start_point(ev: &Evaluator) -> Vec<f64> {
     ev.variables.iter().map(|v| v.snap(v.get(&ev.doc, &ev.design).expect("checked in prepare"))).collect()
@@ -168,23 +183,28 @@ pub fn run(ev: &Evaluator, opts: &RunOptions) -> crate::Result<Outcome> {
     let io = |p: &Path, e: std::io::Error| crate::Error::Failed(format!("{}: {e}", p.display()));
     let spec = &ev.spec;
     let mut preload: Vec<Evaluation> = Vec::new();
+    let mut fresh_journal = true;
     if let Some(cp) = &opts.checkpoint {
         if opts.resume && cp.exists() {
             let text = std::fs::read_to_string(cp).map_err(|e| io(cp, e))?;
-            for (n, line) in text.lines().enumerate() {
+            let mut lines = text.lines();
+            check_fingerprint(cp, lines.next(), &ev.fingerprint)?;
+            let n_lines = text.lines().count();
+            for (n, line) in lines.enumerate() {
                 // a line cut short by the interruption is dropped
                 match serde_json::from_str::<Evaluation>(line) {
                     Ok(e) if e.x.len() == ev.variables.len() => preload.push(e),
-                    _ if n + 1 == text.lines().count() => {}
+                    _ if n + 2 == n_lines => {}
                     _ => {
                         return Err(crate::Error::Failed(format!(
                             "{}: line {}: not an evaluation of this study",
                             cp.display(),
-                            n + 1
+                            n + 2
                         )));
                     }
                 }
             }
+            fresh_journal = false;
         } else if cp.exists() {
             std::fs::remove_file(cp).map_err(|e| io(cp, e))?;
         }
@@ -194,7 +214,13 @@ pub fn run(ev: &Evaluator, opts: &RunOptions) -> crate::Result<Outcome> {
             if let Some(dir) = cp.parent() {
                 std::fs::create_dir_all(dir).map_err(|e| io(dir, e))?;
             }
-            Some(std::fs::OpenOptions::new().create(true).append(true).open(cp).map_err(|e| io(cp, e))?)
+            let mut f = std::fs::OpenOptions::new().create(true).append(true).open(cp).map_err(|e| io(cp, e))?;
+            if fresh_journal {
+                use std::io::Write as _;
+                let head = serde_json::json!({ "checkpoint": ev.fingerprint });
+                writeln!(f, "{head}").map_err(|e| io(cp, e))?;
+            }
+            Some(f)
         }
         None => None,
     };
@@ -314,4 +340,56 @@ pub fn pareto(rows: &[Row]) -> Vec<usize> {
 /// Whether `path` looks like a checkpoint of this optimiser.
 pub fn checkpoint_path(out: &Path) -> std::path::PathBuf {
     out.join("checkpoint.jsonl")
+}
+
+/// Refuses a checkpoint whose first line is not the fingerprint `want` of this optimisation,
+/// naming what differs.
+fn check_fingerprint(cp: &Path, head: Option<&str>, want: &serde_json::Value) -> crate::Result<()> {
+    let got = head.and_then(|h| serde_json::from_str::<serde_json::Value>(h).ok()).and_then(|v| v.get("checkpoint").cloned());
+    let Some(got) = got else {
+        return Err(crate::Error::Invalid(format!(
+            "{}: not a checkpoint of this version of heavecomp (no fingerprint on its first line); run without --resume to start afresh",
+            cp.display()
+        )));
+    };
+    if &got == want {
+        return Ok(());
+    }
+    let mut diffs = Vec::new();
+    differences(&got, want, "", &mut diffs);
+    let shown: Vec<String> = diffs.iter().take(8).map(|d| format!("`{d}`")).collect();
+    Err(crate::Error::Invalid(format!(
+        "{}: the checkpoint was written for a different optimisation ({}{} changed); its evaluations do not hold for this one: run without --resume to start afresh",
+        cp.display(),
+        shown.join(", "),
+        if diffs.len() > 8 { format!(" and {} more", diffs.len() - 8) } else { String::new() }
+    )))
+}
+
+/// Key paths where `a` and `b` differ.
+fn differences(a: &serde_json::Value, b: &serde_json::Value, path: &str, out: &mut Vec<String>) {
+    use serde_json::Value;
+    let join = |k: &str| if path.is_empty() { k.to_string() } else { format!("{path}.{k}") };
+    match (a, b) {
+        (Value::Object(x), Value::Object(y)) => {
+            let mut keys: Vec<&String> = x.keys().chain(y.keys()).collect();
+            keys.sort();
+            keys.dedup();
+            for k in keys {
+                match (x.get(k), y.get(k)) {
+                    (Some(u), Some(v)) => differences(u, v, &join(k), out),
+                    _ => out.push(join(k)),
+                }
+            }
+        }
+        (Value::Array(x), Value::Array(y)) if x.len() == y.len() => {
+            for (i, (u, v)) in x.iter().zip(y).enumerate() {
+                // name array entries by their `name` where they have one
+                let label = u.get("name").and_then(|n| n.as_str()).map_or(i.to_string(), |n| n.to_string());
+                differences(u, v, &join(&label), out);
+            }
+        }
+        _ if a != b => out.push(if path.is_empty() { "the study".into() } else { path.to_string() }),
+        _ => {}
+    }
 }

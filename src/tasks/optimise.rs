@@ -71,16 +71,24 @@ fn row_json(o: &Outcome, i: usize) -> serde_json::Value {
 /// Writes the outputs of `o` into `out`. Returns the lines to print.
 pub fn write(out: &Path, study: &Study, o: &Outcome) -> crate::Result<Vec<String>> {
     let all: Vec<usize> = (0..o.rows.len()).collect();
-    write_atomic(&out.join("evaluations.csv"), &table(o, &all))?;
-    let mut lines = vec![format!("evaluations: {}", out.join("evaluations.csv").display())];
+    // an interrupted run's table goes under its own name: evaluations.csv is always complete
+    let so_far = out.join("evaluations-so-far.csv");
     if o.interrupted {
-        lines.push(format!(
-            "interrupted after {} evaluations; run again with --resume to go on from {}",
-            o.rows.len(),
-            optimise::checkpoint_path(out).display()
-        ));
-        return Ok(lines);
+        write_atomic(&so_far, &table(o, &all))?;
+        return Ok(vec![
+            format!("evaluations so far: {}", so_far.display()),
+            format!(
+                "interrupted after {} evaluations; run again with --resume to go on from {}",
+                o.rows.len(),
+                optimise::checkpoint_path(out).display()
+            ),
+        ]);
     }
+    write_atomic(&out.join("evaluations.csv"), &table(o, &all))?;
+    if so_far.exists() {
+        std::fs::remove_file(&so_far).map_err(|e| crate::Error::Failed(format!("{}: {e}", so_far.display())))?;
+    }
+    let mut lines = vec![format!("evaluations: {}", out.join("evaluations.csv").display())];
     write_atomic(&out.join("pareto.csv"), &table(o, &o.pareto))?;
     let mut w = csv::Writer::from_writer(Vec::new());
     w.write_record(["level", "phase", "iteration", "evaluations", "best_cost"]).expect("in-memory");
