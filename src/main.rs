@@ -46,6 +46,9 @@ enum Command {
         /// Go on from the checkpoint of an interrupted optimisation in the output folder.
         #[arg(long)]
         resume: bool,
+        /// Run even when a run would take more steps, memory or output than the limits.
+        #[arg(long)]
+        allow_large: bool,
     },
     /// Simulate design × load case (and rigs): timeseries.csv and summary.json per run, runs.csv.
     Simulate {
@@ -61,6 +64,9 @@ enum Command {
         /// Output folder (default: reports/<study file stem>/).
         #[arg(long, value_name = "DIR")]
         out: Option<PathBuf>,
+        /// Run even when a run would take more steps, memory or output than the limits.
+        #[arg(long)]
+        allow_large: bool,
     },
     /// Static and linear figures of every design × load case, with the closed-loop modes.
     Inspect {
@@ -103,6 +109,9 @@ enum Command {
         /// Stop after this many new evaluations, as Ctrl-C would (for checking resume).
         #[arg(long, value_name = "N")]
         stop_after: Option<usize>,
+        /// Run even when a run would take more steps, memory or output than the limits.
+        #[arg(long)]
+        allow_large: bool,
     },
     /// Run every design on every load case and write a side-by-side comparison: compare.md,
     /// compare.csv (one row per design × case), runs.csv and the bar chart compare.png/svg.
@@ -113,6 +122,9 @@ enum Command {
         /// Output folder (default: reports/<study file stem>/).
         #[arg(long, value_name = "DIR")]
         out: Option<PathBuf>,
+        /// Run even when a run would take more steps, memory or output than the limits.
+        #[arg(long)]
+        allow_large: bool,
     },
     /// Print a wave spectrum as CSV: omega_rad_s,s_m2s_per_rad.
     Spectrum {
@@ -194,6 +206,14 @@ fn load(path: &Path) -> heavecomp::Result<Study> {
     Ok(s)
 }
 
+/// Refuses a study whose runs exceed the work limits (see `study::budget`), unless allowed.
+fn within_limits(s: &Study, allow_large: bool) -> heavecomp::Result<()> {
+    if allow_large {
+        return Ok(());
+    }
+    heavecomp::study::budget::check_study(s, &Default::default()).map_err(Error::Invalid)
+}
+
 /// Ctrl-C sets the returned flag (the optimiser and `run` stop at the next safe point and keep
 /// what is finished); a second Ctrl-C ends the process at once with 130.
 fn stop_flag() -> heavecomp::Result<Arc<AtomicBool>> {
@@ -226,7 +246,7 @@ fn unstable(runs: &[Finished]) -> heavecomp::Result<()> {
 fn real_main() -> heavecomp::Result<()> {
     let cli = Cli::parse();
     match cli.command {
-        Command::Run { studies, out, resume } => {
+        Command::Run { studies, out, resume, allow_large } => {
             if out.is_some() && studies.len() > 1 {
                 return Err(Error::Invalid(
                     "--out takes one study; without it each study writes reports/<stem>/".into(),
@@ -234,6 +254,9 @@ fn real_main() -> heavecomp::Result<()> {
             }
             // every study is checked before any work
             let loaded: Vec<Study> = studies.iter().map(|p| load(p)).collect::<Result<_, _>>()?;
+            for s in &loaded {
+                within_limits(s, allow_large)?;
+            }
             let opts = RunOptions { resume, stop: Some(stop_flag()?), progress: true, ..Default::default() };
             let mut failed = Vec::new();
             for s in &loaded {
@@ -261,8 +284,9 @@ fn real_main() -> heavecomp::Result<()> {
                 }
             }
         }
-        Command::Simulate { study, design, case, out } => {
+        Command::Simulate { study, design, case, out, allow_large } => {
             let s = load(&study)?;
+            within_limits(&s, allow_large)?;
             let out = out.unwrap_or_else(|| default_out(&s.stem));
             let runs = runs::simulate(&s, &runs::Selection { design, case }, true)?;
             simulate::write(&out, &runs)?;
@@ -292,8 +316,9 @@ fn real_main() -> heavecomp::Result<()> {
                 }
             }
         }
-        Command::Optimise { study, out, threads, resume, stop_after } => {
+        Command::Optimise { study, out, threads, resume, stop_after, allow_large } => {
             let s = load(&study)?;
+            within_limits(&s, allow_large)?;
             let out = out.unwrap_or_else(|| default_out(&s.stem));
             let opts =
                 RunOptions { resume, stop_after, stop: Some(stop_flag()?), progress: true, ..Default::default() };
@@ -321,8 +346,9 @@ fn real_main() -> heavecomp::Result<()> {
                 )));
             }
         }
-        Command::Compare { study, out } => {
+        Command::Compare { study, out, allow_large } => {
             let s = load(&study)?;
+            within_limits(&s, allow_large)?;
             let out = out.unwrap_or_else(|| default_out(&s.stem));
             let runs = runs::simulate(&s, &runs::Selection::default(), true)?;
             simulate::write(&out, &runs)?;

@@ -1,9 +1,10 @@
 //! Every design × load case of a study (and every rig), run in parallel: the batch behind
 //! `simulate`, `compare` and `run`.
 
+use crate::crane::tip_table::TipTable;
 use crate::study::Study;
 use crate::study::build::{self, AnyRig, AnySystem};
-use crate::system::{RunResult, run};
+use crate::system::{Plant, RunResult, run_observed};
 use rayon::prelude::*;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
@@ -14,6 +15,8 @@ pub struct Finished {
     pub design: String,
     /// Load case; `None` for a rig.
     pub case: Option<String>,
+    /// The sea of the study's `[scatter]` (its label); `None`: the study's one sea.
+    pub sea: Option<String>,
     pub result: RunResult,
 }
 
@@ -23,6 +26,8 @@ struct Record<'a> {
     design: &'a str,
     #[serde(skip_serializing_if = "Option::is_none")]
     case: Option<&'a str>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    sea: Option<&'a str>,
     #[serde(flatten)]
     summary: &'a crate::system::RunSummary,
 }
@@ -30,7 +35,12 @@ struct Record<'a> {
 impl Finished {
     /// `summary.json` of the run (keys sorted).
     pub fn summary_json(&self) -> serde_json::Value {
-        let r = Record { design: &self.design, case: self.case.as_deref(), summary: &self.result.summary };
+        let r = Record {
+            design: &self.design,
+            case: self.case.as_deref(),
+            sea: self.sea.as_deref(),
+            summary: &self.result.summary,
+        };
         serde_json::to_value(r).expect("a summary of plain values")
     }
 
@@ -41,10 +51,19 @@ impl Finished {
 
     /// Output folder relative to the study output.
     pub fn folder(&self) -> PathBuf {
-        match &self.case {
+        let base = match &self.case {
             Some(c) => Path::new(&self.design).join(c),
             None => PathBuf::from(&self.design),
+        };
+        match &self.sea {
+            Some(s) => base.join(s),
+            None => base,
         }
+    }
+
+    /// `design/case` or `design/case/sea`, for messages.
+    pub fn label(&self) -> String {
+        self.folder().display().to_string()
     }
 }
 
@@ -57,7 +76,7 @@ pub struct Selection {
 
 #[allow(clippy::large_enum_variant)] // a few jobs per study, moved once
 enum Job<'a> {
-    Heave { design: &'a str, case: &'a str, sys: AnySystem },
+    Heave { design: &'a str, case: &'a str, sea: Option<String>, sys: AnySystem },
     Rig { name: &'a str, rig: AnyRig, duration_s: f64 },
 }
 
@@ -87,7 +106,15 @@ pub fn simulate(study: &Study, sel: &Selection, progress: bool) -> crate::Result
     }
     let duration = study.simulation.duration_s;
     let mut jobs = Vec::new();
-    let tip = build::tip_table(study, duration);
+    // one crane-tip table per sea of the scatter (or the study's one sea)
+    let seas: Vec<(Option<String>, TipTable)> = study
+        .seas()
+        .into_iter()
+        .map(|sc| match sc {
+            Some(sc) => (Some(sc.label()), build::tip_table(&study.on_sea(&sc), duration)),
+            None => (None, build::tip_table(study, duration)),
+        })
+        .collect();
     for d in &study.designs {
         if sel.design.as_ref().is_some_and(|n| n != &d.head.name) {
             continue;
@@ -96,8 +123,10 @@ pub fn simulate(study: &Study, sel: &Selection, progress: bool) -> crate::Result
             if sel.case.as_ref().is_some_and(|n| n != &c.spec.name) {
                 continue;
             }
-            let sys = build::system(d, c, tip.clone()).map_err(crate::Error::Failed)?;
-            jobs.push(Job::Heave { design: &d.head.name, case: &c.spec.name, sys });
+            for (sea, tip) in &seas {
+                let sys = build::system(d, c, tip.clone()).map_err(crate::Error::Failed)?;
+                jobs.push(Job::Heave { design: &d.head.name, case: &c.spec.name, sea: sea.clone(), sys });
+            }
         }
     }
     for r in &study.rigs {
@@ -117,35 +146,47 @@ pub fn simulate(study: &Study, sel: &Selection, progress: bool) -> crate::Result
             designs()
         )));
     }
-    let bar = if progress { indicatif::ProgressBar::new(jobs.len() as u64) } else { indicatif::ProgressBar::hidden() };
+    // progress in simulated time over all runs, milliseconds
+    let total_ms: f64 = jobs
+        .iter()
+        .map(|j| match j {
+            Job::Heave { .. } => duration,
+            Job::Rig { duration_s, .. } => *duration_s,
+        })
+        .sum::<f64>()
+        * 1e3;
+    let n_runs = jobs.len();
+    let bar = if progress { indicatif::ProgressBar::new(total_ms as u64) } else { indicatif::ProgressBar::hidden() };
     bar.set_style(
-        indicatif::ProgressStyle::with_template("{spinner} simulating {pos}/{len} runs [{elapsed_precise}] {wide_bar}")
-            .unwrap(),
+        indicatif::ProgressStyle::with_template(&format!(
+            "{{spinner}} simulating {n_runs} runs: {{msg}} [{{elapsed_precise}}, {{eta}} left] {{wide_bar}}"
+        ))
+        .unwrap(),
     );
+    let tick = |dt_s: f64| {
+        bar.inc((dt_s * 1e3) as u64);
+        bar.set_message(format!("{:.0} of {:.0} simulated s", bar.position() as f64 * 1e-3, total_ms * 1e-3));
+    };
     let out: Vec<Finished> = jobs
         .into_par_iter()
-        .map(|job| {
-            let f = match job {
-                Job::Heave { design, case, sys } => {
-                    let s = build::run_settings(study, duration);
-                    let band = sea_band_hz(study);
-                    let result = match &sys {
-                        AnySystem::Translational(p) => run_heave(p, &s, band),
-                        AnySystem::Rotational(p) => run_heave(p, &s, band),
-                    };
-                    Finished { design: design.into(), case: Some(case.into()), result }
-                }
-                Job::Rig { name, rig, duration_s } => {
-                    let s = build::run_settings(study, duration_s);
-                    let result = match &rig {
-                        AnyRig::Cylinder(p) => run(p, &s),
-                        AnyRig::Motor(p) => run(p, &s),
-                    };
-                    Finished { design: name.into(), case: None, result }
-                }
-            };
-            bar.inc(1);
-            f
+        .map(|job| match job {
+            Job::Heave { design, case, sea, sys } => {
+                let s = build::run_settings(study, duration);
+                let band = sea_band_hz(study);
+                let result = match &sys {
+                    AnySystem::Translational(p) => run_heave(p, &s, band, &tick),
+                    AnySystem::Rotational(p) => run_heave(p, &s, band, &tick),
+                };
+                Finished { design: design.into(), case: Some(case.into()), sea, result }
+            }
+            Job::Rig { name, rig, duration_s } => {
+                let s = build::run_settings(study, duration_s);
+                let result = match &rig {
+                    AnyRig::Cylinder(p) => run_observed(p, &s, p.initial_state(), &tick),
+                    AnyRig::Motor(p) => run_observed(p, &s, p.initial_state(), &tick),
+                };
+                Finished { design: name.into(), case: None, sea: None, result }
+            }
         })
         .collect();
     bar.finish_and_clear();
@@ -171,13 +212,17 @@ fn run_heave<A: crate::hydraulics::Actuator + Clone>(
     sys: &crate::system::HeaveSystem<A>,
     settings: &crate::system::RunSettings,
     sea_band_hz: Option<(f64, f64)>,
+    tick: &(dyn Fn(f64) + Sync),
 ) -> RunResult {
-    use crate::analysis::modes;
-    let mut r = run(sys, settings);
+    use crate::analysis::{modes, oscillation::oscillation_warnings};
+    let mut r = run_observed(sys, settings, sys.initial_state(), tick);
     let extra = match modes::heave_modes(sys) {
         Err(e) => vec![format!("linear analysis: {e}")],
         Ok(m) => {
             let velocity = r.columns[8];
+            // the check looks at the last 30 % of the run: read only that (a long run's rows
+            // live in a file)
+            let from = (0.69 * r.rows.len() as f64) as usize;
             let column = |state: &str| -> Option<(&'static str, Vec<f64>)> {
                 let name = match state.split('.').next()? {
                     "suspension" | "tension" => "cable_tension_kn",
@@ -186,13 +231,76 @@ fn run_heave<A: crate::hydraulics::Actuator + Clone>(
                     "passive" => "gas_pressure_bar",
                     _ => return None,
                 };
-                r.try_column(name).map(|x| (name, x))
+                r.read_column(name, from).and_then(|x| x.ok()).map(|x| (name, x))
             };
-            crate::analysis::oscillation::oscillation_warnings(&m, &r.column("time_s"), &column, sea_band_hz)
+            match r.read_column("time_s", from) {
+                // rows start at t = 0
+                Some(Ok(t)) => {
+                    oscillation_warnings(&m, (0.0, t.last().copied().unwrap_or(0.0)), &t, &column, sea_band_hz)
+                }
+                Some(Err(e)) => vec![format!("oscillation check skipped: cannot read back the rows: {e}")],
+                None => Vec::new(),
+            }
         }
     };
     if let crate::system::PlantFigures::Heave(h) = &mut r.summary.figures {
         h.warnings.extend(extra);
     }
     r
+}
+
+/// One design on one case over the seas it ran on: means over the seas of the errors and the
+/// energy, the largest power, pressure and stroke (as the optimiser combines a candidate's
+/// runs).
+#[derive(Debug, Clone)]
+pub struct CaseMean<'a> {
+    pub design: &'a str,
+    pub case: &'a str,
+    pub runs: Vec<&'a Finished>,
+    /// Every run stable.
+    pub stable: bool,
+    pub load_error_rms_m: f64,
+    pub load_error_peak_m: f64,
+    pub tip_error_rms_m: f64,
+    pub pump_energy_kwh: f64,
+    pub peak_pump_power_kw: f64,
+    pub peak_pressure_bar: f64,
+    pub stroke_used_m: Option<f64>,
+}
+
+/// The heave runs grouped by design and case (in the order they first appear), each group
+/// combined over its seas.
+pub fn case_means(runs: &[Finished]) -> Vec<CaseMean<'_>> {
+    let mut groups: Vec<(&str, &str, Vec<&Finished>)> = Vec::new();
+    for f in runs {
+        let (Some(c), Some(_)) = (f.case.as_deref(), f.heave()) else { continue };
+        match groups.iter_mut().find(|(d, k, _)| *d == f.design && *k == c) {
+            Some(g) => g.2.push(f),
+            None => groups.push((&f.design, c, vec![f])),
+        }
+    }
+    groups
+        .into_iter()
+        .map(|(design, case, runs)| {
+            let h: Vec<&crate::system::HeaveFigures> = runs.iter().filter_map(|f| f.heave()).collect();
+            let n = h.len() as f64;
+            let mean = |f: fn(&crate::system::HeaveFigures) -> f64| h.iter().map(|x| f(x)).sum::<f64>() / n;
+            let max =
+                |f: fn(&crate::system::HeaveFigures) -> f64| h.iter().map(|x| f(x)).fold(f64::NEG_INFINITY, f64::max);
+            let strokes: Vec<f64> = h.iter().filter_map(|x| x.stroke_used_m()).collect();
+            CaseMean {
+                design,
+                case,
+                stable: runs.iter().all(|f| f.result.stable),
+                load_error_rms_m: mean(|x| x.load_error_m.rms),
+                load_error_peak_m: mean(|x| x.load_error_peak_m()),
+                tip_error_rms_m: mean(|x| x.tip_error_m.rms),
+                pump_energy_kwh: runs.iter().map(|f| f.result.summary.pump_energy_kwh).sum::<f64>() / n,
+                peak_pump_power_kw: max(|x| x.peak_pump_power_kw),
+                peak_pressure_bar: max(|x| x.peak_pressure_bar),
+                stroke_used_m: (!strokes.is_empty()).then(|| strokes.iter().copied().fold(f64::NEG_INFINITY, f64::max)),
+                runs,
+            }
+        })
+        .collect()
 }

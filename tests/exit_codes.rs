@@ -142,3 +142,57 @@ fn every_argument_has_a_help_text() {
         }
     }
 }
+
+#[test]
+fn a_closed_pipe_ends_the_output_quietly() {
+    use std::io::Read;
+    let omegas: Vec<String> = (1..=5_000).map(|i| format!("{:.4}", 0.1 + 5e-4 * i as f64)).collect();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_heavecomp"))
+        .args(["spectrum", "--kind", "pm", "--hs-m", "2", "--tp-s", "8", "--omega-rad-s", &omegas.join(",")])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut first = [0u8; 64];
+    child.stdout.as_mut().unwrap().read_exact(&mut first).unwrap();
+    drop(child.stdout.take()); // as `| head -c 64` does
+    let o = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!err.contains("panicked"), "{err}");
+    assert_eq!(code(&o), 0, "{err}");
+    assert!(String::from_utf8_lossy(&first).starts_with("omega_rad_s,s_m2s_per_rad"));
+}
+
+/// `run` with the optimise task stops on Ctrl-C with its checkpoint and goes on with --resume
+/// (here with fewer restarts: the search settings are not part of what an evaluation is).
+#[test]
+fn run_stops_on_ctrl_c_and_resumes() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(common::root().join("studies/optimise_quick.toml")).unwrap();
+    let study = dir.path().join("q.toml");
+    std::fs::write(&study, text.edit("restarts = 4", "restarts = 60")).unwrap();
+    let out = dir.path().join("out");
+    let child = Command::new(env!("CARGO_BIN_EXE_heavecomp"))
+        .args(["run", study.to_str().unwrap(), "--out", out.to_str().unwrap()])
+        .stderr(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let journal = out.join("checkpoint.jsonl");
+    let t0 = std::time::Instant::now();
+    while std::fs::read_to_string(&journal).map_or(0, |t| t.lines().count()) < 6 {
+        assert!(t0.elapsed().as_secs() < 120, "no evaluation journalled");
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    assert!(Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap().success());
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(code(&o), 130, "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--resume"));
+    assert!(!out.join("report.md").exists() && journal.exists());
+    let kept = std::fs::read_to_string(&journal).unwrap().lines().count() - 1;
+    std::fs::write(&study, &text).unwrap();
+    let o = heavecomp(&["run", study.to_str().unwrap(), "--out", out.to_str().unwrap(), "--resume"]);
+    assert_eq!(code(&o), 0, "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(out.join("report.md").exists() && out.join("best.toml").exists() && !journal.exists());
+    assert!(kept >= 5, "{kept} evaluations kept");
+}

@@ -80,17 +80,27 @@ fn the_chosen_design_is_a_study_that_simulates_to_the_same_figures() {
     assert!(b.optimise.is_none() && b.variables.is_empty());
     let cyl = b.designs[0].cylinder.as_ref().unwrap();
     assert_eq!(cyl.bore_mm, o.rows[best].eval.x[1]);
-    // simulate it on each of the optimiser's seeds: the mean pump energy is the reported one
-    let text = std::fs::read_to_string(&path).unwrap();
-    let mut energy = 0.0;
-    for seed in [11, 12] {
-        let t = text.edit("seed = 2026", &format!("seed = {seed}"));
-        let st = study::parse(&path, &t).unwrap();
-        let runs = heavecomp::runs::simulate(&st, &Default::default(), false).unwrap();
-        energy += runs.iter().map(|r| r.result.summary.pump_energy_kwh).sum::<f64>() / runs.len() as f64;
+    // simulated as written (its cases and its seas in [scatter]), it gives the reported figures:
+    // the mean over the seas per case, energy averaged and the load error the worst over cases
+    let runs = heavecomp::runs::simulate(&b, &Default::default(), false).unwrap();
+    assert_eq!(runs.len(), 2 * 2, "two cases × two seeds");
+    let means = heavecomp::runs::case_means(&runs);
+    let energy = means.iter().map(|c| c.pump_energy_kwh).sum::<f64>() / means.len() as f64;
+    let error = means.iter().map(|c| c.load_error_rms_m).fold(f64::NEG_INFINITY, f64::max);
+    let power = means.iter().map(|c| c.peak_pump_power_kw).fold(f64::NEG_INFINITY, f64::max);
+    for (what, got, want) in [
+        ("energy", energy, m.pump_energy_kwh),
+        ("load error", error, m.load_error_m),
+        ("power", power, m.installed_power_kw),
+    ] {
+        assert!((got - want).abs() < 1e-12 * want, "{what}: {got} simulated, {want} in optimise.json");
     }
-    let energy = energy / 2.0;
-    assert!((energy - m.pump_energy_kwh).abs() < 1e-12 * m.pump_energy_kwh, "{energy} vs {}", m.pump_energy_kwh);
+    // and `run` of it writes the mean per case in its comparison table
+    let out = dir.path().join("best");
+    let o = run_cli(&["run", path.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let csv = std::fs::read_to_string(out.join("runs.csv")).unwrap();
+    assert!(csv.starts_with("design,case,sea,stable") && csv.contains("seed11") && csv.contains("seed12"), "{csv}");
 }
 
 /// One gain, minimising the load error of a PD controller (feedforward and tension feedback

@@ -22,7 +22,7 @@ fn a_diverging_integration_is_reported_as_unstable() {
     assert!(!r.summary.stable);
     assert_eq!(r.summary.reason.as_deref(), Some(reason.as_str()));
     assert!(r.summary.simulated_s < 300.0);
-    assert!(r.rows.iter().all(|v| v.is_finite()), "no NaN reaches the outputs");
+    assert!(r.rows.to_vec().unwrap().iter().all(|v| v.is_finite()), "no NaN reaches the outputs");
 }
 
 #[test]

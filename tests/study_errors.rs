@@ -212,19 +212,31 @@ fn values_listed_twice_are_refused() {
         &QUICK.edit("key = \"supply.supply_pressure_bar\"", "key = \"cylinder.bore_mm\""),
         &["variable[1].key", "`cylinder.bore_mm` is already a variable"],
     );
-    check("twice_task", &QUICK.edit("tasks = [\"optimise\"]", "tasks = [\"optimise\", \"optimise\"]"), &["study.tasks[1]", "listed twice"]);
+    check(
+        "twice_task",
+        &QUICK.edit("tasks = [\"optimise\"]", "tasks = [\"optimise\", \"optimise\"]"),
+        &["study.tasks[1]", "listed twice"],
+    );
     check("no_task", &QUICK.edit("tasks = [\"optimise\"]", "tasks = []"), &["study.tasks", "is empty"]);
 }
 
 #[test]
 fn a_task_without_its_table_is_refused() {
-    check("no_bode", &GOOD.edit("tasks = [\"inspect\", \"simulate\"]", "tasks = [\"bode\"]"), &["`bode` needs a [bode] table"]);
+    check(
+        "no_bode",
+        &GOOD.edit("tasks = [\"inspect\", \"simulate\"]", "tasks = [\"bode\"]"),
+        &["`bode` needs a [bode] table"],
+    );
     check(
         "no_optimise",
         &GOOD.edit("tasks = [\"inspect\", \"simulate\"]", "tasks = [\"optimise\"]"),
         &["`optimise` needs an [optimise] table"],
     );
-    check("bad_case", &QUICK.edit("seeds = [11, 12]", "seeds = [11, 12]\ncases = [\"lc9\"]"), &["optimise.cases[0]", "no case named `lc9`", "`lc1-3000m`"]);
+    check(
+        "bad_case",
+        &QUICK.edit("seeds = [11, 12]", "seeds = [11, 12]\ncases = [\"lc9\"]"),
+        &["optimise.cases[0]", "no case named `lc9`", "`lc1-3000m`"],
+    );
 }
 
 const TABLE6: &str = include_str!("../studies/compare_table6.toml");
@@ -238,7 +250,10 @@ fn a_typo_in_a_reference_is_an_error_naming_what_exists() {
     );
     check(
         "ref_design",
-        &TABLE6.edit_once("design = \"cylinder\"\ncase = \"lc1-3000m\"\nmetric", "design = \"cylindre\"\ncase = \"lc1-3000m\"\nmetric"),
+        &TABLE6.edit_once(
+            "design = \"cylinder\"\ncase = \"lc1-3000m\"\nmetric",
+            "design = \"cylindre\"\ncase = \"lc1-3000m\"\nmetric",
+        ),
         &["reference[0].design", "no design named `cylindre`", "`motor`"],
     );
     check(
@@ -318,7 +333,10 @@ fn values_outside_their_typical_range_load_with_a_warning() {
     std::fs::write(&p, GOOD.edit("hs_m = 1.5", "hs_m = 20.0").edit("duration_s = 300.0", "duration_s = 1.0")).unwrap();
     let o = Command::new(env!("CARGO_BIN_EXE_heavecomp")).arg("inspect").arg(&p).output().unwrap();
     assert!(o.status.success());
-    assert!(String::from_utf8_lossy(&o.stderr).contains("warning:") && String::from_utf8_lossy(&o.stderr).contains("sea.hs_m"));
+    assert!(
+        String::from_utf8_lossy(&o.stderr).contains("warning:")
+            && String::from_utf8_lossy(&o.stderr).contains("sea.hs_m")
+    );
     assert!(heavecomp::study::parse(std::path::Path::new("x.toml"), GOOD).unwrap().warnings.is_empty());
 }
 
@@ -327,11 +345,24 @@ fn a_huge_line_is_quoted_in_part_with_its_line_and_column() {
     let dir = tempfile::tempdir().unwrap();
     for (name, text) in [
         ("syntax", format!("[study]\nname = \"x\" {}\n", "y".repeat(5_000_000))),
-        ("value", format!("{}\n[simulation]\nduration_s = \"{}\"\n", GOOD.lines().take(3).collect::<Vec<_>>().join("\n"), "z".repeat(5_000_000))),
+        (
+            "value",
+            format!(
+                "{}\n[simulation]\nduration_s = \"{}\"\n",
+                GOOD.lines().take(3).collect::<Vec<_>>().join("\n"),
+                "z".repeat(5_000_000)
+            ),
+        ),
     ] {
         let p = dir.path().join(format!("{name}.toml"));
         std::fs::write(&p, text).unwrap();
-        let o = Command::new(env!("CARGO_BIN_EXE_heavecomp")).arg("run").arg(&p).arg("--out").arg(dir.path().join("o")).output().unwrap();
+        let o = Command::new(env!("CARGO_BIN_EXE_heavecomp"))
+            .arg("run")
+            .arg(&p)
+            .arg("--out")
+            .arg(dir.path().join("o"))
+            .output()
+            .unwrap();
         let err = String::from_utf8_lossy(&o.stderr);
         assert_eq!(o.status.code(), Some(2));
         assert!(err.len() < 2000, "{name}: {} bytes of error", err.len());
@@ -342,4 +373,21 @@ fn a_huge_line_is_quoted_in_part_with_its_line_and_column() {
             assert!(err.contains("simulation.duration_s") && err.contains("characters in all"), "{err}");
         }
     }
+}
+
+#[test]
+fn work_that_cannot_fit_is_refused_before_it_starts_with_the_estimate() {
+    let t0 = std::time::Instant::now();
+    // 1e7 s at 0.1 s: 1e8 rows, a 23 GB CSV (memory stays bounded: the table streams and the
+    // rows spill)
+    check("forever", &GOOD.edit("duration_s = 300.0", "duration_s = 1e7"), &["GB of timeseries.csv", "--allow-large"]);
+    let tiny =
+        GOOD.edit("integrator = \"dormand-prince\"", "integrator = \"rk4\"").edit("step_s = 1e-4", "step_s = 1e-9");
+    check("tiny_step", &tiny, &["3.00e11 integration steps", "33.3 h", "--allow-large"]);
+    check(
+        "huge_optimise",
+        &QUICK.edit("duration_s = 60.0", "duration_s = 1e9"),
+        &["optimise.duration_s", "≤ 10000000"],
+    );
+    assert!(t0.elapsed().as_secs() < 10, "refused, not attempted");
 }

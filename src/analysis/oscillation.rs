@@ -36,8 +36,12 @@ pub fn variance_share(t: &[f64], x: &[f64], omega: f64) -> Option<(f64, f64)> {
 /// `sea_band_hz`, where the response to the sea itself is narrow-band, and modes the output
 /// interval cannot resolve are not judged from the run. `signal` gives the output column that
 /// shows a mode dominated by a state (`None`: no such column).
+///
+/// `time_s` and the signals hold the output rows from some row on, at least the last 30 % of
+/// the run, which spans `run_span_s` (start, end).
 pub fn oscillation_warnings(
     modes: &LoopModes,
+    run_span_s: (f64, f64),
     time_s: &[f64],
     signal: &SignalOf,
     sea_band_hz: Option<(f64, f64)>,
@@ -56,8 +60,9 @@ pub fn oscillation_warnings(
             states(m)
         ));
     }
-    let (Some(&t_end), Some(&t0)) = (time_s.last(), time_s.first()) else { return out };
-    let dt = if time_s.len() > 1 { (t_end - t0) / (time_s.len() - 1) as f64 } else { return out };
+    let (t0, t_end) = run_span_s;
+    let (Some(&last), Some(&first)) = (time_s.last(), time_s.first()) else { return out };
+    let dt = if time_s.len() > 1 { (last - first) / (time_s.len() - 1) as f64 } else { return out };
     let from = t0 + 0.7 * (t_end - t0);
     let start = time_s.iter().position(|&t| t >= from).unwrap_or(0);
     for m in modes.modes.iter().filter(|m| m.damping_ratio < LIGHT && m.frequency_hz > 0.0) {

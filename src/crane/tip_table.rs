@@ -10,6 +10,7 @@
 use super::Crane;
 use crate::sea::VesselMotion;
 use crate::sea::mru_file::hermite;
+use std::sync::{Arc, Mutex};
 
 /// Vertical tip motion relative to its position at t = 0.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -24,78 +25,189 @@ pub struct TipVertical {
     pub heave_m: f64,
 }
 
-/// Tabulated vertical tip motion.
-#[derive(Debug, Clone)]
+/// Tabulated vertical tip motion. A table up to [`FULL_TABLE_LIMIT_BYTES`] holds every grid
+/// point and is shared by every run that clones it; a longer one is streamed: each clone holds
+/// a window of [`WINDOW_POINTS`] points and fills it from the sea as the run moves on, so a
+/// 24 h run needs no more memory than a 3-minute one. Both give the same bits.
+#[derive(Debug)]
 pub struct TipTable {
     dt_s: f64,
+    /// Grid points in the table, the last at or beyond the end of the run.
+    points: usize,
+    grid: Grid,
+    /// Initial tip height in the earth frame, m.
+    pub z0_m: f64,
+}
+
+/// The largest table held whole, bytes (40 bytes a grid point: 4.7 h at the default 20 ms).
+pub const FULL_TABLE_LIMIT_BYTES: usize = 32 << 20;
+/// Grid points in the window of a streamed table (a multiple of 512, see
+/// [`VesselMotion::samples_from`]): 164 s at 20 ms.
+pub const WINDOW_POINTS: usize = 8192;
+const BYTES_PER_POINT: usize = 5 * 8;
+
+#[derive(Debug)]
+enum Grid {
+    Full(Arc<Points>),
+    Streamed { source: Arc<Source>, window: Mutex<Points> },
+}
+
+/// Grid points `first`, `first + 1`, … with z relative to the initial tip height.
+#[derive(Debug, Clone, Default)]
+struct Points {
+    first: usize,
     z: Vec<f64>,
     v: Vec<f64>,
     a: Vec<f64>,
     heave: Vec<f64>,
     heave_rate: Vec<f64>,
-    /// Initial tip height in the earth frame, m.
-    pub z0_m: f64,
 }
 
-impl TipTable {
-    /// Tabulates `[0, duration_s]` on a grid of `dt_s`.
-    pub fn new(crane: &Crane, motion: &dyn VesselMotion, duration_s: f64, dt_s: f64) -> Self {
-        let n = (duration_s / dt_s).ceil() as usize + 2;
-        let mut t = TipTable {
-            dt_s,
+struct Source {
+    crane: Crane,
+    motion: Arc<dyn VesselMotion>,
+}
+
+impl std::fmt::Debug for Source {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Source").field("crane", &self.crane).finish_non_exhaustive()
+    }
+}
+
+impl Points {
+    /// Grid points `first … first + n − 1` of `motion` seen at the tip of `crane`.
+    fn sample(crane: &Crane, motion: &dyn VesselMotion, dt_s: f64, first: usize, n: usize, z0_m: f64) -> Self {
+        let mut p = Points {
+            first,
             z: Vec::with_capacity(n),
             v: Vec::with_capacity(n),
             a: Vec::with_capacity(n),
             heave: Vec::with_capacity(n),
             heave_rate: Vec::with_capacity(n),
-            z0_m: 0.0,
         };
-        for m in motion.samples(dt_s, n) {
+        for m in motion.samples_from(dt_s, first, n) {
             let s = crane.tip_state(&m);
-            t.z.push(s.position_m.z);
-            t.v.push(s.velocity_m_s.z);
-            t.a.push(s.acceleration_m_s2.z);
-            t.heave.push(m.heave_m);
-            t.heave_rate.push(m.heave_rate_m_s);
+            p.z.push(s.position_m.z - z0_m);
+            p.v.push(s.velocity_m_s.z);
+            p.a.push(s.acceleration_m_s2.z);
+            p.heave.push(m.heave_m);
+            p.heave_rate.push(m.heave_rate_m_s);
         }
-        t.z0_m = t.z[0];
-        for z in &mut t.z {
-            *z -= t.z0_m;
+        p
+    }
+
+    /// Holds points `i` and `i + 1`.
+    #[inline]
+    fn holds(&self, i: usize) -> bool {
+        i >= self.first && i + 1 < self.first + self.z.len()
+    }
+
+    /// Interpolated motion on the interval from point `i` (held) at `t_s`.
+    #[inline]
+    fn at(&self, i: usize, dt_s: f64, t_s: f64) -> TipVertical {
+        let (t0, t1) = (i as f64 * dt_s, (i + 1) as f64 * dt_s);
+        let j = i - self.first;
+        let (z, v, a) = quintic_hermite(
+            t0,
+            t1,
+            [self.z[j], self.v[j], self.a[j]],
+            [self.z[j + 1], self.v[j + 1], self.a[j + 1]],
+            t_s,
+        );
+        let (h, _, _) =
+            hermite(t0, t1, self.heave[j], self.heave[j + 1], self.heave_rate[j], self.heave_rate[j + 1], t_s);
+        TipVertical { z_m: z, v_m_s: v, a_m_s2: a, heave_m: h }
+    }
+}
+
+impl Clone for TipTable {
+    /// A whole table is shared; a streamed one gets its own (empty) window, so runs in parallel
+    /// never wait for each other.
+    fn clone(&self) -> Self {
+        let grid = match &self.grid {
+            Grid::Full(p) => Grid::Full(p.clone()),
+            Grid::Streamed { source, .. } => Grid::Streamed { source: source.clone(), window: Mutex::default() },
+        };
+        TipTable { grid, ..*self }
+    }
+}
+
+impl TipTable {
+    /// Tabulates `[0, duration_s]` on a grid of `dt_s`: whole up to
+    /// [`FULL_TABLE_LIMIT_BYTES`], streamed beyond.
+    pub fn new(crane: &Crane, motion: Arc<dyn VesselMotion>, duration_s: f64, dt_s: f64) -> Self {
+        let points = Self::points_for(duration_s, dt_s);
+        if points * BYTES_PER_POINT <= FULL_TABLE_LIMIT_BYTES {
+            Self::whole(crane, motion.as_ref(), duration_s, dt_s)
+        } else {
+            Self::streamed(crane, motion, duration_s, dt_s)
         }
-        t
+    }
+
+    fn points_for(duration_s: f64, dt_s: f64) -> usize {
+        (duration_s / dt_s).ceil() as usize + 2
+    }
+
+    /// Every grid point held.
+    pub fn whole(crane: &Crane, motion: &dyn VesselMotion, duration_s: f64, dt_s: f64) -> Self {
+        let points = Self::points_for(duration_s, dt_s);
+        let z0_m = crane.tip_state(&motion.samples_from(dt_s, 0, 1)[0]).position_m.z;
+        let p = Points::sample(crane, motion, dt_s, 0, points, z0_m);
+        TipTable { dt_s, points, grid: Grid::Full(Arc::new(p)), z0_m }
+    }
+
+    /// Grid points computed as the run reaches them, a window at a time.
+    pub fn streamed(crane: &Crane, motion: Arc<dyn VesselMotion>, duration_s: f64, dt_s: f64) -> Self {
+        let points = Self::points_for(duration_s, dt_s);
+        let z0_m = crane.tip_state(&motion.samples_from(dt_s, 0, 1)[0]).position_m.z;
+        let source = Arc::new(Source { crane: *crane, motion });
+        TipTable { dt_s, points, grid: Grid::Streamed { source, window: Mutex::default() }, z0_m }
+    }
+
+    /// Whether the table is streamed rather than held whole.
+    pub fn is_streamed(&self) -> bool {
+        matches!(self.grid, Grid::Streamed { .. })
+    }
+
+    /// Bytes the table holds (a streamed one: its window).
+    pub fn bytes(&self) -> usize {
+        BYTES_PER_POINT * if self.is_streamed() { WINDOW_POINTS.min(self.points) } else { self.points }
     }
 
     /// A tip that stays still at height `z0_m` (the operating point of a linearisation).
     pub fn still(z0_m: f64) -> Self {
         let zeros = vec![0.0; 3];
-        TipTable {
-            dt_s: 1.0,
+        let p = Points {
+            first: 0,
             z: zeros.clone(),
             v: zeros.clone(),
             a: zeros.clone(),
             heave: zeros.clone(),
             heave_rate: zeros,
-            z0_m,
-        }
+        };
+        TipTable { dt_s: 1.0, points: 3, grid: Grid::Full(Arc::new(p)), z0_m }
     }
 
     /// Interpolated tip motion at `t_s` (clamped to the table).
     #[inline]
     pub fn at(&self, t_s: f64) -> TipVertical {
-        let last = self.z.len() - 2;
+        let last = self.points - 2;
         let x = (t_s / self.dt_s).max(0.0);
         let i = (x as usize).min(last);
-        let (t0, t1) = (i as f64 * self.dt_s, (i + 1) as f64 * self.dt_s);
-        let (z, v, a) = quintic_hermite(
-            t0,
-            t1,
-            [self.z[i], self.v[i], self.a[i]],
-            [self.z[i + 1], self.v[i + 1], self.a[i + 1]],
-            t_s,
-        );
-        let (h, _, _) =
-            hermite(t0, t1, self.heave[i], self.heave[i + 1], self.heave_rate[i], self.heave_rate[i + 1], t_s);
-        TipVertical { z_m: z, v_m_s: v, a_m_s2: a, heave_m: h }
+        match &self.grid {
+            Grid::Full(p) => p.at(i, self.dt_s, t_s),
+            Grid::Streamed { source, window } => {
+                // one run owns the window: the lock is never contended
+                let mut w = window.lock().unwrap_or_else(|e| e.into_inner());
+                if !w.holds(i) {
+                    // start a little behind (a rejected step looks back) on a multiple of 512
+                    let first = (i.saturating_sub(64) / 512) * 512;
+                    let n = WINDOW_POINTS.min(self.points - first);
+                    *w = Points::sample(&source.crane, source.motion.as_ref(), self.dt_s, first, n, self.z0_m);
+                }
+                w.at(i, self.dt_s, t_s)
+            }
+        }
     }
 }
 
@@ -165,7 +277,7 @@ mod tests {
             pitch: Harmonics::from_spectrum(&s, 38, lo, hi, 0.01, 3),
         };
         let crane = Crane { d1_m: 3.0, a2_m: 15.0, a3_m: 12.0, q1_rad: 1.57, q2_rad: 0.78, q3_rad: -1.0 };
-        let tab = TipTable::new(&crane, &sea, 100.0, 0.01);
+        let tab = TipTable::new(&crane, Arc::new(sea.clone()), 100.0, 0.01);
         for k in 0..500 {
             let t = 0.1987 * k as f64;
             let exact = crane.tip_state(&sea.sample(t));
@@ -174,5 +286,35 @@ mod tests {
             assert!((got.v_m_s - exact.velocity_m_s.z).abs() < 1e-7);
             assert!((got.a_m_s2 - exact.acceleration_m_s2.z).abs() < 1e-5);
         }
+    }
+
+    #[test]
+    fn streamed_table_gives_the_bits_of_the_whole_table() {
+        let s = Spectrum::Jonswap { hs_m: 3.0, tp_s: 7.0, gamma: 3.3 };
+        let (lo, hi) = s.default_band_rad_s();
+        let sea = SpectralSea {
+            heave: Harmonics::from_spectrum(&s, 38, lo, hi, 1.0, 4),
+            roll: Harmonics::from_spectrum(&s, 38, lo, hi, 0.02, 5),
+            pitch: Harmonics::from_spectrum(&s, 38, lo, hi, 0.01, 6),
+        };
+        let crane = Crane { d1_m: 3.0, a2_m: 15.0, a3_m: 12.0, q1_rad: 1.57, q2_rad: 0.78, q3_rad: -1.0 };
+        let (duration, dt) = (1000.0, 0.02); // 50 000 points: six windows
+        let whole = TipTable::whole(&crane, &sea, duration, dt);
+        let streamed = TipTable::streamed(&crane, Arc::new(sea), duration, dt);
+        assert!(!whole.is_streamed() && streamed.is_streamed());
+        assert_eq!(whole.z0_m.to_bits(), streamed.z0_m.to_bits());
+        assert_eq!(streamed.bytes(), WINDOW_POINTS * BYTES_PER_POINT);
+        // forward as a run goes, with small steps back as a rejected step takes, then jumps
+        // back and beyond the end (clamped)
+        let mut times: Vec<f64> = (0..200_000).map(|k| k as f64 * 0.005 - if k % 7 == 0 { 0.3 } else { 0.0 }).collect();
+        times.extend([3.0, 999.99, 1000.0, 1e6, -1.0, 500.0]);
+        for t in times {
+            let (a, b) = (whole.at(t), streamed.at(t));
+            let bits = |x: TipVertical| [x.z_m.to_bits(), x.v_m_s.to_bits(), x.a_m_s2.to_bits(), x.heave_m.to_bits()];
+            assert_eq!(bits(a), bits(b), "t = {t}");
+        }
+        // a clone starts with its own window and gives the same values
+        let c = streamed.clone();
+        assert_eq!(c.at(777.7).z_m.to_bits(), whole.at(777.7).z_m.to_bits());
     }
 }

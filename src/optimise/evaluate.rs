@@ -9,15 +9,9 @@ use crate::system::run;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
-use std::sync::Arc;
 
-/// One sea of the scatter.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct Scenario {
-    pub seed: u64,
-    pub hs_factor: f64,
-    pub tp_factor: f64,
-}
+/// One sea of the scatter (the same as a study's `[scatter]`).
+pub type Scenario = crate::study::schema::SeaScenario;
 
 /// Figures of a candidate, over its cases and seas.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -80,7 +74,7 @@ pub struct Evaluator {
     pub spec: OptimiseSpec,
     pub duration_s: f64,
     /// Crane-tip tables per scenario, shared when no variable moves the sea.
-    tips: Option<Vec<Arc<TipTable>>>,
+    tips: Option<Vec<TipTable>>,
     /// What determines the evaluations (the checkpoint's first line).
     pub fingerprint: serde_json::Value,
 }
@@ -97,14 +91,7 @@ impl Evaluator {
         base: &Study,
     ) -> Self {
         let (cases, weights) = cases.into_iter().unzip();
-        let mut scenarios = Vec::new();
-        for &h in &spec.hs_factors {
-            for &t in &spec.tp_factors {
-                for &seed in &spec.seeds {
-                    scenarios.push(Scenario { seed, hs_factor: h, tp_factor: t });
-                }
-            }
-        }
+        let scenarios = spec.scatter().scenarios();
         let duration_s = spec.duration_s.unwrap_or(base.simulation.duration_s);
         let mut ev = Evaluator {
             path,
@@ -145,13 +132,8 @@ impl Evaluator {
     }
 
     fn scenario_study(&self, s: &Study, sc: &Scenario) -> Study {
-        let mut s = s.clone();
-        s.simulation.seed = sc.seed;
+        let mut s = s.on_sea(sc);
         s.simulation.duration_s = self.duration_s;
-        if let Some(sea) = &mut s.sea {
-            sea.hs_m = sea.hs_m.map(|h| h * sc.hs_factor);
-            sea.tp_s = sea.tp_s.map(|t| t * sc.tp_factor);
-        }
         s
     }
 

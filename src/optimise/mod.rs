@@ -40,11 +40,36 @@ pub struct LevelResult {
     /// Best row (feasible if any).
     pub best: Option<usize>,
     pub feasible: bool,
+    /// What each search of the level (the first and its restarts) found on its own.
+    pub searches: Vec<SearchResult>,
+}
+
+/// One search of a level: its seed and the least cost it found (a feasible design's objective
+/// relative to the start's; [`search::INFEASIBLE`] and more when it found none feasible).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct SearchResult {
+    pub seed: u64,
+    pub cost: f64,
+    pub feasible: bool,
+}
+
+impl LevelResult {
+    /// The spread of the searches' results: (worst − best)/best over the feasible ones.
+    pub fn spread(&self) -> Option<f64> {
+        let c: Vec<f64> = self.searches.iter().filter(|s| s.feasible).map(|s| s.cost).collect();
+        if c.len() < 2 {
+            return None;
+        }
+        let (lo, hi) = c.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
+        Some((hi - lo) / lo)
+    }
 }
 
 /// Everything an optimisation found.
 #[derive(Debug, Clone)]
 pub struct Outcome {
+    /// The optimised design.
+    pub design: String,
     pub variable_keys: Vec<String>,
     pub rows: Vec<Row>,
     pub levels: Vec<LevelResult>,
@@ -161,11 +186,27 @@ pub fn prepare(study: &Study) -> crate::Result<Evaluator> {
 
 /// What determines an optimisation's evaluations: the program's version and the study as
 /// merged, without what does not reach a candidate (its name, description and task list, the
-/// report's references, rigs and the frequency sweep).
+/// report's references, rigs and the frequency sweep, and the search's own settings).
 fn fingerprint(study: &Study) -> serde_json::Value {
     let mut doc = study.document.clone();
     for k in ["study", "reference", "rig", "bode"] {
         doc.remove(k);
+    }
+    // how the search walks does not change what a candidate's evaluation is: a resumed run may
+    // search longer, from other seeds or at other load-error levels
+    if let Some(toml::Value::Table(o)) = doc.get_mut("optimise") {
+        for k in [
+            "swarm_size",
+            "swarm_iterations",
+            "polish_iterations",
+            "search_seed",
+            "restarts",
+            "error_levels",
+            "error_limits_m",
+            "penalty",
+        ] {
+            o.remove(k);
+        }
     }
     serde_json::json!({
         "heavecomp": env!("CARGO_PKG_VERSION"),
@@ -265,16 +306,22 @@ pub fn run(ev: &Evaluator, opts: &RunOptions) -> crate::Result<Outcome> {
             penalty: spec.penalty,
         })
         .collect();
+    let mut spreads: Vec<Vec<(u64, f64)>> = vec![Vec::new(); levels.len()];
     if !interrupted {
-        for level in &levels {
-            let r = search::search_level(ev, &book, *level, spec, &log);
-            match r {
-                Ok(()) => {}
-                Err(Stopped::Interrupted) => {
-                    interrupted = true;
-                    break;
+        'levels: for (li, level) in levels.iter().enumerate() {
+            // the search, and its restarts from other search seeds; every evaluation is kept
+            for k in 0..=spec.restarts {
+                let seed = spec.search_seed.wrapping_add(k.wrapping_mul(0x2545_F491_4F6C_DD1D));
+                match search::search_level(ev, &book, *level, spec, seed, &log) {
+                    Ok(found) => spreads[li].push((seed, found)),
+                    Err(Stopped::Interrupted) => {
+                        interrupted = true;
+                        break 'levels;
+                    }
+                    Err(Stopped::Solver(m)) => {
+                        notes.push(format!("level {} (search seed {seed}): the solver stopped: {m}", level.index))
+                    }
                 }
-                Err(Stopped::Solver(m)) => notes.push(format!("level {}: the solver stopped: {m}", level.index)),
             }
             if let Some(b) = search::best_row(&book.rows(), level) {
                 let rows = book.rows();
@@ -293,7 +340,11 @@ pub fn run(ev: &Evaluator, opts: &RunOptions) -> crate::Result<Outcome> {
         .iter()
         .map(|l| {
             let best = search::best_row(&rows, l);
-            LevelResult { level: *l, best, feasible: best.is_some_and(|b| l.feasible(&rows[b].eval)) }
+            let searches = spreads[l.index - 1]
+                .iter()
+                .map(|&(seed, cost)| SearchResult { seed, cost, feasible: cost < search::INFEASIBLE })
+                .collect();
+            LevelResult { level: *l, best, feasible: best.is_some_and(|b| l.feasible(&rows[b].eval)), searches }
         })
         .collect();
     let best_study = results.first().and_then(|r| r.best).map(|b| {
@@ -302,9 +353,25 @@ pub fn run(ev: &Evaluator, opts: &RunOptions) -> crate::Result<Outcome> {
             let name = meta.get("name").and_then(|n| n.as_str()).unwrap_or("study").to_string();
             meta.insert("name".into(), toml::Value::String(format!("{name}: optimised `{}`", ev.design)));
         }
+        // what reproduces the figures: the optimiser's cases and seas (the duration is the
+        // candidates' already)
+        if let Some(toml::Value::Array(cases)) = doc.get_mut("case") {
+            cases.retain(|c| c.get("name").and_then(|n| n.as_str()).is_some_and(|n| ev.cases.iter().any(|k| k == n)));
+        }
+        let scatter = spec.scatter();
+        let mut sc = toml::Table::new();
+        sc.insert(
+            "seeds".into(),
+            toml::Value::Array(scatter.seeds.iter().map(|v| toml::Value::Integer(*v as i64)).collect()),
+        );
+        let floats = |v: &[f64]| toml::Value::Array(v.iter().map(|x| toml::Value::Float(*x)).collect());
+        sc.insert("hs_factors".into(), floats(&scatter.hs_factors));
+        sc.insert("tp_factors".into(), floats(&scatter.tp_factors));
+        doc.insert("scatter".into(), toml::Value::Table(sc));
         doc
     });
     Ok(Outcome {
+        design: ev.design.clone(),
         variable_keys: ev.variables.iter().map(|v| v.spec.key.clone()).collect(),
         pareto: pareto(&rows),
         rows,
@@ -345,7 +412,8 @@ pub fn checkpoint_path(out: &Path) -> std::path::PathBuf {
 /// Refuses a checkpoint whose first line is not the fingerprint `want` of this optimisation,
 /// naming what differs.
 fn check_fingerprint(cp: &Path, head: Option<&str>, want: &serde_json::Value) -> crate::Result<()> {
-    let got = head.and_then(|h| serde_json::from_str::<serde_json::Value>(h).ok()).and_then(|v| v.get("checkpoint").cloned());
+    let got =
+        head.and_then(|h| serde_json::from_str::<serde_json::Value>(h).ok()).and_then(|v| v.get("checkpoint").cloned());
     let Some(got) = got else {
         return Err(crate::Error::Invalid(format!(
             "{}: not a checkpoint of this version of heavecomp (no fingerprint on its first line); run without --resume to start afresh",
@@ -392,4 +460,19 @@ fn differences(a: &serde_json::Value, b: &serde_json::Value, path: &str, out: &m
         _ if a != b => out.push(if path.is_empty() { "the study".into() } else { path.to_string() }),
         _ => {}
     }
+}
+
+/// For each line of the convergence log, the best feasible objective (relative to the start
+/// design's) its level had found by then, over all its searches; `None` before any.
+pub fn best_feasible(log: &[Progress]) -> Vec<Option<f64>> {
+    let mut best: std::collections::HashMap<usize, f64> = std::collections::HashMap::new();
+    log.iter()
+        .map(|p| {
+            if p.best_cost < search::INFEASIBLE {
+                let b = best.entry(p.level).or_insert(f64::INFINITY);
+                *b = b.min(p.best_cost);
+            }
+            best.get(&p.level).copied()
+        })
+        .collect()
 }

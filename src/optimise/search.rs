@@ -185,16 +185,35 @@ pub struct Level {
     pub penalty: f64,
 }
 
+/// Cost of every infeasible candidate before its violation: above any feasible objective (a
+/// feasible design's energy or error relative to the start's), so feasibility ranks first.
+pub const INFEASIBLE: f64 = 100.0;
+/// Cost of a candidate that failed (diverged, or not a valid design).
+pub const FAILED: f64 = 1e4;
+
 impl Level {
-    /// Penalised objective of an evaluation.
-    pub fn cost(&self, e: &Evaluation) -> f64 {
-        let Some(m) = e.metrics.filter(|_| e.status != Status::Failed) else { return 1e3 };
-        let base = match self.objective {
+    /// The objective of an evaluation relative to the start design's, when it has figures.
+    pub fn objective(&self, e: &Evaluation) -> Option<f64> {
+        let m = e.metrics.filter(|_| e.status != Status::Failed)?;
+        Some(match self.objective {
             OptimiseObjective::Energy => m.pump_energy_kwh / self.energy_ref,
             OptimiseObjective::LoadError => m.load_error_m / self.error_ref,
-        };
+        })
+    }
+
+    /// The cost the search minimises: a feasible candidate's objective; for an infeasible one,
+    /// [`INFEASIBLE`] plus its weighted violation, so that every feasible candidate ranks above
+    /// every infeasible one (Deb 2000, feasibility first) and the infeasible ones by how far
+    /// they are from feasible.
+    pub fn cost(&self, e: &Evaluation) -> f64 {
+        let Some(base) = self.objective(e) else { return FAILED };
+        let m = e.metrics.expect("has an objective");
         let over = self.limit_m.map_or(0.0, |l| (m.load_error_m / l - 1.0).max(0.0));
-        base + self.penalty * (e.violation + over)
+        if e.status == Status::Ok && over == 0.0 {
+            base
+        } else {
+            INFEASIBLE + self.penalty * (e.violation + over) + 1e-3 * base.min(10.0)
+        }
     }
 
     /// Whether an evaluation meets every constraint of this level.
@@ -245,6 +264,8 @@ impl CostFunction for UnitProblem<'_> {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Progress {
     pub level: usize,
+    /// The search seed of the search this line belongs to.
+    pub search_seed: u64,
     pub phase: &'static str,
     pub iteration: u64,
     pub evaluations: usize,
@@ -254,6 +275,7 @@ pub struct Progress {
 struct Recorder {
     log: Arc<Mutex<Vec<Progress>>>,
     level: usize,
+    seed: u64,
     phase: &'static str,
     rows: Arc<dyn Fn() -> usize + Send + Sync>,
 }
@@ -262,6 +284,7 @@ impl<I: State<Float = f64>> Observe<I> for Recorder {
     fn observe_iter(&mut self, state: &I, _kv: &KV) -> Result<(), Error> {
         self.log.lock().unwrap().push(Progress {
             level: self.level,
+            search_seed: self.seed,
             phase: self.phase,
             iteration: state.get_iter(),
             evaluations: (self.rows)(),
@@ -283,16 +306,18 @@ pub fn best_row(rows: &[Row], level: &Level) -> Option<usize> {
     pick(true).or_else(|| pick(false))
 }
 
-/// Runs the swarm and the polish of one level.
+/// Runs the swarm and the polish of one level with search seed `seed`; returns the least cost
+/// this search found (its own, whatever earlier searches found).
 pub fn search_level(
     ev: &Evaluator,
     book: &Arc<Book>,
     level: Level,
     spec: &OptimiseSpec,
+    seed: u64,
     log: &Arc<Mutex<Vec<Progress>>>,
-) -> Result<(), Stopped> {
-    let (swarm, swarm_iters, polish_iters, seed) =
-        (spec.swarm_size as usize, spec.swarm_iterations, spec.polish_iterations, spec.search_seed);
+) -> Result<f64, Stopped> {
+    let (swarm, swarm_iters, polish_iters) = (spec.swarm_size as usize, spec.swarm_iterations, spec.polish_iterations);
+    let mut found = f64::INFINITY;
     let n = ev.variables.len();
     let rows_of = {
         let b = book.clone();
@@ -307,16 +332,27 @@ pub fn search_level(
             seed.wrapping_mul(0x9E37_79B9_7F4A_7C15).wrapping_add(level.index as u64),
         );
         let solver = ParticleSwarm::new((vec![0.0; n], vec![1.0; n]), swarm).with_rng_generator(rng);
-        let rec = Recorder { log: log.clone(), level: level.index, phase: "swarm", rows: rows_of.clone() };
-        Executor::new(problem, solver)
+        let rec = Recorder { log: log.clone(), level: level.index, seed, phase: "swarm", rows: rows_of.clone() };
+        let r = Executor::new(problem, solver)
             .configure(|s| s.max_iters(swarm_iters))
             .add_observer(rec, ObserverMode::Always)
             .run()
             .map_err(fail)?;
+        found = found.min(r.state.get_best_cost());
     }
     if polish_iters > 0 {
+        // polish from this search's best (the swarm's), or from the best so far
         let rows = book.rows();
-        let Some(b) = best_row(&rows, &level) else { return Ok(()) };
+        let start = if swarm_iters > 0 {
+            rows.iter()
+                .enumerate()
+                .filter(|(_, r)| level.cost(&r.eval) <= found)
+                .min_by(|a, b| level.cost(&a.1.eval).total_cmp(&level.cost(&b.1.eval)).then(a.0.cmp(&b.0)))
+                .map(|(i, _)| i)
+        } else {
+            best_row(&rows, &level)
+        };
+        let Some(b) = start.or_else(|| best_row(&rows, &level)) else { return Ok(found) };
         let u0: Vec<f64> = ev.variables.iter().zip(&rows[b].eval.x).map(|(v, &x)| v.to_unit(x)).collect();
         let mut simplex = vec![u0.clone()];
         for i in 0..n {
@@ -326,12 +362,13 @@ pub fn search_level(
         }
         let problem = UnitProblem { ev, book, level, phase: "polish" };
         let solver = NelderMead::new(simplex).with_sd_tolerance(1e-6).map_err(fail)?;
-        let rec = Recorder { log: log.clone(), level: level.index, phase: "polish", rows: rows_of };
-        Executor::new(problem, solver)
+        let rec = Recorder { log: log.clone(), level: level.index, seed, phase: "polish", rows: rows_of };
+        let r = Executor::new(problem, solver)
             .configure(|s| s.max_iters(polish_iters))
             .add_observer(rec, ObserverMode::Always)
             .run()
             .map_err(fail)?;
+        found = found.min(r.state.get_best_cost());
     }
-    Ok(())
+    Ok(found)
 }

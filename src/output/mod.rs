@@ -19,6 +19,15 @@ pub struct WriteError {
 /// write in the same folder, then a rename. On any failure the temporary file is removed and the
 /// error names `path`.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), WriteError> {
+    write_atomic_with(path, |w| w.write_all(bytes))
+}
+
+/// As [`write_atomic`], with the contents streamed by `fill` through a buffer (a large file is
+/// never held in memory).
+pub fn write_atomic_with(
+    path: &Path,
+    fill: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
+) -> Result<(), WriteError> {
     static COUNTER: AtomicU64 = AtomicU64::new(0);
     let fail = |source: std::io::Error| WriteError { path: path.to_path_buf(), source };
     let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
@@ -27,14 +36,40 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), WriteError> {
     let unique = COUNTER.fetch_add(1, Ordering::Relaxed);
     let tmp = dir.join(format!(".{name}.{}-{unique}.partial", std::process::id()));
     let written = (|| {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(bytes)?;
+        let mut w = std::io::BufWriter::with_capacity(1 << 16, std::fs::File::create(&tmp)?);
+        fill(&mut w)?;
+        let f = w.into_inner().map_err(|e| e.into_error())?;
         f.sync_all()?;
         std::fs::rename(&tmp, path)
     })();
     written.map_err(|e| {
         let _ = std::fs::remove_file(&tmp);
         fail(e)
+    })
+}
+
+/// Writes the CSV of `columns` and `rows` (as [`csv_bytes`]) to `path` atomically, streamed:
+/// neither the rows nor the text need be held in memory.
+pub fn write_csv(path: &Path, columns: &[&str], rows: &crate::system::Rows) -> Result<(), WriteError> {
+    write_atomic_with(path, |out| {
+        let mut w = csv::Writer::from_writer(out);
+        w.write_record(columns)?;
+        let mut rec = Vec::with_capacity(columns.len());
+        let mut failed = None;
+        rows.for_each_row(|row| {
+            if failed.is_some() {
+                return;
+            }
+            rec.clear();
+            rec.extend(row.iter().map(|v| format_number(*v)));
+            if let Err(e) = w.write_record(&rec) {
+                failed = Some(e);
+            }
+        })?;
+        if let Some(e) = failed {
+            return Err(e.into());
+        }
+        w.flush()
     })
 }
 

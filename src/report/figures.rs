@@ -11,7 +11,6 @@ use crate::optimise::evaluate::Status;
 use crate::runs::Finished;
 use crate::sea::Harmonics;
 use crate::study::Study;
-use crate::system::HeaveFigures;
 use std::path::{Path, PathBuf};
 
 /// A written figure: file stem relative to the report folder, and its caption.
@@ -28,11 +27,22 @@ fn has(f: &Finished, c: &str) -> bool {
 /// The figures of one run, written next to its CSV.
 pub fn run_figures(out: &Path, f: &Finished, tip: Option<&TipTable>) -> Result<Vec<Figure>, String> {
     let dir = f.folder();
-    let t = f.result.column("time_s");
-    let col = |c: &str| f.result.column(c);
-    let name = match &f.case {
-        Some(c) => format!("{} on {c}", f.design),
-        None => f.design.clone(),
+    // a long run's series come as the extremes of 50 000 stretches of rows (the plot keeps
+    // the extremes of each pixel column of those); up to 100 000 rows, every row
+    const BUCKETS: usize = 50_000;
+    let r = &f.result;
+    let read = |e: std::io::Error| format!("cannot read back the rows of {dir:?}: {e}", dir = f.folder());
+    let index = |c: &str| r.column_index(c).ok_or_else(|| format!("the run has no column {c}"));
+    let kt = index("time_s")?;
+    let series = |label: &str, c: &str| -> Result<Series, String> {
+        let k = index(c)?;
+        let (x, y) = r.rows.envelope(BUCKETS, |row| (row[kt], row[k])).map_err(read)?;
+        Ok(Series::line(label, x, y))
+    };
+    let name = match (&f.case, &f.sea) {
+        (Some(c), Some(sea)) => format!("{} on {c}, {sea}", f.design),
+        (Some(c), None) => format!("{} on {c}", f.design),
+        _ => f.design.clone(),
     };
     let mut figs = Vec::new();
     let mut put = |stem: &str, caption: String, panels: Vec<Panel>| -> Result<(), String> {
@@ -44,19 +54,17 @@ pub fn run_figures(out: &Path, f: &Finished, tip: Option<&TipTable>) -> Result<V
     if has(f, "load_error_m") {
         let mut vel = Vec::new();
         if let Some(tip) = tip {
-            vel.push(Series::line("crane tip", t.clone(), t.iter().map(|&s| tip.at(s).v_m_s).collect()));
+            let (x, y) = r.rows.envelope(BUCKETS, |row| (row[kt], tip.at(row[kt]).v_m_s)).map_err(read)?;
+            vel.push(Series::line("crane tip", x, y));
         }
         let mut panels = vec![Panel::new(
             &format!("Heave motion, {name}"),
             "time (s)",
             "position (m)",
-            vec![
-                Series::line("MRU heave", t.clone(), col("heave_m")),
-                Series::line("crane tip", t.clone(), col("tip_position_m")),
-            ],
+            vec![series("MRU heave", "heave_m")?, series("crane tip", "tip_position_m")?],
         )];
         if !vel.is_empty() {
-            panels.push(Panel::new("Crane-tip heave velocity", "time (s)", "velocity (m/s)", vel));
+            panels.push(Panel::new(&format!("Crane-tip heave velocity, {name}"), "time (s)", "velocity (m/s)", vel));
         }
         put(
             "heave",
@@ -68,38 +76,47 @@ pub fn run_figures(out: &Path, f: &Finished, tip: Option<&TipTable>) -> Result<V
             format!("Crane-tip and load position errors ({name}); figures 19/20, 24, 27, 32–35"),
             vec![
                 Panel::new(
-                    "Crane-tip error",
+                    &format!("Crane-tip error, {name}"),
                     "time (s)",
                     "error (m)",
-                    vec![Series::line("tip error", t.clone(), col("tip_error_m"))],
+                    vec![series("tip error", "tip_error_m")?],
                 ),
                 Panel::new(
-                    "Load error",
+                    &format!("Load error, {name}"),
                     "time (s)",
                     "error (m)",
-                    vec![Series::line("load error", t.clone(), col("load_error_m"))],
+                    vec![series("load error", "load_error_m")?],
                 ),
             ],
         )?;
-        let mut cum = Vec::with_capacity(t.len());
-        let p = col("pump_power_kw");
-        let mut e = 0.0;
-        for k in 0..t.len() {
-            if k > 0 {
-                e += 0.5 * (p[k] + p[k - 1]) * (t[k] - t[k - 1]) / 3600.0; // kW·s → kWh
-            }
-            cum.push(e);
-        }
+        let kp = index("pump_power_kw")?;
+        let (mut e, mut last) = (0.0, None::<(f64, f64)>);
+        let (te, cum) = r
+            .rows
+            .envelope(BUCKETS, |row| {
+                let (t, p) = (row[kt], row[kp]);
+                if let Some((t0, p0)) = last {
+                    e += 0.5 * (p + p0) * (t - t0) / 3600.0; // trapezoid, kW·s → kWh
+                }
+                last = Some((t, p));
+                (t, e)
+            })
+            .map_err(read)?;
         put(
             "power",
             format!("Pump shaft power and cumulative pump energy ({name})"),
             vec![
-                Panel::new("Pump power", "time (s)", "power (kW)", vec![Series::line("pump", t.clone(), p)]),
                 Panel::new(
-                    "Cumulative pump energy",
+                    &format!("Pump power, {name}"),
+                    "time (s)",
+                    "power (kW)",
+                    vec![series("pump", "pump_power_kw")?],
+                ),
+                Panel::new(
+                    &format!("Cumulative pump energy, {name}"),
                     "time (s)",
                     "energy (kWh)",
-                    vec![Series::line("pump", t.clone(), cum)],
+                    vec![Series::line("pump", te, cum)],
                 ),
             ],
         )?;
@@ -110,37 +127,42 @@ pub fn run_figures(out: &Path, f: &Finished, tip: Option<&TipTable>) -> Result<V
             format!("Chamber pressures and valve flows ({name}); figures 9/10, 13/14, 25/26"),
             vec![
                 Panel::new(
-                    "Chamber pressures (absolute)",
+                    &format!("Chamber pressures (absolute), {name}"),
                     "time (s)",
                     "pressure (bar)",
-                    vec![Series::line("p1", t.clone(), col("p1_bar")), Series::line("p2", t.clone(), col("p2_bar"))],
+                    vec![series("p1", "p1_bar")?, series("p2", "p2_bar")?],
                 ),
                 Panel::new(
-                    "Valve flows into the chambers",
+                    &format!("Valve flows into the chambers, {name}"),
                     "time (s)",
                     "flow (L/min)",
-                    vec![Series::line("q1", t.clone(), col("q1_lpm")), Series::line("q2", t.clone(), col("q2_lpm"))],
+                    vec![series("q1", "q1_lpm")?, series("q2", "q2_lpm")?],
                 ),
             ],
         )?;
     }
     if has(f, "gas_pressure_bar") && has(f, "piston_position_m") {
-        let x = col("piston_position_m");
+        let kx = index("piston_position_m")?;
+        let against_x = |label: &str, c: &str| -> Result<Series, String> {
+            let k = index(c)?;
+            let (x, y) = r.rows.envelope(BUCKETS, |row| (row[kx], row[k])).map_err(read)?;
+            Ok(Series::line(label, x, y).with(Mark::Points))
+        };
         put(
             "accumulator",
             format!("Accumulator gas pressure and temperature against the piston position ({name}); figure 17"),
             vec![
                 Panel::new(
-                    "Gas pressure",
+                    &format!("Gas pressure, {name}"),
                     "piston position (m)",
                     "pressure (bar)",
-                    vec![Series::line("N₂", x.clone(), col("gas_pressure_bar")).with(Mark::Points)],
+                    vec![against_x("N₂", "gas_pressure_bar")?],
                 ),
                 Panel::new(
-                    "Gas temperature",
+                    &format!("Gas temperature, {name}"),
                     "piston position (m)",
                     "temperature (K)",
-                    vec![Series::line("N₂", x, col("gas_temperature_k")).with(Mark::Points)],
+                    vec![against_x("N₂", "gas_temperature_k")?],
                 ),
             ],
         )?;
@@ -150,10 +172,10 @@ pub fn run_figures(out: &Path, f: &Finished, tip: Option<&TipTable>) -> Result<V
             "response",
             format!("Rig response ({name})"),
             vec![Panel::new(
-                "Shaft speed",
+                &format!("Shaft speed, {name}"),
                 "time (s)",
                 "speed (rad/s)",
-                vec![Series::line("ω", t.clone(), col("shaft_speed_rad_s"))],
+                vec![series("ω", "shaft_speed_rad_s")?],
             )],
         )?;
     }
@@ -238,23 +260,40 @@ pub fn optimise_figures(out: &Path, o: &Outcome) -> Result<Vec<Figure>, String> 
     );
     save(
         &out.join("pareto"),
-        &[Panel::new("Load error against pump energy", "load error (mm)", "pump energy per run (kWh)", series)],
+        &[Panel::new(
+            &format!("Load error against pump energy, design `{}`", o.design),
+            "load error (mm)",
+            "pump energy per run (kWh)",
+            series,
+        )],
     )?;
     let mut conv = Vec::new();
+    let feasible = crate::optimise::best_feasible(&o.convergence);
     for l in &o.levels {
-        let pts: Vec<_> = o.convergence.iter().filter(|p| p.level == l.level.index).collect();
+        let pts: Vec<(f64, f64)> = o
+            .convergence
+            .iter()
+            .zip(&feasible)
+            .filter(|(p, _)| p.level == l.level.index)
+            .filter_map(|(p, f)| f.map(|f| (p.evaluations as f64, f)))
+            .collect();
         conv.push(
             Series::line(
                 &format!("level {}", l.level.index),
-                pts.iter().map(|p| p.evaluations as f64).collect(),
-                pts.iter().map(|p| p.best_cost).collect(),
+                pts.iter().map(|p| p.0).collect(),
+                pts.iter().map(|p| p.1).collect(),
             )
             .with(Mark::LinePoints),
         );
     }
     save(
         &out.join("convergence"),
-        &[Panel::new("Convergence: best penalised objective", "evaluations", "objective (start design = 1)", conv)],
+        &[Panel::new(
+            &format!("Convergence of design `{}`: best feasible objective", o.design),
+            "evaluations",
+            "objective (start design = 1)",
+            conv,
+        )],
     )?;
     Ok(vec![
         Figure {
@@ -263,48 +302,39 @@ pub fn optimise_figures(out: &Path, o: &Outcome) -> Result<Vec<Figure>, String> 
         },
         Figure {
             stem: "convergence".into(),
-            caption: "Best penalised objective against evaluations, per level (swarm, then Nelder–Mead)".into(),
+            caption: "Best feasible objective against evaluations, per level, over all its searches (swarm, then Nelder–Mead)".into(),
         },
     ])
 }
 
 /// Grouped bars of the comparison: one group per case, one bar per design.
 pub fn compare_figure(out: &Path, runs: &[Finished]) -> Result<Option<Figure>, String> {
+    let means = crate::runs::case_means(runs);
     let mut designs: Vec<String> = Vec::new();
     let mut cases: Vec<String> = Vec::new();
-    for r in runs.iter().filter(|r| r.case.is_some() && r.heave().is_some()) {
-        if !designs.contains(&r.design) {
-            designs.push(r.design.clone());
+    for m in &means {
+        if !designs.iter().any(|d| d == m.design) {
+            designs.push(m.design.to_string());
         }
-        let c = r.case.clone().unwrap();
-        if !cases.contains(&c) {
-            cases.push(c);
+        if !cases.iter().any(|c| c == m.case) {
+            cases.push(m.case.to_string());
         }
     }
     if designs.len() < 2 {
         return Ok(None);
     }
-    let get = |d: &str, c: &str, value: fn(&HeaveFigures, &Finished) -> f64| {
-        runs.iter()
-            .find(|r| r.design == d && r.case.as_deref() == Some(c))
-            .filter(|r| r.result.stable)
-            .and_then(|r| r.heave().map(|h| value(h, r)))
-            .unwrap_or(f64::NAN)
+    let get = |d: &str, c: &str, value: fn(&crate::runs::CaseMean) -> f64| {
+        means.iter().find(|m| m.design == d && m.case == c).filter(|m| m.stable).map_or(f64::NAN, value)
     };
-    let groups = |value: fn(&HeaveFigures, &Finished) -> f64| {
+    let groups = |value: fn(&crate::runs::CaseMean) -> f64| {
         designs.iter().map(|d| (d.clone(), cases.iter().map(|c| get(d, c, value)).collect())).collect()
     };
     save(
         &out.join("compare"),
         &[
-            Panel::bars(
-                "Pump energy per run",
-                "energy (kWh)",
-                cases.clone(),
-                groups(|_, r| r.result.summary.pump_energy_kwh),
-            ),
-            Panel::bars("Load-error RMS", "RMS (mm)", cases.clone(), groups(|h, _| h.load_error_m.rms * 1e3)),
-            Panel::bars("Peak chamber pressure", "pressure (bar)", cases.clone(), groups(|h, _| h.peak_pressure_bar)),
+            Panel::bars("Pump energy per run", "energy (kWh)", cases.clone(), groups(|m| m.pump_energy_kwh)),
+            Panel::bars("Load-error RMS", "RMS (mm)", cases.clone(), groups(|m| m.load_error_rms_m * 1e3)),
+            Panel::bars("Peak chamber pressure", "pressure (bar)", cases.clone(), groups(|m| m.peak_pressure_bar)),
         ],
     )?;
     Ok(Some(Figure {

@@ -12,7 +12,7 @@ use crate::runs::Finished;
 use crate::sizing::SizedDesign;
 use crate::study::schema::ReferenceSource;
 use crate::study::{Study, params};
-use crate::system::HeaveFigures;
+
 use base64::Engine as _;
 use figures::Figure;
 use std::fmt::Write as _;
@@ -95,13 +95,14 @@ fn references(study: &Study, p: &Parts) -> String {
 
 fn runs_table(runs: &[Finished]) -> String {
     let mut s = String::from(
-        "## Runs\n\n| design | case | stable | load error min / max / RMS (m) | tip error min / max / RMS (m) | pump energy (kWh) | mean pump power (kW) | peak pressure (bar) | peak pump flow (L/min) |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n",
+        "## Runs\n\n| design | case | stable | load error min / max / RMS (mm) | tip error min / max / RMS (mm) | pump energy (kWh) | mean pump power (kW) | peak pressure (bar) | peak pump flow (L/min) |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n",
     );
     for f in runs {
         let r = &f.result;
         let sm = &r.summary;
         let three = |e: Option<crate::system::stats::Extremes>| match e {
-            Some(e) => format!("{} / {} / {}", num(e.min), num(e.max), num(e.rms)),
+            // millimetres to three significant digits, one format for the whole column
+            Some(e) => format!("{} / {} / {}", sig(e.min * 1e3, 3), sig(e.max * 1e3, 3), sig(e.rms * 1e3, 3)),
             None => "– / – / –".into(),
         };
         let h = sm.heave();
@@ -109,14 +110,17 @@ fn runs_table(runs: &[Finished]) -> String {
             s,
             "| {} | {} | {} | {} | {} | {} | {} | {} | {} |",
             f.design,
-            f.case.clone().unwrap_or_default(),
+            match (&f.case, &f.sea) {
+                (Some(c), Some(sea)) => format!("{c} ({sea})"),
+                (c, _) => c.clone().unwrap_or_default(),
+            },
             if r.stable { "yes".to_string() } else { format!("**no**: {}", r.reason.clone().unwrap_or_default()) },
             three(h.map(|h| h.load_error_m)),
             three(h.map(|h| h.tip_error_m)),
-            num(sm.pump_energy_kwh),
-            num(sm.mean_pump_power_kw),
-            num(sm.peak_pressure_bar()),
-            num(sm.peak_flow_lpm()),
+            sig(sm.pump_energy_kwh, 4),
+            sig(sm.mean_pump_power_kw, 4),
+            sig(sm.peak_pressure_bar(), 4),
+            sig(sm.peak_flow_lpm(), 4),
         );
     }
     s.push('\n');
@@ -246,7 +250,7 @@ pub fn write(out: &Path, study: &Study, p: &Parts) -> crate::Result<Vec<String>>
         md.push_str(&runs_table(runs));
         let designs: std::collections::BTreeSet<&str> =
             runs.iter().filter(|f| f.case.is_some()).map(|f| f.design.as_str()).collect();
-        if designs.len() > 1 {
+        if designs.len() > 1 || runs.iter().any(|f| f.sea.is_some()) {
             md.push_str(&compare_text(runs));
         }
     }
@@ -317,53 +321,84 @@ fn html(out: &Path, title: &str, md: &str) -> Result<String, String> {
 /// Side-by-side table of every design on every case, with the relative differences the
 /// specification quotes ("translational uses 14 % less energy than rotational on load case 1").
 pub fn compare_text(runs: &[Finished]) -> String {
-    let heave: Vec<(&Finished, &HeaveFigures)> =
-        runs.iter().filter(|f| f.case.is_some()).filter_map(|f| f.heave().map(|h| (f, h))).collect();
-    let mut s = String::from(
-        "## Comparison\n\n| case | design | load error peak (mm) | load error RMS (mm) | tip error RMS (mm) | pump energy (kWh) | installed pump power (kW) | peak pressure (bar) | stroke used (m) |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n",
-    );
+    let means = crate::runs::case_means(runs);
+    let scattered = runs.iter().any(|f| f.sea.is_some());
+    let mut s = String::from("## Comparison\n\n");
+    if scattered {
+        s.push_str(
+            "Each figure is the mean over the seas of `[scatter]` (power, pressure and stroke: the largest).\n\n",
+        );
+    }
+    s.push_str(&means_table(&means));
+    let rel = |a: f64, b: f64, more: &str, less: &str| relative(a, b, more, less);
     let mut cases: Vec<&str> = Vec::new();
-    for (f, _) in &heave {
-        let c = f.case.as_deref().unwrap();
-        if !cases.contains(&c) {
-            cases.push(c);
+    for m in &means {
+        if !cases.contains(&m.case) {
+            cases.push(m.case);
         }
     }
     for c in &cases {
-        for (f, h) in heave.iter().filter(|(f, _)| f.case.as_deref() == Some(c)) {
-            let _ = writeln!(
-                s,
-                "| {c} | {} | {} | {} | {} | {} | {} | {} | {} |",
-                f.design,
-                sig(h.load_error_peak_m() * 1e3, 3),
-                sig(h.load_error_m.rms * 1e3, 3),
-                sig(h.tip_error_m.rms * 1e3, 3),
-                sig(f.result.summary.pump_energy_kwh, 4),
-                sig(h.peak_pump_power_kw, 4),
-                sig(h.peak_pressure_bar, 4),
-                h.stroke_used_m().map_or("–".into(), |x| sig(x, 3)),
-            );
-        }
-    }
-    s.push('\n');
-    let rel = |a: f64, b: f64, more: &str, less: &str| {
-        let d = (a / b - 1.0) * 100.0;
-        if d >= 0.0 { format!("{:.1} % {more}", d) } else { format!("{:.1} % {less}", -d) }
-    };
-    for c in &cases {
-        let on: Vec<&(&Finished, &HeaveFigures)> = heave.iter().filter(|(f, _)| f.case.as_deref() == Some(c)).collect();
-        for (i, (a, ha)) in on.iter().enumerate() {
-            for (b, hb) in &on[i + 1..] {
+        let on: Vec<&crate::runs::CaseMean> = means.iter().filter(|m| m.case == *c).collect();
+        for (i, a) in on.iter().enumerate() {
+            for b in &on[i + 1..] {
                 let _ = writeln!(
                     s,
                     "- On `{c}`, `{}` uses {} pump energy than `{}`; its load-error RMS is {} and its installed pump power {}.",
                     a.design,
-                    rel(a.result.summary.pump_energy_kwh, b.result.summary.pump_energy_kwh, "more", "less"),
+                    rel(a.pump_energy_kwh, b.pump_energy_kwh, "more", "less"),
                     b.design,
-                    rel(ha.load_error_m.rms, hb.load_error_m.rms, "higher", "lower"),
-                    rel(ha.peak_pump_power_kw, hb.peak_pump_power_kw, "higher", "lower"),
+                    rel(a.load_error_rms_m, b.load_error_rms_m, "higher", "lower"),
+                    rel(a.peak_pump_power_kw, b.peak_pump_power_kw, "higher", "lower"),
                 );
             }
+        }
+    }
+    s.push('\n');
+    s
+}
+
+/// `a` against `b` in words: "12.5 % more", or from tenfold on "255× more" (not "25383.3 %").
+fn relative(a: f64, b: f64, more: &str, less: &str) -> String {
+    let r = a / b;
+    if !r.is_finite() {
+        return "not comparable".into();
+    }
+    if r >= 10.0 {
+        format!("{}× {more}", sig(r, 3))
+    } else if r <= 0.1 {
+        format!("{}× {less}", sig(1.0 / r, 3))
+    } else if r >= 1.0 {
+        format!("{:.1} % {more}", (r - 1.0) * 100.0)
+    } else {
+        format!("{:.1} % {less}", (1.0 - r) * 100.0)
+    }
+}
+
+/// The comparison table of `means`, case by case.
+fn means_table(means: &[crate::runs::CaseMean]) -> String {
+    let mut s = String::from(
+        "| case | design | load error peak (mm) | load error RMS (mm) | tip error RMS (mm) | pump energy (kWh) | installed pump power (kW) | peak pressure (bar) | stroke used (m) |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n",
+    );
+    let mut cases: Vec<&str> = Vec::new();
+    for m in means {
+        if !cases.contains(&m.case) {
+            cases.push(m.case);
+        }
+    }
+    for c in &cases {
+        for m in means.iter().filter(|m| m.case == *c) {
+            let _ = writeln!(
+                s,
+                "| {c} | {} | {} | {} | {} | {} | {} | {} | {} |",
+                m.design,
+                sig(m.load_error_peak_m * 1e3, 3),
+                sig(m.load_error_rms_m * 1e3, 3),
+                sig(m.tip_error_rms_m * 1e3, 3),
+                sig(m.pump_energy_kwh, 4),
+                sig(m.peak_pump_power_kw, 4),
+                sig(m.peak_pressure_bar, 4),
+                m.stroke_used_m.map_or("–".into(), |x| sig(x, 3)),
+            );
         }
     }
     s.push('\n');
@@ -388,30 +423,28 @@ pub fn compare_csv(runs: &[Finished]) -> Vec<u8> {
         "stroke_used_m",
     ])
     .expect("in-memory");
-    for r in runs.iter().filter(|r| r.case.is_some()) {
-        let Some(h) = r.heave() else { continue };
+    for m in crate::runs::case_means(runs) {
         w.write_record([
-            r.case.clone().unwrap_or_default(),
-            r.design.clone(),
-            r.result.stable.to_string(),
-            f(h.load_error_peak_m() * 1e3),
-            f(h.load_error_m.rms * 1e3),
-            f(h.tip_error_m.rms * 1e3),
-            f(r.result.summary.pump_energy_kwh),
-            f(h.peak_pump_power_kw),
-            f(h.peak_pressure_bar),
-            h.stroke_used_m().map(f).unwrap_or_default(),
+            m.case.to_string(),
+            m.design.to_string(),
+            m.stable.to_string(),
+            f(m.load_error_peak_m * 1e3),
+            f(m.load_error_rms_m * 1e3),
+            f(m.tip_error_rms_m * 1e3),
+            f(m.pump_energy_kwh),
+            f(m.peak_pump_power_kw),
+            f(m.peak_pressure_bar),
+            m.stroke_used_m.map(f).unwrap_or_default(),
         ])
         .expect("in-memory");
     }
     w.into_inner().expect("in-memory")
 }
-
 /// Checks every `[[reference]]` metric against what its source writes, before any work: the
 /// figures of a run of its design, or the design's sizing record (the sizing is cheap).
 pub fn check_references(study: &Study) -> crate::Result<()> {
-    use crate::system::summary::{RunSummary, number_paths};
     use crate::system::SystemKind;
+    use crate::system::summary::{RunSummary, number_paths};
     let mut sized: Option<Vec<crate::sizing::SizedDesign>> = None;
     for (i, r) in study.references.iter().enumerate() {
         let Some(d) = study.design(&r.design) else { continue }; // named at load

@@ -164,64 +164,148 @@ fn color(i: usize) -> RGBColor {
     RGBColor(r, g, b)
 }
 
+/// Width of the legend column beside a panel's plot, pixels.
+const LEGEND_WIDTH: u32 = 190;
+
+/// A tick-label formatter for an axis spanning `lo..hi`: as many decimals as the tick spacing
+/// needs (no `260.0`), no `-0`, and powers of ten beyond 1e5 or below 1e-3.
+fn tick_format(lo: f64, hi: f64) -> impl Fn(&f64) -> String {
+    let span = (hi - lo).abs().max(f64::MIN_POSITIVE);
+    let step = 10f64.powf((span / 8.0).log10().floor());
+    let decimals = (-step.log10().round()).max(0.0) as usize;
+    let big = lo.abs().max(hi.abs());
+    move |v: &f64| {
+        let a = v.abs();
+        let s = if a != 0.0 && !(1e-3..1e5).contains(&big) { format!("{v:.1e}") } else { format!("{v:.decimals$}") };
+        // a rounded zero has no sign
+        if s.trim_start_matches('-').chars().all(|c| c == '0' || c == '.') {
+            s.trim_start_matches('-').to_string()
+        } else {
+            s
+        }
+    }
+}
+
+/// Draws the legend of `entries` (name, colour, filled box or line) into its column.
+fn draw_legend<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    entries: &[(String, RGBColor, bool)],
+) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    let e = |x: DrawingAreaErrorKind<DB::ErrorType>| format!("plot: {x}");
+    let style = ("sans-serif", 13).into_font().color(&BLACK);
+    for (i, (name, c, filled)) in entries.iter().enumerate() {
+        let y = 44 + 22 * i as i32;
+        if *filled {
+            area.draw(&Rectangle::new([(6, y - 6), (22, y + 6)], c.filled())).map_err(e)?;
+        } else {
+            area.draw(&PathElement::new(vec![(4, y), (24, y)], c.stroke_width(3))).map_err(e)?;
+        }
+        // long names are cut to the column
+        let shown: String =
+            if name.chars().count() > 24 { name.chars().take(23).chain(['…']).collect() } else { name.clone() };
+        area.draw(&Text::new(shown, (30, y - 8), style.clone())).map_err(e)?;
+    }
+    Ok(())
+}
+
 fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, p: &Panel) -> Result<(), String>
 where
     DB::ErrorType: 'static,
 {
     let e = |x: DrawingAreaErrorKind<DB::ErrorType>| format!("plot: {x}");
     let tx = |x: f64| if p.log_x { x.log10() } else { x };
+    // the legend in a column of its own, beside the data, never over it
+    let (plot, legend) = area.split_horizontally(WIDTH - LEGEND_WIDTH);
     if let Some((cats, groups)) = &p.bars {
         let n = cats.len().max(1);
-        let (lo, hi) = range(groups.iter().flat_map(|g| g.1.iter().copied()).chain([0.0]));
-        let mut chart = ChartBuilder::on(area)
-            .caption(&p.title, ("sans-serif", 20))
-            .margin(12)
-            .x_label_area_size(40)
-            .y_label_area_size(70)
-            .build_cartesian_2d(-0.5f64..(n as f64 - 0.5), lo.min(0.0)..hi)
-            .map_err(e)?;
         let names = cats.clone();
-        chart
-            .configure_mesh()
-            .disable_x_mesh()
-            .x_labels(n)
-            .x_label_formatter(&|v| {
-                let k = v.round();
-                if (v - k).abs() < 1e-6 && k >= 0.0 {
-                    names.get(k as usize).cloned().unwrap_or_default()
-                } else {
-                    String::new()
-                }
-            })
-            .y_desc(&p.y_label)
-            .label_style(("sans-serif", 14))
-            .draw()
-            .map_err(e)?;
+        let x_fmt = move |v: &f64| {
+            let k = v.round();
+            if (v - k).abs() < 1e-6 && k >= 0.0 {
+                names.get(k as usize).cloned().unwrap_or_default()
+            } else {
+                String::new()
+            }
+        };
+        let values: Vec<f64> = groups.iter().flat_map(|g| g.1.iter().copied()).filter(|v| v.is_finite()).collect();
+        let (vmin, vmax) = values.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
+        // values spanning decades (0.8 mm beside 215 mm) on a log axis, so the small ones show
+        let log = vmin > 0.0 && vmax / vmin > 30.0;
         let g = groups.len().max(1) as f64;
         let w = 0.8 / g;
-        for (gi, (name, vals)) in groups.iter().enumerate() {
-            let c = color(gi);
+        let caption = if log { format!("{} (log scale)", p.title) } else { p.title.clone() };
+        if log {
+            let (lo, hi) = (vmin / 2.0, vmax * 2.0);
+            let mut chart = ChartBuilder::on(&plot)
+                .caption(&caption, ("sans-serif", 20))
+                .margin(12)
+                .x_label_area_size(40)
+                .y_label_area_size(70)
+                .build_cartesian_2d(-0.5f64..(n as f64 - 0.5), (lo..hi).log_scale())
+                .map_err(e)?;
+            let y_fmt = |v: &f64| {
+                let d = (1 - v.log10().floor() as i32).max(0) as usize;
+                format!("{v:.d$}")
+            };
             chart
-                .draw_series(vals.iter().enumerate().map(|(k, v)| {
-                    let x0 = k as f64 - 0.4 + gi as f64 * w;
-                    Rectangle::new([(x0, 0.0), (x0 + w * 0.9, *v)], c.filled())
-                }))
-                .map_err(e)?
-                .label(name)
-                .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 14, y + 5)], c.filled()));
+                .configure_mesh()
+                .disable_x_mesh()
+                .x_labels(n)
+                .x_label_formatter(&x_fmt)
+                .y_label_formatter(&y_fmt)
+                .y_desc(&p.y_label)
+                .label_style(("sans-serif", 14))
+                .draw()
+                .map_err(e)?;
+            for (gi, (_, vals)) in groups.iter().enumerate() {
+                let c = color(gi);
+                chart
+                    .draw_series(vals.iter().enumerate().filter(|(_, v)| v.is_finite() && **v > 0.0).map(|(k, v)| {
+                        let x0 = k as f64 - 0.4 + gi as f64 * w;
+                        Rectangle::new([(x0, lo), (x0 + w * 0.9, *v)], c.filled())
+                    }))
+                    .map_err(e)?;
+            }
+        } else {
+            let (lo, hi) = range(values.iter().copied().chain([0.0]));
+            let mut chart = ChartBuilder::on(&plot)
+                .caption(&caption, ("sans-serif", 20))
+                .margin(12)
+                .x_label_area_size(40)
+                .y_label_area_size(70)
+                .build_cartesian_2d(-0.5f64..(n as f64 - 0.5), lo.min(0.0)..hi)
+                .map_err(e)?;
+            let y_fmt = tick_format(lo.min(0.0), hi);
+            chart
+                .configure_mesh()
+                .disable_x_mesh()
+                .x_labels(n)
+                .x_label_formatter(&x_fmt)
+                .y_label_formatter(&y_fmt)
+                .y_desc(&p.y_label)
+                .label_style(("sans-serif", 14))
+                .draw()
+                .map_err(e)?;
+            for (gi, (_, vals)) in groups.iter().enumerate() {
+                let c = color(gi);
+                chart
+                    .draw_series(vals.iter().enumerate().filter(|(_, v)| v.is_finite()).map(|(k, v)| {
+                        let x0 = k as f64 - 0.4 + gi as f64 * w;
+                        Rectangle::new([(x0, 0.0), (x0 + w * 0.9, *v)], c.filled())
+                    }))
+                    .map_err(e)?;
+            }
         }
-        chart
-            .configure_series_labels()
-            .label_font(("sans-serif", 14))
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .draw()
-            .map_err(e)?;
-        return Ok(());
+        let entries: Vec<(String, RGBColor, bool)> =
+            groups.iter().enumerate().map(|(gi, (name, _))| (name.clone(), color(gi), true)).collect();
+        return draw_legend(&legend, &entries);
     }
     let (x0, x1) = range(p.series.iter().flat_map(|s| s.x.iter().map(|&x| tx(x))));
     let (y0, y1) = range(p.series.iter().flat_map(|s| s.y.iter().copied()));
-    let mut chart = ChartBuilder::on(area)
+    let mut chart = ChartBuilder::on(&plot)
         .caption(&p.title, ("sans-serif", 20))
         .margin(12)
         .x_label_area_size(45)
@@ -229,29 +313,30 @@ where
         .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(e)?;
     let log = p.log_x;
+    let lin_x = tick_format(x0, x1);
     let fmt_x = move |v: &f64| {
-        let x = if log { 10f64.powf(*v) } else { *v };
-        let a = x.abs();
         if log {
             // three significant digits on a log axis
-            let d = (2 - a.log10().floor() as i32).max(0) as usize;
+            let x = 10f64.powf(*v);
+            let d = (2 - x.abs().log10().floor() as i32).max(0) as usize;
             format!("{x:.d$}")
-        } else if a != 0.0 && !(1e-3..1e5).contains(&a) {
-            format!("{x:.1e}")
         } else {
-            format!("{}", (x * 1e4).round() / 1e4)
+            lin_x(v)
         }
     };
+    let fmt_y = tick_format(y0, y1);
     chart
         .configure_mesh()
         .x_desc(&p.x_label)
         .y_desc(&p.y_label)
         .x_label_formatter(&fmt_x)
+        .y_label_formatter(&fmt_y)
         .label_style(("sans-serif", 14))
         .axis_desc_style(("sans-serif", 15))
         .draw()
         .map_err(e)?;
-    let columns = (WIDTH as usize).saturating_sub(100);
+    let columns = (WIDTH - LEGEND_WIDTH) as usize;
+    let mut entries = Vec::new();
     for (i, s) in p.series.iter().enumerate() {
         let c = color(i);
         let xs: Vec<f64> = s.x.iter().map(|&x| tx(x)).collect();
@@ -264,7 +349,7 @@ where
             }
         };
         let pts: Vec<(f64, f64)> = dx.into_iter().zip(dy).filter(|(x, y)| x.is_finite() && y.is_finite()).collect();
-        let anno = match s.mark {
+        match s.mark {
             Mark::Line => chart.draw_series(LineSeries::new(pts, c.stroke_width(2))).map_err(e)?,
             Mark::Dashed => chart.draw_series(DashedLineSeries::new(pts, 8, 5, c.stroke_width(2))).map_err(e)?,
             Mark::Points => chart.draw_series(pts.into_iter().map(|p| Circle::new(p, 3, c.filled()))).map_err(e)?,
@@ -273,19 +358,11 @@ where
                 chart.draw_series(pts.into_iter().map(|p| Circle::new(p, 4, c.filled()))).map_err(e)?
             }
         };
-        anno.label(&s.name).legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
+        if !s.name.is_empty() {
+            entries.push((s.name.clone(), c, matches!(s.mark, Mark::Points)));
+        }
     }
-    if p.series.len() > 1 || p.series.iter().any(|s| !s.name.is_empty()) {
-        chart
-            .configure_series_labels()
-            .label_font(("sans-serif", 14))
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .position(SeriesLabelPosition::UpperRight)
-            .draw()
-            .map_err(e)?;
-    }
-    Ok(())
+    draw_legend(&legend, &entries)
 }
 
 fn draw_all<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, panels: &[Panel]) -> Result<(), String>
@@ -332,5 +409,20 @@ mod tests {
         let ymax = dy.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
         assert!((ymax - y.iter().cloned().fold(f64::NEG_INFINITY, f64::max)).abs() < 1e-12);
         assert!(dx.windows(2).all(|w| w[0] <= w[1]));
+    }
+}
+
+#[cfg(test)]
+mod tick_tests {
+    use super::tick_format;
+
+    #[test]
+    fn tick_labels_carry_the_decimals_the_spacing_needs_and_no_negative_zero() {
+        let f = tick_format(200.0, 400.0);
+        assert_eq!((f(&260.0), f(&-0.0)), ("260".to_string(), "0".to_string()));
+        let f = tick_format(-0.5, 0.5);
+        assert_eq!((f(&-0.1), f(&-0.0), f(&-0.00001)), ("-0.1".to_string(), "0.0".to_string(), "0.0".to_string()));
+        let f = tick_format(0.0, 2e6);
+        assert_eq!(f(&1.5e6), "1.5e6");
     }
 }

@@ -37,10 +37,11 @@ pub trait VesselMotion: Send + Sync {
     /// The motion at time `t_s`.
     fn sample(&self, t_s: f64) -> MruSample;
 
-    /// The motion at t = 0, dt, 2dt, … (`n` samples); sources may override with a faster
-    /// evaluation on a uniform grid.
-    fn samples(&self, dt_s: f64, n: usize) -> Vec<MruSample> {
-        (0..n).map(|i| self.sample(i as f64 * dt_s)).collect()
+    /// The motion at t = k0·dt, (k0 + 1)·dt, … (`n` samples); sources may override with a
+    /// faster evaluation on a uniform grid that gives the same values for every k0 that is a
+    /// multiple of 512.
+    fn samples_from(&self, dt_s: f64, k0: usize, n: usize) -> Vec<MruSample> {
+        (k0..k0 + n).map(|k| self.sample(k as f64 * dt_s)).collect()
     }
 }
 

@@ -62,13 +62,21 @@ impl Harmonics {
     /// Value, first and second derivative at t = k·dt for k < n, each component advanced by a
     /// phasor rotation e^{iωdt} and re-anchored exactly every 512 samples (bounded round-off).
     pub fn eval_grid(&self, dt: f64, n: usize) -> Vec<(f64, f64, f64)> {
+        self.eval_grid_from(dt, 0, n)
+    }
+
+    /// As [`Self::eval_grid`] for k = k0 … k0 + n − 1. The anchors sit at multiples of 512
+    /// (and at k0), so a range starting at a multiple of 512 gives the very bits of the whole
+    /// grid.
+    pub fn eval_grid_from(&self, dt: f64, k0: usize, n: usize) -> Vec<(f64, f64, f64)> {
         let mut out = vec![(0.0, 0.0, 0.0); n];
         for i in 0..self.amplitude.len() {
             let (amp, w, phi) = (self.amplitude[i], self.omega_rad_s[i], self.phase_rad[i]);
             let (rs, rc) = (w * dt).sin_cos();
             let (mut s, mut c) = (0.0, 0.0);
-            for (k, o) in out.iter_mut().enumerate() {
-                if k % 512 == 0 {
+            for (j, o) in out.iter_mut().enumerate() {
+                let k = k0 + j;
+                if k % 512 == 0 || j == 0 {
                     (s, c) = (w * (k as f64 * dt) + phi).sin_cos();
                 } else {
                     (s, c) = (s * rc + c * rs, c * rc - s * rs);
@@ -96,8 +104,9 @@ pub struct SpectralSea {
 }
 
 impl VesselMotion for SpectralSea {
-    fn samples(&self, dt: f64, n: usize) -> Vec<MruSample> {
-        let (h, r, p) = (self.heave.eval_grid(dt, n), self.roll.eval_grid(dt, n), self.pitch.eval_grid(dt, n));
+    fn samples_from(&self, dt: f64, k0: usize, n: usize) -> Vec<MruSample> {
+        let grid = |h: &Harmonics| h.eval_grid_from(dt, k0, n);
+        let (h, r, p) = (grid(&self.heave), grid(&self.roll), grid(&self.pitch));
         (0..n).map(|k| MruSample::from_channels(h[k], r[k], p[k])).collect()
     }
 
@@ -133,6 +142,12 @@ mod tests {
         for k in [0, 1, 511, 512, 513, 33_333, 59_999] {
             let (x, v, a) = h.eval(k as f64 * 0.01);
             assert!((g[k].0 - x).abs() < 1e-12 && (g[k].1 - v).abs() < 1e-12 && (g[k].2 - a).abs() < 1e-12, "k = {k}");
+        }
+        // a range from a multiple of 512 is the same bits as the whole grid
+        let part = h.eval_grid_from(0.01, 33_280, 2_000);
+        for (j, p) in part.iter().enumerate() {
+            let w = g[33_280 + j];
+            assert_eq!([p.0.to_bits(), p.1.to_bits(), p.2.to_bits()], [w.0.to_bits(), w.1.to_bits(), w.2.to_bits()]);
         }
     }
 

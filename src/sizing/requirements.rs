@@ -90,7 +90,7 @@ pub fn design_heave(study: &Study) -> DesignHeave {
 fn realisation_maxima(study: &Study, duration_s: f64) -> (f64, f64, f64) {
     let motion = build::vessel_motion(study);
     let dt = study.simulation.tip_table_step_s;
-    let t = TipTable::new(&build::crane(&study.crane), motion.as_ref(), duration_s, dt);
+    let t = TipTable::new(&build::crane(&study.crane), motion.into(), duration_s, dt);
     let n = (duration_s / dt).floor() as usize;
     let (mut v, mut a, mut lo, mut hi) = (0.0f64, 0.0f64, f64::INFINITY, f64::NEG_INFINITY);
     for k in 0..=n {

@@ -382,9 +382,9 @@ pub fn vessel_motion(study: &Study) -> Box<dyn VesselMotion> {
 }
 
 /// Crane-tip motion table of the study.
-pub fn tip_table(study: &Study, duration_s: f64) -> Arc<TipTable> {
-    let motion = vessel_motion(study);
-    Arc::new(TipTable::new(&crane(&study.crane), motion.as_ref(), duration_s, study.simulation.tip_table_step_s))
+pub fn tip_table(study: &Study, duration_s: f64) -> TipTable {
+    let motion: Arc<dyn VesselMotion> = Arc::from(vessel_motion(study));
+    TipTable::new(&crane(&study.crane), motion, duration_s, study.simulation.tip_table_step_s)
 }
 
 /// Run settings of the study.
@@ -394,6 +394,7 @@ pub fn run_settings(study: &Study, duration_s: f64) -> RunSettings {
         duration_s,
         step_s: s.step_s,
         output_interval_s: s.output_interval_s,
+        rows_in_memory_values: crate::system::rows::MEMORY_LIMIT_VALUES,
         checks: StepCheck {
             max_pressure_pa: s.max_pressure_bar * 1e5,
             max_load_error_m: s.max_load_error_m,
@@ -420,7 +421,7 @@ fn assemble<A: crate::hydraulics::Actuator>(
     actuator: A,
     d: &Design,
     op: &OperatingPoint,
-    tip: Arc<TipTable>,
+    tip: TipTable,
     extra_inertia: f64,
 ) -> HeaveSystem<A> {
     let power = power_unit(&d.supply, &d.fluid, &d.valve);
@@ -493,7 +494,7 @@ pub fn passive_unit(d: &Design, a: &AccumulatorSpec, op: &OperatingPoint) -> Res
 }
 
 /// The system of design `d` on case `c`.
-pub fn system(d: &Design, c: &Case, tip: Arc<TipTable>) -> Result<AnySystem, String> {
+pub fn system(d: &Design, c: &Case, tip: TipTable) -> Result<AnySystem, String> {
     let op = operating_point(d, c)?;
     Ok(match d.head.kind {
         DesignKind::Translational => {

@@ -74,7 +74,10 @@ pub fn check_sea(path: &Path, sea: &Sea, sim: &Simulation, errs: &mut Vec<KeyErr
     let kind = serde_json::to_value(sea.kind).ok().and_then(|v| v.as_str().map(String::from)).unwrap_or_default();
     for (k, set) in given {
         if set && !reads.contains(&k) {
-            errs.push(KeyError::new(format!("sea.{k}"), format!("a `{kind}` sea does not use it; remove it or change `kind`")));
+            errs.push(KeyError::new(
+                format!("sea.{k}"),
+                format!("a `{kind}` sea does not use it; remove it or change `kind`"),
+            ));
         }
     }
     match sea.kind {
@@ -298,5 +301,25 @@ pub fn check_tasks(tasks: &[Task], has: impl Fn(Task) -> bool, errs: &mut Vec<Ke
             };
             errs.push(KeyError::value("study.tasks", format!("`{}` needs {need}", t.name())));
         }
+    }
+}
+
+/// A scatter's lists: not empty, no sea twice, factors only on a spectral sea.
+pub fn check_scatter(sc: &Scatter, sea: Option<&Sea>, errs: &mut Vec<KeyError>) {
+    for (k, n) in [("seeds", sc.seeds.len()), ("hs_factors", sc.hs_factors.len()), ("tp_factors", sc.tp_factors.len())]
+    {
+        if n == 0 {
+            errs.push(KeyError::value(format!("scatter.{k}"), "is empty: give at least one"));
+        }
+    }
+    unique("scatter.seeds", &sc.seeds, errs);
+    unique("scatter.hs_factors", &sc.hs_factors, errs);
+    unique("scatter.tp_factors", &sc.tp_factors, errs);
+    let spectral = sea.is_some_and(|s| matches!(s.kind, SeaKind::Jonswap | SeaKind::PiersonMoskowitz));
+    if !spectral && (sc.hs_factors.iter().chain(&sc.tp_factors).any(|f| *f != 1.0)) {
+        errs.push(KeyError::new(
+            "scatter",
+            "H_s and T_p factors need a spectral sea (`jonswap` or `pierson-moskowitz`)",
+        ));
     }
 }

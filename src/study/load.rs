@@ -207,6 +207,10 @@ fn resolve(path: &Path, raw: &RawStudy, errs: &mut Vec<KeyError>) -> Option<Stud
     let simulation = required(&raw.simulation, "simulation", errs);
     let crane = defaulted(&raw.crane, "crane", errs);
     let sea = optional(&raw.sea, "sea", errs);
+    let scatter = optional(&raw.scatter, "scatter", errs);
+    if let Some(sc) = &scatter {
+        check_scatter(sc, sea.as_ref(), errs);
+    }
     let study_cable = optional(&raw.cable, "cable", errs);
     let requirements = defaulted(&raw.sizing, "sizing", errs);
     let optimise = optimise(&raw.optimise, errs);
@@ -383,7 +387,9 @@ fn resolve(path: &Path, raw: &RawStudy, errs: &mut Vec<KeyError>) -> Option<Stud
             )),
             Some(d) => match r.source {
                 ReferenceSource::Run => match &r.case {
-                    None => errs.push(KeyError::value(format!("reference[{i}].case"), "a run reference names its case")),
+                    None => {
+                        errs.push(KeyError::value(format!("reference[{i}].case"), "a run reference names its case"))
+                    }
                     Some(c) if !cases.iter().any(|k| &k.spec.name == c) => errs.push(KeyError::value(
                         format!("reference[{i}].case"),
                         format!("no case named `{c}`; {}", known(&cases)),
@@ -402,7 +408,10 @@ fn resolve(path: &Path, raw: &RawStudy, errs: &mut Vec<KeyError>) -> Option<Stud
         check_optimise(o, &variables, errs);
         for (i, c) in o.cases.iter().flatten().enumerate() {
             if !cases.iter().any(|k: &Case| &k.spec.name == c) {
-                errs.push(KeyError::value(format!("optimise.cases[{i}]"), format!("no case named `{c}`; {}", known(&cases))));
+                errs.push(KeyError::value(
+                    format!("optimise.cases[{i}]"),
+                    format!("no case named `{c}`; {}", known(&cases)),
+                ));
             }
         }
         if !designs.iter().any(|d: &Design| d.head.name == o.design) {
@@ -443,7 +452,10 @@ fn resolve(path: &Path, raw: &RawStudy, errs: &mut Vec<KeyError>) -> Option<Stud
         if sim.output_interval_s > sim.duration_s {
             errs.push(KeyError::new(
                 "simulation.output_interval_s",
-                format!("{} s is longer than the run, {} s: no output row but the first", sim.output_interval_s, sim.duration_s),
+                format!(
+                    "{} s is longer than the run, {} s: no output row but the first",
+                    sim.output_interval_s, sim.duration_s
+                ),
             ));
         }
     }
@@ -465,6 +477,7 @@ fn resolve(path: &Path, raw: &RawStudy, errs: &mut Vec<KeyError>) -> Option<Stud
         meta: meta?,
         simulation: simulation?,
         sea,
+        scatter,
         crane: crane?,
         requirements: requirements?,
         optimise,

@@ -1,5 +1,6 @@
 //! Study files: schema, loading and checking, and assembly into systems.
 
+pub mod budget;
 pub mod build;
 mod checks;
 pub mod load;

@@ -64,6 +64,8 @@ pub struct Study {
     pub meta: StudyMeta,
     pub simulation: Simulation,
     pub sea: Option<Sea>,
+    /// Seas every design × case runs on (`simulate`); none: the one sea of `[sea]`.
+    pub scatter: Option<Scatter>,
     pub crane: CraneSpec,
     /// Design requirements from the sea for sizing.
     pub requirements: Requirements,
@@ -95,6 +97,25 @@ impl Study {
     /// The study file's name (no folder), for headers.
     pub fn file_name(&self) -> String {
         self.path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default()
+    }
+
+    /// The study on one sea of a scatter: its seed, H_s and T_p scaled.
+    pub fn on_sea(&self, sc: &SeaScenario) -> Study {
+        let mut s = self.clone();
+        s.simulation.seed = sc.seed;
+        if let Some(sea) = &mut s.sea {
+            sea.hs_m = sea.hs_m.map(|h| h * sc.hs_factor);
+            sea.tp_s = sea.tp_s.map(|t| t * sc.tp_factor);
+        }
+        s
+    }
+
+    /// The seas the study's runs go on: its scatter, or its one sea.
+    pub fn seas(&self) -> Vec<Option<SeaScenario>> {
+        match &self.scatter {
+            Some(sc) => sc.scenarios().into_iter().map(Some).collect(),
+            None => vec![None],
+        }
     }
 
     /// A path given in the study, relative to the study file.

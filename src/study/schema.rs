@@ -203,6 +203,57 @@ params! {
 }
 
 params! {
+    /// A scatter of seas: every design runs every case on each sea (seed × H_s factor × T_p
+    /// factor around `[sea]`), as the optimiser's candidates do; the report gives the mean over
+    /// the seas of each design × case. `best.toml` carries the optimiser's.
+    pub struct Scatter / RawScatter ("scatter") {
+        /// Seeds of the sea's random phases (instead of `[simulation] seed`).
+        seeds: Vec<u64> ["-"];
+        /// Factors on `[sea] hs_m`.
+        hs_factors: Vec<f64> ["-"] = vec![1.0], check AboveUpTo(0.0, 10.0);
+        /// Factors on `[sea] tp_s`.
+        tp_factors: Vec<f64> ["-"] = vec![1.0], check AboveUpTo(0.0, 10.0);
+    }
+}
+
+/// One sea of a scatter.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SeaScenario {
+    pub seed: u64,
+    pub hs_factor: f64,
+    pub tp_factor: f64,
+}
+
+impl SeaScenario {
+    /// A folder-safe label, e.g. `seed11` or `seed11-hs1.2-tp0.9`.
+    pub fn label(&self) -> String {
+        let mut s = format!("seed{}", self.seed);
+        if self.hs_factor != 1.0 {
+            s.push_str(&format!("-hs{}", self.hs_factor));
+        }
+        if self.tp_factor != 1.0 {
+            s.push_str(&format!("-tp{}", self.tp_factor));
+        }
+        s
+    }
+}
+
+impl Scatter {
+    /// Every sea, H_s factor outermost, then T_p factor, then seed.
+    pub fn scenarios(&self) -> Vec<SeaScenario> {
+        let mut out = Vec::new();
+        for &hs_factor in &self.hs_factors {
+            for &tp_factor in &self.tp_factors {
+                for &seed in &self.seeds {
+                    out.push(SeaScenario { seed, hs_factor, tp_factor });
+                }
+            }
+        }
+        out
+    }
+}
+
+params! {
     /// Rigid knuckle-boom crane, Denavit–Hartenberg parameters of table 1. The MRU is at its base.
     pub struct CraneSpec / RawCrane ("crane") {
         /// d₁: pedestal height.
@@ -620,6 +671,7 @@ pub struct RawStudy {
     pub simulation: Option<RawSimulation>,
     pub sea: Option<RawSea>,
     pub crane: Option<RawCrane>,
+    pub scatter: Option<RawScatter>,
     pub cable: Option<RawCable>,
     pub sizing: Option<RawRequirements>,
     pub optimise: Option<RawOptimise>,
@@ -642,6 +694,7 @@ pub fn all_tables() -> Vec<super::params::TableDoc> {
         StudyMeta::DOC,
         Simulation::DOC,
         Sea::DOC,
+        Scatter::DOC,
         CraneSpec::DOC,
         CableSpec::DOC,
         CaseSpec::DOC,

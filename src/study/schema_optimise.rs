@@ -43,7 +43,7 @@ params! {
         /// Weights of the cases for `mean` (default: equal).
         case_weights: Option<Vec<f64>> ["-"] = None, check Positive;
         /// Simulated time per run (default: `[simulation] duration_s`).
-        duration_s: Option<f64> ["s"] = None, check Positive;
+        duration_s: Option<f64> ["s"] = None, check AboveUpTo(0.0, 1e7);
         /// Random-phase seeds of the sea: every candidate sees the same ones.
         seeds: Vec<u64> ["-"] = vec![1u64, 2u64, 3u64];
         /// Scatter of H_s around `[sea] hs_m`, as factors.
@@ -76,7 +76,8 @@ params! {
         /// Smallest stability margin (5.4) of the valve–actuator loop alone, 2ζ_hω_h over the
         /// loop gain K_v; 0: not a constraint.
         min_stability_margin: f64 ["-"] = 0.0, check NonNegative;
-        /// Weight of a constraint violation (relative to the start design's objective).
+        /// Weight of a constraint violation among infeasible candidates, which all rank below
+        /// every feasible one.
         penalty: f64 ["-"] = 10.0, check Positive;
         /// Particles of the swarm.
         swarm_size: u64 ["-"] = 12u64, check Range(2.0, 1000.0);
@@ -86,6 +87,9 @@ params! {
         polish_iterations: u64 ["-"] = 20u64, check Range(0.0, 10000.0);
         /// Seed of the search (the swarm's random numbers).
         search_seed: u64 ["-"] = 1u64;
+        /// Further searches of every level from other search seeds (the best is kept, every
+        /// evaluation journalled, and the spread of their results reported).
+        restarts: u64 ["-"] = 0u64, check Range(0.0, 100.0);
         /// Start from the sizing of the design (`[design.sizing]`) instead of its own values.
         start_from_sizing: bool ["-"] = false;
     }
@@ -157,5 +161,16 @@ params! {
         periods: f64 ["-"] = 20.0, check AboveUpTo(1.0, 1000.0);
         /// RK4 step of the sweep.
         step_s: f64 ["s"] = 2e-5, check AboveUpTo(0.0, 1e-3);
+    }
+}
+
+impl OptimiseSpec {
+    /// The optimiser's seas as a study's `[scatter]`.
+    pub fn scatter(&self) -> super::schema::Scatter {
+        super::schema::Scatter {
+            seeds: self.seeds.clone(),
+            hs_factors: self.hs_factors.clone(),
+            tp_factors: self.tp_factors.clone(),
+        }
     }
 }

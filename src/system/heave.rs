@@ -26,7 +26,6 @@ use crate::hydraulics::power::PowerUnitState;
 use crate::hydraulics::{Actuator, PowerUnit};
 use crate::mechanics::{Suspension, SuspensionState};
 use crate::solver::OdeSystem;
-use std::sync::Arc;
 
 crate::state_layout! {
     /// The heave system's state: one block per component, in this order.
@@ -67,7 +66,7 @@ pub struct HeaveSystem<A: Actuator> {
     pub suspension: Suspension,
     /// Initial actuator position q₀.
     pub q0: f64,
-    pub tip: Arc<TipTable>,
+    pub tip: TipTable,
     /// Passive cylinder with accumulator on the same sheave block (translational, section 7.3).
     pub passive: Option<Passive>,
 }
@@ -155,7 +154,7 @@ impl<A: Actuator + Clone> HeaveSystem<A> {
     /// The same system with the crane tip held still: the operating point of the linear
     /// analysis.
     pub fn with_still_tip(&self) -> Self {
-        HeaveSystem { tip: Arc::new(TipTable::still(self.tip.z0_m)), ..self.clone() }
+        HeaveSystem { tip: TipTable::still(self.tip.z0_m), ..self.clone() }
     }
 }
 

@@ -3,13 +3,15 @@
 pub mod energy;
 pub mod heave;
 pub mod rig;
+pub mod rows;
 pub mod run;
 pub mod stats;
 pub mod summary;
 
 pub use energy::EnergyAccount;
 pub use heave::{HeaveSystem, SystemKind};
-pub use run::{Integrator, RunResult, RunSettings, run, run_from};
+pub use rows::Rows;
+pub use run::{Integrator, RunResult, RunSettings, run, run_from, run_observed};
 pub use summary::{HeaveFigures, PlantFigures, RigFigures, RunSummary};
 
 use crate::solver::OdeSystem;

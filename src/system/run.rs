@@ -1,5 +1,6 @@
 //! The simulation loop: integrate, check, record, summarise.
 
+use super::rows::Rows;
 use super::summary::{EnergyKwh, RunSummary};
 use super::{EnergyAccount, Plant, StepCheck};
 use crate::solver::{Advance, DormandPrince, Rk4};
@@ -15,6 +16,9 @@ pub struct RunSettings {
     pub output_interval_s: f64,
     pub checks: StepCheck,
     pub integrator: Integrator,
+    /// Output values held in memory before the rows spill to a temporary file (default
+    /// [`super::rows::MEMORY_LIMIT_VALUES`]).
+    pub rows_in_memory_values: usize,
 }
 
 /// The time-integration method.
@@ -30,8 +34,8 @@ pub enum Integrator {
 #[derive(Debug, Clone)]
 pub struct RunResult {
     pub columns: Vec<&'static str>,
-    /// Output rows, flattened (`columns.len()` values per row).
-    pub rows: Vec<f64>,
+    /// Output rows (`columns.len()` values per row; a long run's spilled to a file).
+    pub rows: Rows,
     /// `summary.json` contents.
     pub summary: RunSummary,
     pub stable: bool,
@@ -42,14 +46,30 @@ pub struct RunResult {
 }
 
 impl RunResult {
+    /// Index of an output column.
+    pub fn column_index(&self, name: &str) -> Option<usize> {
+        self.columns.iter().position(|c| *c == name)
+    }
+
+    /// Values of one output column from row `from` on; `None` when the run has no such column,
+    /// an error when spilled rows cannot be read back.
+    pub fn read_column(&self, name: &str, from: usize) -> Option<std::io::Result<Vec<f64>>> {
+        let k = self.column_index(name)?;
+        Some(self.rows.column_from(k, from))
+    }
+
     /// Values of one output column; `None` when the run has no such column.
+    ///
+    /// # Panics
+    /// When spilled rows cannot be read back (use [`Self::read_column`] to handle that).
     pub fn try_column(&self, name: &str) -> Option<Vec<f64>> {
-        let n = self.columns.len();
-        let k = self.columns.iter().position(|c| *c == name)?;
-        Some(self.rows.chunks(n).map(|r| r[k]).collect())
+        self.read_column(name, 0).map(|r| r.unwrap_or_else(|e| panic!("cannot read back the rows of the run: {e}")))
     }
 
     /// Values of one output column (the column must exist: the plant's own names).
+    ///
+    /// # Panics
+    /// As [`Self::try_column`], and when there is no such column.
     pub fn column(&self, name: &str) -> Vec<f64> {
         self.try_column(name).unwrap_or_else(|| panic!("no column {name}"))
     }
@@ -63,9 +83,28 @@ pub fn run<P: Plant>(plant: &P, s: &RunSettings) -> RunResult {
 
 /// As [`run`], from the state `y0` instead of the plant's initial state.
 pub fn run_from<P: Plant>(plant: &P, s: &RunSettings, y0: P::State) -> RunResult {
+    run_observed(plant, s, y0, &|_| {})
+}
+
+/// As [`run_from`], calling `progress` with each further stretch of simulated time (in s, about
+/// every 1 % of the run) for a progress display.
+pub fn run_observed<P: Plant>(plant: &P, s: &RunSettings, y0: P::State, progress: &(dyn Fn(f64) + Sync)) -> RunResult {
+    let mut reported = 0.0;
+    let every = s.duration_s / 100.0;
+    let mut report = |t: f64| {
+        if t - reported >= every {
+            progress(t - reported);
+            reported = t;
+        }
+    };
     let columns = plant.columns();
     let n_rows = (s.duration_s / s.output_interval_s).round() as usize + 2;
-    let mut rows = Vec::with_capacity(columns.len() * n_rows);
+    let mut rows = Rows::with_limit(columns.len(), s.rows_in_memory_values);
+    rows.buffer().reserve((columns.len() * n_rows).min(s.rows_in_memory_values.saturating_add(columns.len())));
+    let record = |rows: &mut Rows, t: f64, y: &P::State, probe: &P::Probe| {
+        plant.row(t, y, probe, rows.buffer());
+        rows.settle();
+    };
     let mut y = y0;
     let mut probe = P::Probe::default();
     let mut stats = P::Stats::default();
@@ -86,9 +125,10 @@ pub fn run_from<P: Plant>(plant: &P, s: &RunSettings, y0: P::State) -> RunResult
                     rk.step(plant, t, &mut y, &mut probe);
                     plant.observe(&mut stats, t, s.step_s, &y_start, &probe);
                     if k % every == 0 {
-                        plant.row(t, &y_start, &probe, &mut rows);
+                        record(&mut rows, t, &y_start, &probe);
                     }
                     steps = k + 1;
+                    report((k + 1) as f64 * s.step_s);
                     t = (k + 1) as f64 * s.step_s;
                     if let Err(r) = plant.check(t, &y, &s.checks) {
                         reason = Some(r);
@@ -120,10 +160,11 @@ pub fn run_from<P: Plant>(plant: &P, s: &RunSettings, y0: P::State) -> RunResult
                     };
                     plant.observe(&mut stats, t, h, &y_start, &probe);
                     if at_output {
-                        plant.row(t, &y_start, &probe, &mut rows);
+                        record(&mut rows, t, &y_start, &probe);
                         k_out += 1;
                     }
                     steps += 1;
+                    report(t + h);
                     t = if (h - limit).abs() <= eps { next_out.min(s.duration_s) } else { t + h };
                     if let Err(r) = plant.check(t, &y, &s.checks) {
                         reason = Some(r);
@@ -139,8 +180,9 @@ pub fn run_from<P: Plant>(plant: &P, s: &RunSettings, y0: P::State) -> RunResult
         // final row at the end time
         let mut dy = y;
         plant.derivatives(t, &y, &mut dy, Some(&mut probe));
-        plant.row(t, &y, &probe, &mut rows);
+        record(&mut rows, t, &y, &probe);
     }
+    progress(s.duration_s - reported); // the whole run is accounted for, stopped early or not
     let energy = plant.energy(0.0, &y0, t, &y);
     let stable = reason.is_none();
     let summary = RunSummary {

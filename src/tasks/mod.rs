@@ -104,10 +104,7 @@ pub fn run_all(study: &Study, out: &Path, opts: &crate::optimise::RunOptions) ->
 /// One line about a run.
 pub fn describe(f: &crate::runs::Finished) -> String {
     let s = &f.result.summary;
-    let name = match &f.case {
-        Some(c) => format!("{}/{}", f.design, c),
-        None => f.design.clone(),
-    };
+    let name = f.label();
     if !s.stable {
         return format!("{name}: UNSTABLE: {}", s.reason.clone().unwrap_or_default());
     }

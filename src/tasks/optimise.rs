@@ -91,14 +91,25 @@ pub fn write(out: &Path, study: &Study, o: &Outcome) -> crate::Result<Vec<String
     let mut lines = vec![format!("evaluations: {}", out.join("evaluations.csv").display())];
     write_atomic(&out.join("pareto.csv"), &table(o, &o.pareto))?;
     let mut w = csv::Writer::from_writer(Vec::new());
-    w.write_record(["level", "phase", "iteration", "evaluations", "best_cost"]).expect("in-memory");
-    for p in &o.convergence {
+    w.write_record([
+        "level",
+        "search_seed",
+        "phase",
+        "iteration",
+        "evaluations",
+        "best_cost",
+        "best_feasible_objective",
+    ])
+    .expect("in-memory");
+    for (p, feasible) in o.convergence.iter().zip(optimise::best_feasible(&o.convergence)) {
         w.write_record([
             p.level.to_string(),
+            p.search_seed.to_string(),
             p.phase.to_string(),
             p.iteration.to_string(),
             p.evaluations.to_string(),
             format_number(p.best_cost),
+            feasible.map(format_number).unwrap_or_default(),
         ])
         .expect("in-memory");
     }
@@ -114,6 +125,8 @@ pub fn write(out: &Path, study: &Study, o: &Outcome) -> crate::Result<Vec<String
             "load_error_limit_m": l.level.limit_m,
             "feasible": l.feasible,
             "best": l.best.map(|b| row_json(o, b)),
+            "searches": l.searches,
+            "spread": l.spread(),
         })).collect::<Vec<_>>(),
         "pareto_size": o.pareto.len(),
         "notes": o.solver_notes,
@@ -121,7 +134,7 @@ pub fn write(out: &Path, study: &Study, o: &Outcome) -> crate::Result<Vec<String
     write_atomic(&out.join("optimise.json"), &json_bytes(&summary))?;
     if let Some(doc) = &o.best_study {
         let head = format!(
-            "# Written by `heavecomp optimise` from {}: the chosen design of level 1 (least pump\n# energy at the load-error limit). Run it with `heavecomp simulate`.\n",
+            "# Written by `heavecomp optimise` from {}: the chosen design of level 1 (least pump\n# energy at the load-error limit) on the optimiser's cases and seas ([scatter]). Run it with\n# `heavecomp run`: the report's comparison gives the mean over the seas of each case, which\n# is what optimise.json reports per case.\n",
             study.path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default()
         );
         let text = toml::to_string(doc).map_err(|e| crate::Error::Failed(e.to_string()))?;
@@ -133,6 +146,16 @@ pub fn write(out: &Path, study: &Study, o: &Outcome) -> crate::Result<Vec<String
         std::fs::remove_file(&cp).map_err(|e| crate::Error::Failed(format!("{}: {e}", cp.display())))?;
     }
     for l in &o.levels {
+        if let Some(sp) = l.spread() {
+            let costs: Vec<String> = l.searches.iter().map(|s| format!("{:.4}", s.cost)).collect();
+            lines.push(format!(
+                "level {}: {} searches found {} (relative to the start); spread {:.1} %",
+                l.level.index,
+                l.searches.len(),
+                costs.join(", "),
+                100.0 * sp
+            ));
+        }
         let s = o.rows[0].eval.metrics;
         if let (Some(b), Some(s)) = (l.best, s)
             && let Some(m) = o.rows[b].eval.metrics

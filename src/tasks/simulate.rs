@@ -1,18 +1,33 @@
 //! `simulate`: the outputs of every run: `timeseries.csv` and `summary.json` per run, and
 //! `runs.csv`.
 
-use crate::output::{WriteError, csv_bytes, json_bytes, write_atomic};
+use crate::output::{WriteError, json_bytes, write_atomic, write_csv};
 use crate::runs::Finished;
 use std::path::Path;
 
 /// Writes `timeseries.csv` and `summary.json` of every run, and `runs.csv` with one line per
 /// run, under `out`.
 pub fn write(out: &Path, runs: &[Finished]) -> Result<(), WriteError> {
+    // large outputs take seconds to write: say so on a terminal (hidden elsewhere)
+    let rows: usize = runs.iter().map(|f| f.result.rows.len()).sum();
+    let bar = indicatif::ProgressBar::new(runs.len() as u64);
+    if rows > 200_000 {
+        bar.set_style(
+            indicatif::ProgressStyle::with_template(&format!(
+                "{{spinner}} writing {rows} rows of timeseries.csv: {{pos}}/{{len}} runs [{{elapsed_precise}}]"
+            ))
+            .unwrap(),
+        );
+    } else {
+        bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
+    }
     for f in runs {
         let dir = out.join(f.folder());
-        write_atomic(&dir.join("timeseries.csv"), &csv_bytes(&f.result.columns, &f.result.rows))?;
+        write_csv(&dir.join("timeseries.csv"), &f.result.columns, &f.result.rows)?;
         write_atomic(&dir.join("summary.json"), &json_bytes(&f.summary_json()))?;
+        bar.inc(1);
     }
+    bar.finish_and_clear();
     let cols = [
         "design",
         "case",
@@ -29,8 +44,14 @@ pub fn write(out: &Path, runs: &[Finished]) -> Result<(), WriteError> {
         "peak_flow_lpm",
         "energy_closure_error",
     ];
+    // with a scatter of seas, which sea each row ran on
+    let scattered = runs.iter().any(|f| f.sea.is_some());
+    let mut head: Vec<&str> = cols.to_vec();
+    if scattered {
+        head.insert(2, "sea");
+    }
     let mut w = csv::Writer::from_writer(Vec::new());
-    w.write_record(cols).expect("in-memory");
+    w.write_record(&head).expect("in-memory");
     for f in runs {
         let s = &f.result.summary;
         let n = |v: f64| crate::output::format_number(v);
@@ -41,7 +62,11 @@ pub fn write(out: &Path, runs: &[Finished]) -> Result<(), WriteError> {
             }
             None => (Default::default(), Default::default()),
         };
-        let mut rec = vec![f.design.clone(), f.case.clone().unwrap_or_default(), s.stable.to_string()];
+        let mut rec = vec![f.design.clone(), f.case.clone().unwrap_or_default()];
+        if scattered {
+            rec.push(f.sea.clone().unwrap_or_default());
+        }
+        rec.push(s.stable.to_string());
         rec.extend(tip);
         rec.extend(load);
         rec.extend([

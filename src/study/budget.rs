@@ -1,0 +1,148 @@
+//! What a study's runs will cost, estimated before any work from the study alone: integration
+//! steps, memory and output bytes per run. Work beyond [`Limits`] is refused with the estimate
+//! in the message (the command line's `--allow-large` lifts the limits).
+
+use super::model::Study;
+use super::schema::IntegratorKind;
+use crate::crane::tip_table::{FULL_TABLE_LIMIT_BYTES, WINDOW_POINTS};
+use crate::system::rows::MEMORY_LIMIT_VALUES;
+
+/// The largest work a run may ask for without `--allow-large`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Limits {
+    /// Integration steps of one run (RK4: about 0.4 µs each for a heave system).
+    pub steps_per_run: f64,
+    /// Memory one run holds: the crane-tip table (or its window) and the output rows held in
+    /// memory, bytes.
+    pub memory_per_run_bytes: f64,
+    /// `timeseries.csv` of one run, bytes.
+    pub output_per_run_bytes: f64,
+}
+
+impl Default for Limits {
+    fn default() -> Self {
+        // 1e9 RK4 steps: about 7 minutes a run; 4 GB of a 24 GB machine with two runs at once;
+        // a 2 GB CSV is beyond what pandas or Excel open comfortably
+        Limits { steps_per_run: 1e9, memory_per_run_bytes: 4e9, output_per_run_bytes: 2e9 }
+    }
+}
+
+/// The estimate for one run of `duration_s`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Budget {
+    pub duration_s: f64,
+    /// RK4: exact; Dormand–Prince: the fewest its largest step allows (every shipped run takes
+    /// about 100 steps per simulated second).
+    pub steps: f64,
+    /// Output rows of `timeseries.csv`.
+    pub rows: f64,
+    pub memory_bytes: f64,
+    pub output_bytes: f64,
+}
+
+/// Columns of a heave run's timeseries with an accumulator (the most).
+const COLUMNS: f64 = 18.0;
+/// Bytes of one CSV number (10 significant digits and a separator).
+const CSV_NUMBER_BYTES: f64 = 13.0;
+/// Arrays of the crane-tip table per grid point (position, velocity, acceleration, heave and
+/// heave rate).
+const TIP_ARRAYS: f64 = 5.0;
+
+impl Budget {
+    /// The estimate for a run of `duration_s` under the study's `[simulation]` settings.
+    pub fn of(study: &Study, duration_s: f64) -> Self {
+        let s = &study.simulation;
+        let steps = match s.integrator {
+            IntegratorKind::Rk4 => duration_s / s.step_s,
+            IntegratorKind::DormandPrince => duration_s / s.max_step_s.min(s.output_interval_s),
+        };
+        let rows = duration_s / s.output_interval_s + 1.0;
+        // the crane-tip table held whole up to its limit, beyond that a window (streamed)
+        let tip_whole = (duration_s / s.tip_table_step_s + 2.0) * TIP_ARRAYS * 8.0;
+        let tip = if tip_whole <= FULL_TABLE_LIMIT_BYTES as f64 {
+            tip_whole
+        } else {
+            (WINDOW_POINTS as f64) * TIP_ARRAYS * 8.0
+        };
+        // rows in memory up to their limit (the rest spill to a temporary file; the CSV is
+        // streamed), and the last 30 % of two columns for the oscillation check
+        let held = (rows * COLUMNS).min(MEMORY_LIMIT_VALUES as f64) * 8.0;
+        let memory = tip + held + 0.31 * rows * 2.0 * 8.0;
+        Budget { duration_s, steps, rows, memory_bytes: memory, output_bytes: rows * COLUMNS * CSV_NUMBER_BYTES }
+    }
+
+    /// Err with the estimate when a run would exceed `limits`.
+    pub fn check(&self, limits: &Limits, study: &Study) -> Result<(), String> {
+        let file = study.path.display();
+        let gb = |b: f64| b / 1e9;
+        if self.steps > limits.steps_per_run {
+            return Err(format!(
+                "{file}: a run of {:.3e} s takes at least {:.2e} integration steps (about {}), above the limit of {:.0e}: shorten `simulation.duration_s`, take a larger `step_s` or the `dormand-prince` integrator, or pass --allow-large",
+                self.duration_s,
+                self.steps,
+                human_seconds(self.steps * 0.4e-6),
+                limits.steps_per_run
+            ));
+        }
+        if self.memory_bytes > limits.memory_per_run_bytes {
+            return Err(format!(
+                "{file}: a run of {:.3e} s needs about {:.1} GB of memory ({:.2e} output rows: the part held in memory and the last 30 % the oscillation check reads), above the limit of {:.1} GB: shorten `simulation.duration_s`, lengthen `output_interval_s`, or pass --allow-large",
+                self.duration_s,
+                gb(self.memory_bytes),
+                self.rows,
+                gb(limits.memory_per_run_bytes)
+            ));
+        }
+        if self.output_bytes > limits.output_per_run_bytes {
+            return Err(format!(
+                "{file}: a run of {:.3e} s writes about {:.1} GB of timeseries.csv, above the limit of {:.1} GB: lengthen `simulation.output_interval_s`, or pass --allow-large",
+                self.duration_s,
+                gb(self.output_bytes),
+                gb(limits.output_per_run_bytes)
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// Every run the study's tasks will make, checked against `limits`.
+pub fn check_study(study: &Study, limits: &Limits) -> Result<(), String> {
+    Budget::of(study, study.simulation.duration_s).check(limits, study)?;
+    if let Some(o) = &study.optimise
+        && let Some(d) = o.duration_s
+    {
+        Budget::of(study, d).check(limits, study)?;
+    }
+    for r in &study.rigs {
+        if let Some(d) = r.head.duration_s {
+            Budget::of(study, d).check(limits, study)?;
+        }
+    }
+    Ok(())
+}
+
+/// "3.2 s", "4.1 min", "2.5 h", "3.0 days".
+fn human_seconds(s: f64) -> String {
+    if s < 120.0 {
+        format!("{s:.1} s")
+    } else if s < 7200.0 {
+        format!("{:.1} min", s / 60.0)
+    } else if s < 172_800.0 {
+        format!("{:.1} h", s / 3600.0)
+    } else {
+        format!("{:.1} days", s / 86_400.0)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::human_seconds;
+
+    #[test]
+    fn durations_read_in_their_unit() {
+        assert_eq!(human_seconds(3.2), "3.2 s");
+        assert_eq!(human_seconds(246.0), "4.1 min");
+        assert_eq!(human_seconds(9000.0), "2.5 h");
+        assert_eq!(human_seconds(259_200.0), "3.0 days");
+    }
+}

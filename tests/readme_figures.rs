@@ -1,0 +1,110 @@
+//! The figures the README quotes are the ones the committed reports hold: each is formatted
+//! here from `reports/` as the README writes it, and must appear in the README.
+
+mod common;
+use std::collections::HashMap;
+
+fn readme() -> String {
+    std::fs::read_to_string(common::root().join("README.md")).unwrap()
+}
+
+/// `reports/<study>/runs.csv` as rows of named values, keyed by `design/case`.
+fn runs(study: &str) -> HashMap<String, HashMap<String, f64>> {
+    let mut r = csv::Reader::from_path(common::root().join("reports").join(study).join("runs.csv")).unwrap();
+    let h: Vec<String> = r.headers().unwrap().iter().map(String::from).collect();
+    let mut out = HashMap::new();
+    for rec in r.records() {
+        let rec = rec.unwrap();
+        let key = format!("{}/{}", &rec[0], &rec[1]);
+        let vals = h.iter().zip(rec.iter()).filter_map(|(k, v)| v.parse().ok().map(|x| (k.clone(), x))).collect();
+        out.insert(key, vals);
+    }
+    out
+}
+
+fn json(path: &str) -> serde_json::Value {
+    serde_json::from_slice(&std::fs::read(common::root().join("reports").join(path)).unwrap()).unwrap()
+}
+
+/// A signed number as the README writes it: `+0.45`, `−0.52` (a minus sign, not a hyphen).
+fn signed(v: f64, decimals: usize) -> String {
+    let s = format!("{:.decimals$}", v.abs());
+    if v < 0.0 { format!("−{s}") } else { format!("+{s}") }
+}
+
+/// A change in per cent as the README writes it: `−39.1 %`.
+fn change(new: f64, old: f64) -> String {
+    format!("{} %", signed(100.0 * (new / old - 1.0), 1))
+}
+
+/// Three significant digits: `0.557`, `1.30`.
+fn sig3(v: f64) -> String {
+    let d = (2 - v.abs().log10().floor() as i32).max(0) as usize;
+    format!("{v:.d$}")
+}
+
+fn assert_quoted(text: &str, quotes: &[String]) {
+    let missing: Vec<&String> = quotes.iter().filter(|q| !text.contains(q.as_str())).collect();
+    assert!(missing.is_empty(), "the README does not quote these figures of the committed reports: {missing:?}");
+}
+
+#[test]
+fn the_readme_quotes_the_committed_runs() {
+    let r = readme();
+    let tms = runs("tms_rotational");
+    let pd = &tms["pd/3000m-30t"];
+    let full = &tms["pd-ff-tension/3000m-30t"];
+    let mut quotes = vec![
+        format!(
+            "| PD | {} / {} (rms {:.2}) |",
+            signed(pd["load_error_max_m"], 2),
+            signed(pd["load_error_min_m"], 2),
+            pd["load_error_rms_m"]
+        ),
+        format!("{:.1} kWh ({:.0} kW mean)", pd["pump_energy_kwh"], pd["mean_pump_power_kw"]),
+        format!("{} / {}", signed(full["load_error_max_m"], 3), signed(full["load_error_min_m"], 3)),
+        format!("{:.1} kWh ({:.0} kW)", full["pump_energy_kwh"], full["mean_pump_power_kw"]),
+    ];
+    let t6 = runs("compare_table6");
+    for (d, c) in [("cylinder", "lc1-3000m"), ("cylinder", "lc2-100m"), ("motor", "lc1-3000m"), ("motor", "lc2-100m")] {
+        let x = &t6[&format!("{d}/{c}")];
+        quotes.push(format!("(rms {:.2} mm), {:.2} kWh", x["load_error_rms_m"] * 1e3, x["pump_energy_kwh"]));
+    }
+    for (study, case) in [("improved_lc1", "lc1-3000m"), ("improved_lc2", "lc2-100m")] {
+        let x = runs(study);
+        for (base, better) in [("cylinder", "improved-cylinder"), ("motor", "improved-motor")] {
+            let (a, b) = (&x[&format!("{base}/{case}")], &x[&format!("{better}/{case}")]);
+            quotes.push(format!(
+                "{:.2} kWh, {}",
+                b["pump_energy_kwh"],
+                change(b["pump_energy_kwh"], a["pump_energy_kwh"])
+            ));
+        }
+    }
+    assert_quoted(&r, &quotes);
+}
+
+#[test]
+fn the_readme_quotes_the_committed_optimisations_and_modes() {
+    let r = readme();
+    let mut quotes = Vec::new();
+    for study in ["optimise_translational", "optimise_rotational"] {
+        let o = json(&format!("{study}/optimise.json"));
+        let (start, best) = (&o["start"]["metrics"], &o["levels"][0]["best"]["metrics"]);
+        let e = |m: &serde_json::Value| m["pump_energy_kwh"].as_f64().unwrap();
+        let l = |m: &serde_json::Value| m["load_error_m"].as_f64().unwrap();
+        quotes.push(format!("**{:.2} kWh ({})**", e(best), change(e(best), e(start))));
+        quotes.push(format!("{:.2} kWh | {} mm", e(start), sig3(l(start) * 1e3)));
+    }
+    let inspect = json("tms_rotational/inspect.json");
+    let m = &inspect[0]["loop_modes"]["modes"][0];
+    quotes.push(format!(
+        "hydraulic, {:.1} Hz | {:.3}",
+        m["frequency_hz"].as_f64().unwrap(),
+        m["damping_ratio"].as_f64().unwrap()
+    ));
+    let s6 = json("sizing_table6/sizing.json");
+    quotes.push(format!("| table 6 F_l | {:.1} kN |", s6[0]["load_force_kn"].as_f64().unwrap()));
+    quotes.push(format!("| table 6 cylinder Ø | {:.1} mm |", s6[0]["piston_diameter_m"].as_f64().unwrap() * 1e3));
+    assert_quoted(&r, &quotes);
+}
