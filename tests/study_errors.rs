@@ -62,7 +62,11 @@ fn missing_value() {
 
 #[test]
 fn negative_mass() {
-    check("negative_mass", &GOOD.edit("mass_t = 30.0", "mass_t = -30.0"), &["case[0](3000m-30t).load.mass_t", "> 0"]);
+    check(
+        "negative_mass",
+        &GOOD.edit("mass_t = 30.0", "mass_t = -30.0"),
+        &["case[0](3000m-30t).load.mass_t", "0.01 … 20000"],
+    );
 }
 
 #[test]
@@ -176,7 +180,7 @@ fn sizing_efficiency_above_one() {
     check(
         "sizing_efficiency",
         &SIZING.edit_once("mechanical_efficiency = 0.95", "mechanical_efficiency = 1.05"),
-        &["design[0](cylinder).sizing.mechanical_efficiency", "1.05", "≤ 1"],
+        &["design[0](cylinder).sizing.mechanical_efficiency", "1.05", "0.3 … 1"],
     );
 }
 
@@ -272,10 +276,10 @@ fn a_typo_in_a_reference_is_an_error_naming_what_exists() {
 fn physically_meaningless_values_are_refused_at_their_own_key() {
     for (name, from, to, key, allowed) in [
         ("beta", "bulk_modulus_mpa = 1400.0", "bulk_modulus_mpa = 1e-9", "fluid.bulk_modulus_mpa", "50 … 3000"),
-        ("hs", "hs_m = 1.5", "hs_m = 1e6", "sea.hs_m", "≤ 30"),
+        ("hs", "hs_m = 1.5", "hs_m = 1e6", "sea.hs_m", "0.01 … 30"),
         ("tp", "tp_s = 8.0", "tp_s = 1e-6", "sea.tp_s", "1 … 40"),
-        ("depth", "depth_m = 3000.0", "depth_m = 1e9", "case[0](3000m-30t).depth_m", "≤ 12000"),
-        ("mass", "mass_t = 30.0", "mass_t = 1e9", "case[0](3000m-30t).load.mass_t", "≤ 20000"),
+        ("depth", "depth_m = 3000.0", "depth_m = 1e9", "case[0](3000m-30t).depth_m", "1 … 12000"),
+        ("mass", "mass_t = 30.0", "mass_t = 1e9", "case[0](3000m-30t).load.mass_t", "0.01 … 20000"),
     ] {
         let text = GOOD.edit_once(from, to);
         check(name, &text, &[key, allowed]);
@@ -382,12 +386,52 @@ fn work_that_cannot_fit_is_refused_before_it_starts_with_the_estimate() {
     // rows spill)
     check("forever", &GOOD.edit("duration_s = 300.0", "duration_s = 1e7"), &["GB of timeseries.csv", "--allow-large"]);
     let tiny =
-        GOOD.edit("integrator = \"dormand-prince\"", "integrator = \"rk4\"").edit("step_s = 1e-4", "step_s = 1e-9");
-    check("tiny_step", &tiny, &["3.00e11 integration steps", "33.3 h", "--allow-large"]);
-    check(
-        "huge_optimise",
-        &QUICK.edit("duration_s = 60.0", "duration_s = 1e9"),
-        &["optimise.duration_s", "≤ 10000000"],
-    );
+        GOOD.edit("integrator = \"dormand-prince\"", "integrator = \"rk4\"").edit("step_s = 1e-4", "step_s = 1e-7");
+    check("tiny_step", &tiny, &["3.00e9 integration steps", "20.0 min", "--allow-large"]);
+    // below the smallest step any hydraulic run needs: refused by its range
+    let tinier = GOOD.edit("step_s = 1e-4", "step_s = 1e-9");
+    check("tinier_step", &tinier, &["simulation.step_s", "1e-9 is not allowed", "1e-7 … 0.01"]);
+    check("huge_optimise", &QUICK.edit("duration_s = 60.0", "duration_s = 1e9"), &["optimise.duration_s", "≤ 1e7"]);
     assert!(t0.elapsed().as_secs() < 10, "refused, not attempted");
+}
+
+const BODE: &str = include_str!("../studies/bode_valve_actuators.toml");
+
+#[test]
+fn values_found_by_the_mutation_sweep_are_refused() {
+    // TOML admits nan and inf; no study value may be one, wherever it sits
+    check("nan", &GOOD.edit("mass_t = 30.0", "mass_t = nan"), &["case[0].load.mass_t", "every number must be finite"]);
+    check(
+        "inf_anywhere",
+        &BODE.edit("inertia_kg_m2 = 0.18", "inertia_kg_m2 = 0.18\ninitial = -inf"),
+        &["rig[1].load.initial", "-inf is not allowed", "finite"],
+    );
+    // a valve rated at 1e-12 bar made the adaptive integrator crawl for ever
+    check(
+        "rated_drop",
+        &QUICK.edit("rated_pressure_drop_bar = 58.3", "rated_pressure_drop_bar = 1e-12"),
+        &["design[0](cylinder).valve.rated_pressure_drop_bar", "1 … 500"],
+    );
+    // a motor rig with next to no inertia diverged at t = 0
+    check(
+        "weightless_rig",
+        &BODE.edit("inertia_kg_m2 = 0.18", "inertia_kg_m2 = 1e-12"),
+        &["rig[1](motor).load.inertia_kg_m2", "less than the 1e-4 kg·m²"],
+    );
+    check(
+        "long_step",
+        &QUICK.edit("max = 380.0\nstep = 5.0", "max = 380.0\nstep = 1e12"),
+        &["variable[0].step", "longer than the range"],
+    );
+    check(
+        "no_name",
+        &GOOD.edit_once("name = \"TMS rotational", "name = \"\"\n# \"TMS rotational"),
+        &["study.name", "needs a name"],
+    );
+    // a bode sweep that would take hours is refused with its estimate
+    check(
+        "bode_hours",
+        &BODE.edit("settle_s = 1.5", "settle_s = 60.0").edit("step_s = 2e-5\n\n[[rig]]", "step_s = 1e-7\n\n[[rig]]"),
+        &["bode", "integration steps", "--allow-large"],
+    );
 }

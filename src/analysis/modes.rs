@@ -137,7 +137,7 @@ pub fn equilibrium<S: OdeSystem>(sys: &S, t: f64, y0: &S::State) -> Result<S::St
             y.as_mut()[i] += step[k] * scale[i];
         }
     }
-    Err("no equilibrium found near the initial state (30 Newton steps)".into())
+    Err("no equilibrium found near the initial state (30 Newton steps): the design does not hold the load still at rest (a position loop without proportional gain, or a valve or supply that cannot carry the leakage)".into())
 }
 
 /// The modes of `sys` linearised at (t, y); `names` names every state of the full vector.

@@ -113,6 +113,19 @@ pub fn check_study(study: &Study, limits: &Limits) -> Result<(), String> {
     {
         Budget::of(study, d).check(limits, study)?;
     }
+    if let Some(b) = &study.bode {
+        // one RK4 run per frequency: settling and the fitted periods
+        let steps: f64 =
+            b.omega_rad_s.iter().map(|w| (b.settle_s + b.periods * std::f64::consts::TAU / w) / b.step_s).sum();
+        if steps > limits.steps_per_run {
+            return Err(format!(
+                "{}: the `bode` sweep takes {steps:.2e} integration steps (about {}), above the limit of {:.0e}: take a larger `bode.step_s`, fewer or higher `bode.omega_rad_s`, or pass --allow-large",
+                study.path.display(),
+                human_seconds(steps * 0.4e-6),
+                limits.steps_per_run
+            ));
+        }
+    }
     for r in &study.rigs {
         if let Some(d) = r.head.duration_s {
             Budget::of(study, d).check(limits, study)?;

@@ -226,6 +226,15 @@ pub fn check_variable(p: &str, v: &VariableSpec, errs: &mut Vec<KeyError>) {
     if v.step.is_some() && v.values.is_some() {
         errs.push(KeyError::new(format!("{p}.values"), "give either step or values, not both"));
     }
+    if let Some(step) = v.step
+        && v.min < v.max
+        && step > v.max - v.min
+    {
+        errs.push(KeyError::value(
+            format!("{p}.step"),
+            format!("{step} is longer than the range {} … {}: the variable could only be `min`", v.min, v.max),
+        ));
+    }
     if let Some(vals) = &v.values
         && (vals.is_empty() || vals.windows(2).any(|w| w[0] >= w[1]) || vals.iter().any(|x| *x < v.min || *x > v.max))
     {

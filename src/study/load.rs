@@ -113,6 +113,11 @@ fn resolve_document(path: &Path, mut doc: toml::Table, source: String) -> Result
     let _ = super::params::take_warnings(); // what an earlier study on this thread left
     let fail = |key: String, msg: String| StudyError { file: file.clone(), errors: vec![KeyError::value(key, msg)] };
     super::merge::merge_based_on(&mut doc).map_err(|e| StudyError { file: file.clone(), errors: vec![e] })?;
+    let mut infinite = Vec::new();
+    non_finite_numbers(&toml::Value::Table(doc.clone()), "", &mut infinite);
+    if !infinite.is_empty() {
+        return Err(StudyError { file, errors: infinite });
+    }
     let raw: RawStudy = serde_path_to_error::deserialize(toml::Value::Table(doc.clone())).map_err(|e| {
         let key = e.path().to_string();
         let msg = e.into_inner().to_string();
@@ -128,6 +133,22 @@ fn resolve_document(path: &Path, mut doc: toml::Table, source: String) -> Result
             Ok(s)
         }
         _ => Err(StudyError { file, errors: errs }),
+    }
+}
+
+/// Every `nan` or `inf` in the document (TOML allows them; no study value may be one), with
+/// its key path.
+fn non_finite_numbers(v: &toml::Value, path: &str, errs: &mut Vec<KeyError>) {
+    let join = |k: &str| if path.is_empty() { k.to_string() } else { format!("{path}.{k}") };
+    match v {
+        toml::Value::Float(x) if !x.is_finite() => {
+            errs.push(KeyError::value(path, format!("{x} is not allowed: every number must be finite")))
+        }
+        toml::Value::Table(t) => t.iter().for_each(|(k, x)| non_finite_numbers(x, &join(k), errs)),
+        toml::Value::Array(a) => {
+            a.iter().enumerate().for_each(|(i, x)| non_finite_numbers(x, &format!("{path}[{i}]"), errs))
+        }
+        _ => {}
     }
 }
 
@@ -204,6 +225,11 @@ fn optimise(raw: &Option<RawOptimise>, errs: &mut Vec<KeyError>) -> Option<Optim
 
 fn resolve(path: &Path, raw: &RawStudy, errs: &mut Vec<KeyError>) -> Option<Study> {
     let meta = required(&raw.study, "study", errs);
+    if let Some(m) = &meta
+        && m.name.trim().is_empty()
+    {
+        errs.push(KeyError::value("study.name", "the study needs a name (it titles the report)"));
+    }
     let simulation = required(&raw.simulation, "simulation", errs);
     let crane = defaulted(&raw.crane, "crane", errs);
     let sea = optional(&raw.sea, "sea", errs);
@@ -345,6 +371,26 @@ fn resolve(path: &Path, raw: &RawStudy, errs: &mut Vec<KeyError>) -> Option<Stud
                 ));
             }
         }
+        // the actuator's and the load's inertia together: a rig that moves (next to) no mass
+        // has no equation of motion; the smallest industrial hydraulic motors have about
+        // 1e-4 kg·m² of rotor inertia, a cylinder's piston and rod weigh more than 0.1 kg
+        if let Some(l) = &load {
+            let (own, least, key, unit) = match (&h.cylinder, &h.motor) {
+                (Some(c), _) => (c.moving_mass_kg + l.mass_kg, 0.1, "load.mass_kg", "kg"),
+                (None, Some(m)) => (m.inertia_kg_m2 + l.inertia_kg_m2, 1e-4, "load.inertia_kg_m2", "kg·m²"),
+                _ => (1.0, 0.0, "", ""),
+            };
+            if own < least {
+                errs.push(KeyError::value(
+                    format!("{p}.{key}"),
+                    format!(
+                        "the rig moves {} {unit} with its actuator, less than the {} {unit} any hydraulic actuator has: give the load its mass or inertia",
+                        super::params::number(own),
+                        super::params::number(least)
+                    ),
+                ));
+            }
+        }
         if let (Some(head), Some(supply), Some(fluid), Some(valve), Some(load), Some(control)) =
             (head, h.supply, h.fluid, h.valve, load, control)
         {
@@ -375,7 +421,10 @@ fn resolve(path: &Path, raw: &RawStudy, errs: &mut Vec<KeyError>) -> Option<Stud
             errs.push(KeyError::new("sea", "designs need a [sea] table (use kind = \"calm\" for none)"));
         }
     }
-    for (i, r) in references.iter().enumerate() {
+    // names across tables are checked once every table resolved: a design or case refused
+    // above would otherwise read as "no design named …" as well
+    let resolved = errs.is_empty();
+    for (i, r) in references.iter().enumerate().filter(|_| resolved) {
         match designs.iter().find(|d| d.head.name == r.design) {
             None => errs.push(KeyError::value(
                 format!("reference[{i}].design"),
@@ -406,6 +455,8 @@ fn resolve(path: &Path, raw: &RawStudy, errs: &mut Vec<KeyError>) -> Option<Stud
     }
     if let Some(o) = &optimise {
         check_optimise(o, &variables, errs);
+    }
+    if let Some(o) = optimise.as_ref().filter(|_| resolved) {
         for (i, c) in o.cases.iter().flatten().enumerate() {
             if !cases.iter().any(|k: &Case| &k.spec.name == c) {
                 errs.push(KeyError::value(
@@ -425,7 +476,7 @@ fn resolve(path: &Path, raw: &RawStudy, errs: &mut Vec<KeyError>) -> Option<Stud
             ));
         }
     }
-    if let Some(m) = &meta {
+    if let Some(m) = meta.as_ref().filter(|_| resolved) {
         let has = |t: Task| match t {
             Task::Optimise => optimise.is_some(),
             Task::Bode => raw.bode.is_some() && !raw.rig.is_empty(),

@@ -22,13 +22,18 @@ pub enum Check {
 
 impl fmt::Display for Check {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
+        match *self {
             Check::Positive => write!(f, "> 0"),
             Check::NonNegative => write!(f, "≥ 0"),
-            Check::Range(a, b) => write!(f, "{a} … {b}"),
-            Check::AboveUpTo(a, b) => write!(f, "> {a} and ≤ {b}"),
+            Check::Range(a, b) => write!(f, "{} … {}", number(a), number(b)),
+            Check::AboveUpTo(a, b) => write!(f, "> {} and ≤ {}", number(a), number(b)),
         }
     }
+}
+
+/// A number as a reader wants it in a message: `1e-7`, `0.01`, `20000`, `1e12`.
+pub fn number(v: f64) -> String {
+    if v != 0.0 && v.is_finite() && (v.abs() < 1e-3 || v.abs() >= 1e6) { format!("{v:e}") } else { format!("{v}") }
 }
 
 impl Check {
@@ -51,7 +56,7 @@ pub trait Checkable {
 
 impl Checkable for f64 {
     fn check(&self, c: Check) -> Result<(), String> {
-        if c.admits(*self) { Ok(()) } else { Err(format!("{self} is not allowed; allowed: {c}")) }
+        if c.admits(*self) { Ok(()) } else { Err(format!("{} is not allowed; allowed: {c}", number(*self))) }
     }
 }
 impl Checkable for Option<f64> {

@@ -144,23 +144,23 @@ params! {
         /// `dormand-prince` (adaptive, the default) or `rk4` (fixed step).
         integrator: IntegratorKind ["-"] = IntegratorKind::DormandPrince;
         /// Fixed RK4 integration step.
-        step_s: f64 ["s"] = 1e-4, check AboveUpTo(0.0, 1e-2);
+        step_s: f64 ["s"] = 1e-4, check Range(1e-7, 1e-2);
         /// Relative error tolerance of the adaptive integrator.
-        relative_tolerance: f64 ["-"] = 1e-6, check AboveUpTo(0.0, 1e-2);
+        relative_tolerance: f64 ["-"] = 1e-6, check Range(1e-12, 1e-2);
         /// Largest step of the adaptive integrator.
-        max_step_s: f64 ["s"] = 0.01, check AboveUpTo(0.0, 0.1);
+        max_step_s: f64 ["s"] = 0.01, check Range(1e-5, 0.1);
         /// Interval between rows of `timeseries.csv` (a multiple of the step).
-        output_interval_s: f64 ["s"] = 0.05, check Positive;
+        output_interval_s: f64 ["s"] = 0.05, check Range(1e-6, 1e4);
         /// Seed of the sea-state realisation.
         seed: u64 ["-"] = 1u64;
         /// Grid on which the crane-tip motion is tabulated for the inner loop.
-        tip_table_step_s: f64 ["s"] = 0.02, check AboveUpTo(0.0, 0.05);
+        tip_table_step_s: f64 ["s"] = 0.02, check Range(1e-4, 0.05);
         /// A load excursion beyond this ends the run as unstable.
-        max_load_error_m: f64 ["m"] = 20.0, check Positive;
+        max_load_error_m: f64 ["m"] = 20.0, check Range(0.01, 1e4);
         /// A chamber pressure beyond this ends the run as unstable (absolute).
-        max_pressure_bar: f64 ["bar"] = 2000.0, check Positive;
+        max_pressure_bar: f64 ["bar"] = 2000.0, check Range(10.0, 1e5);
         /// A cable speed at the actuator beyond this ends the run as unstable.
-        max_cable_speed_m_s: f64 ["m/s"] = 20.0, check Positive;
+        max_cable_speed_m_s: f64 ["m/s"] = 20.0, check Range(0.1, 1000.0);
     }
 }
 
@@ -172,7 +172,7 @@ params! {
         kind: SeaKind ["-"];
         /// Significant wave height H_s (spectral kinds). Typical: the North Atlantic scatter
         /// diagram of DNV-RP-C205 (table C-2) ends at H_s 17 m.
-        hs_m: Option<f64> ["m"] = None, check AboveUpTo(0.0, 30.0), typical AboveUpTo(0.0, 17.0);
+        hs_m: Option<f64> ["m"] = None, check Range(0.01, 30.0), typical AboveUpTo(0.0, 17.0);
         /// Peak period T_p (spectral kinds). Typical: wind seas and swell, 3–25 s (DNV-RP-C205).
         tp_s: Option<f64> ["s"] = None, check Range(1.0, 40.0), typical Range(3.0, 25.0);
         /// JONSWAP peak enhancement γ.
@@ -180,9 +180,9 @@ params! {
         /// Number of harmonic components (figure 2 uses 38).
         components: u64 ["-"] = 38u64, check Range(1.0, 10000.0);
         /// Lower edge of the frequency band (default 0.4 ω_p).
-        omega_min_rad_s: Option<f64> ["rad/s"] = None, check AboveUpTo(0.0, 100.0);
+        omega_min_rad_s: Option<f64> ["rad/s"] = None, check Range(0.01, 100.0);
         /// Upper edge of the frequency band (default 4 ω_p).
-        omega_max_rad_s: Option<f64> ["rad/s"] = None, check AboveUpTo(0.0, 100.0);
+        omega_max_rad_s: Option<f64> ["rad/s"] = None, check Range(0.01, 100.0);
         /// Significant roll amplitude (twice the standard deviation); 0 for none.
         roll_significant_amplitude_deg: f64 ["deg"] = 0.0, check Range(0.0, 30.0);
         /// Peak period of the roll spectrum (default: the wave T_p).
@@ -192,7 +192,7 @@ params! {
         /// Peak period of the pitch spectrum (default: the wave T_p).
         pitch_tp_s: Option<f64> ["s"] = None, check Range(1.0, 60.0);
         /// Amplitude of a `regular` wave.
-        amplitude_m: Option<f64> ["m"] = None, check AboveUpTo(0.0, 20.0);
+        amplitude_m: Option<f64> ["m"] = None, check Range(0.001, 20.0);
         /// Period of a `regular` wave.
         period_s: Option<f64> ["s"] = None, check Range(1.0, 40.0);
         /// MRU record for `mru-file`, relative to the study file (columns in the README).
@@ -275,11 +275,11 @@ params! {
     /// Hoisting cable (section 2.1).
     pub struct CableSpec / RawCable ("cable") {
         /// Nominal diameter d_c.
-        diameter_mm: f64 ["mm"], check AboveUpTo(0.0, 500.0);
+        diameter_mm: f64 ["mm"], check Range(1.0, 500.0);
         /// Axial stiffness E·A_c.
-        axial_stiffness_mn: f64 ["MN"], check AboveUpTo(0.0, 1e5);
+        axial_stiffness_mn: f64 ["MN"], check Range(0.1, 1e5);
         /// Mass per metre ρ·A_c.
-        linear_mass_kg_per_m: f64 ["kg/m"], check AboveUpTo(0.0, 1000.0);
+        linear_mass_kg_per_m: f64 ["kg/m"], check Range(0.01, 1000.0);
         /// Density of the cable material (buoyancy).
         material_density_kg_m3: f64 ["kg/m³"] = 7850.0, check Range(1000.0, 20000.0);
         /// Damping ratio ζ of (2.2).
@@ -294,7 +294,7 @@ params! {
     pub struct LoadSpec / RawLoad ("case.load") {
         /// Dry mass M_l. Allowed: up to the largest crane vessels' 20 000 t; typical: compensated
         /// subsea lifts, up to 1000 t.
-        mass_t: f64 ["t"], check AboveUpTo(0.0, 20000.0), typical AboveUpTo(0.0, 1000.0);
+        mass_t: f64 ["t"], check Range(0.01, 20000.0), typical AboveUpTo(0.0, 1000.0);
         /// Mean density of the load (sets its displaced volume and buoyancy).
         density_kg_m3: f64 ["kg/m³"] = 7850.0, check Range(1030.0, 20000.0);
         /// Hydrodynamic added mass m_a (2.7).
@@ -313,9 +313,9 @@ params! {
         name: String ["-"];
         /// Operating depth: unstretched cable length below the crane tip L_c (the deepest ocean
         /// is 10.9 km).
-        depth_m: f64 ["m"], check AboveUpTo(0.0, 12000.0);
+        depth_m: f64 ["m"], check Range(1.0, 12000.0);
         /// Displacement of a variable motor for this case, overriding its schedule.
-        motor_displacement_l_per_rad: Option<f64> ["L/rad"] = None, check AboveUpTo(0.0, 1000.0);
+        motor_displacement_l_per_rad: Option<f64> ["L/rad"] = None, check Range(1e-3, 1000.0);
     }
 }
 
@@ -326,14 +326,14 @@ params! {
         /// industrial hydraulic components (ISO 4413 systems; 350 bar is the common series).
         supply_pressure_bar: f64 ["bar"], check AboveUpTo(1.0, 1000.0), typical AboveUpTo(1.0, 420.0);
         /// Tank pressure p_t (absolute).
-        tank_pressure_bar: f64 ["bar"] = 1.0, check Range(0.0, 50.0);
+        tank_pressure_bar: f64 ["bar"] = 1.0, check Range(0.5, 50.0);
         /// Overall pump efficiency η in p_s q_P/η.
-        pump_efficiency: f64 ["-"] = 0.9, check AboveUpTo(0.0, 1.0);
+        pump_efficiency: f64 ["-"] = 0.9, check Range(0.3, 1.0);
         /// Relief-valve cracking pressure on each actuator line (absolute; default 1.15 p_s; a
         /// value far above the supply, such as 10 000 bar, leaves the relief shut).
-        relief_pressure_bar: Option<f64> ["bar"] = None, check AboveUpTo(0.0, 1e4);
+        relief_pressure_bar: Option<f64> ["bar"] = None, check Range(1.0, 1e4);
         /// Relief flow at 10 % over the cracking pressure.
-        relief_rated_flow_lpm: f64 ["L/min"] = 1000.0, check AboveUpTo(0.0, 1e5);
+        relief_rated_flow_lpm: f64 ["L/min"] = 1000.0, check Range(1.0, 1e5);
     }
 }
 
@@ -356,7 +356,7 @@ params! {
         /// Density ρ.
         density_kg_m3: f64 ["kg/m³"] = 870.0, check Range(500.0, 1500.0);
         /// Below this absolute pressure released air softens the oil (β → 0 at 0 bar).
-        air_release_pressure_bar: f64 ["bar"] = 3.0, check AboveUpTo(0.0, 50.0);
+        air_release_pressure_bar: f64 ["bar"] = 3.0, check Range(0.01, 50.0);
     }
 }
 
@@ -366,15 +366,18 @@ params! {
     /// (`discharge_coefficient`, `area_gradient_mm`, `spool_stroke_mm`).
     pub struct ValveSpec / RawValve ("design.valve") {
         /// Flow through one metering edge at full opening and the rated pressure drop.
-        rated_flow_lpm: Option<f64> ["L/min"] = None, check AboveUpTo(0.0, 1e5);
-        /// Pressure drop per metering edge at which `rated_flow_lpm` is rated.
-        rated_pressure_drop_bar: Option<f64> ["bar"] = None, check AboveUpTo(0.0, 500.0);
-        /// Discharge coefficient C_d (3.2).
-        discharge_coefficient: Option<f64> ["-"] = None, check AboveUpTo(0.0, 1.0);
+        rated_flow_lpm: Option<f64> ["L/min"] = None, check Range(0.1, 1e5);
+        /// Pressure drop per metering edge at which `rated_flow_lpm` is rated. Catalogues rate
+        /// servo valves at 35 bar and proportional valves at 5 bar per edge (70 and 10 bar
+        /// across the valve, ISO 10770-1); below 1 bar is no rating.
+        rated_pressure_drop_bar: Option<f64> ["bar"] = None, check Range(1.0, 500.0);
+        /// Discharge coefficient C_d (3.2): about 0.6–0.7 for a sharp-edged orifice (Merritt,
+        /// *Hydraulic control systems*, 1967, §2.4); below 0.3 is no metering edge.
+        discharge_coefficient: Option<f64> ["-"] = None, check Range(0.3, 1.0);
         /// Flow-area gradient b = A_v/x_v (3.9).
-        area_gradient_mm: Option<f64> ["mm"] = None, check AboveUpTo(0.0, 1e4);
+        area_gradient_mm: Option<f64> ["mm"] = None, check Range(0.01, 1e4);
         /// Spool stroke x_v,max at ±10 V.
-        spool_stroke_mm: Option<f64> ["mm"] = None, check AboveUpTo(0.0, 100.0);
+        spool_stroke_mm: Option<f64> ["mm"] = None, check Range(0.05, 100.0);
         /// Overlap in percent of the stroke (negative: underlap).
         overlap_percent: f64 ["%"] = 0.0, check Range(-20.0, 20.0);
         /// Laminar leakage of each metering edge (K_c of 3.14 at centre).
@@ -383,9 +386,9 @@ params! {
         /// servo valves up to a few hundred Hz (Moog and Bosch Rexroth data sheets).
         spool_natural_frequency_hz: f64 ["Hz"] = 30.0, check Range(0.1, 2000.0), typical Range(2.0, 500.0);
         /// Spool damping ratio.
-        spool_damping_ratio: f64 ["-"] = 0.8, check AboveUpTo(0.0, 10.0);
+        spool_damping_ratio: f64 ["-"] = 0.8, check Range(0.05, 10.0);
         /// Pressure drop below which the orifice law is blended to laminar.
-        laminar_transition_bar: f64 ["bar"] = 0.1, check AboveUpTo(0.0, 50.0);
+        laminar_transition_bar: f64 ["bar"] = 0.1, check Range(1e-3, 50.0);
         /// Check valve in the supply line (no back-flow into the pump).
         supply_check_valve: bool ["-"] = true;
     }
@@ -395,7 +398,7 @@ params! {
     /// Asymmetric double-acting cylinder with sheaves (sections 3.1–3.2).
     pub struct CylinderSpec / RawCylinder ("design.cylinder") {
         /// Piston diameter D.
-        bore_mm: f64 ["mm"], check AboveUpTo(0.0, 2000.0);
+        bore_mm: f64 ["mm"], check Range(10.0, 2000.0);
         /// Rod diameter (rod side, chamber 2).
         rod_mm: f64 ["mm"], check Range(0.0, 2000.0);
         /// Second rod through chamber 1, for a double-rod cylinder; unset: single rod.
@@ -403,9 +406,9 @@ params! {
         /// Stroke (a centimetre to the 30 m of the longest cylinders built).
         stroke_m: f64 ["m"], check Range(0.01, 30.0);
         /// Dead volume of the piston-side chamber at full retraction, lines included.
-        dead_volume_piston_l: f64 ["L"] = 10.0, check AboveUpTo(0.0, 1e4);
+        dead_volume_piston_l: f64 ["L"] = 10.0, check Range(0.01, 1e4);
         /// Dead volume of the rod-side chamber at full extension, lines included.
-        dead_volume_rod_l: f64 ["L"] = 10.0, check AboveUpTo(0.0, 1e4);
+        dead_volume_rod_l: f64 ["L"] = 10.0, check Range(0.01, 1e4);
         /// Internal leakage C_im.
         internal_leakage_lpm_per_bar: f64 ["L/min/bar"] = 0.0, check Range(0.0, 100.0);
         /// External leakage C_em per chamber.
@@ -415,12 +418,12 @@ params! {
         /// Coulomb friction.
         coulomb_friction_kn: f64 ["kN"] = 0.0, check Range(0.0, 1e5);
         /// Mass of piston, rod and sheave block m_t.
-        moving_mass_kg: f64 ["kg"] = 1000.0, check AboveUpTo(0.0, 1e6);
+        moving_mass_kg: f64 ["kg"] = 1000.0, check Range(1.0, 1e6);
         /// Cable length change per unit piston stroke (2 for the sheave arrangement of figure 6;
         /// typical reevings 1–8).
         sheave_ratio: f64 ["-"] = 2.0, check Range(0.1, 20.0), typical Range(1.0, 8.0);
         /// End-stop contact stiffness.
-        end_stop_stiffness_mn_per_m: f64 ["MN/m"] = 100.0, check AboveUpTo(0.0, 1e6);
+        end_stop_stiffness_mn_per_m: f64 ["MN/m"] = 100.0, check Range(1.0, 1e6);
         /// End-stop damping ratio (with the moving mass).
         end_stop_damping_ratio: f64 ["-"] = 0.7, check Range(0.0, 10.0);
     }
@@ -430,11 +433,11 @@ params! {
     /// Hydraulic motor on the drum (section 3.4).
     pub struct MotorSpec / RawMotor ("design.motor") {
         /// Displacement D_m.
-        displacement_l_per_rad: f64 ["L/rad"], check AboveUpTo(0.0, 1000.0);
+        displacement_l_per_rad: f64 ["L/rad"], check Range(1e-3, 1000.0);
         /// Oil volume on side A (motor half plus lines).
-        volume_a_l: f64 ["L"] = 10.0, check AboveUpTo(0.0, 1e4);
+        volume_a_l: f64 ["L"] = 10.0, check Range(0.01, 1e4);
         /// Oil volume on side B.
-        volume_b_l: f64 ["L"] = 10.0, check AboveUpTo(0.0, 1e4);
+        volume_b_l: f64 ["L"] = 10.0, check Range(0.01, 1e4);
         /// Internal (cross-port) leakage.
         internal_leakage_lpm_per_bar: f64 ["L/min/bar"] = 0.0, check Range(0.0, 100.0);
         /// External (drain) leakage per side.
@@ -449,9 +452,9 @@ params! {
         /// limited to [min_displacement_l_per_rad, displacement_l_per_rad].
         variable_displacement: bool ["-"] = false;
         /// f: static load pressure aimed at, as a fraction of p_s − p_t.
-        target_load_pressure_fraction: f64 ["-"] = 0.85, check AboveUpTo(0.0, 1.0);
+        target_load_pressure_fraction: f64 ["-"] = 0.85, check Range(0.1, 1.0);
         /// Smallest displacement of a variable motor (default: a quarter of the largest).
-        min_displacement_l_per_rad: Option<f64> ["L/rad"] = None, check AboveUpTo(0.0, 1000.0);
+        min_displacement_l_per_rad: Option<f64> ["L/rad"] = None, check Range(1e-3, 1000.0);
     }
 }
 
@@ -463,31 +466,31 @@ params! {
         /// printed: it reads high, +4.99 % at 350 bar and 250 K against Span et al. 2000) or `ideal`.
         gas_model: GasModelKind ["-"] = GasModelKind::BenderRefit;
         /// Gas volume at mid-stroke V_N2 (the report's example: 5 × the swept volume).
-        gas_volume_l: f64 ["L"], check AboveUpTo(0.0, 1e6);
+        gas_volume_l: f64 ["L"], check Range(0.1, 1e6);
         /// Gas pressure at mid-stroke (absolute); unset: the pressure at which the passive
         /// cylinder carries the static load of each case.
-        gas_pressure_mid_bar: Option<f64> ["bar"] = None, check AboveUpTo(0.0, 1000.0);
+        gas_pressure_mid_bar: Option<f64> ["bar"] = None, check Range(1.0, 1000.0);
         /// Ambient and initial gas temperature T_a.
         ambient_temperature_k: f64 ["K"] = 293.15, check Range(200.0, 400.0);
         /// `time-constant`, `adiabatic` or `isothermal`.
         thermal: Thermal ["-"] = Thermal::TimeConstant;
         /// τ = m c_v/(hA) at the initial state (4.22).
-        thermal_time_constant_s: f64 ["s"] = 60.0, check AboveUpTo(0.0, 1e5);
+        thermal_time_constant_s: f64 ["s"] = 60.0, check Range(0.1, 1e5);
         /// Passive cylinder piston diameter.
-        passive_bore_mm: f64 ["mm"], check AboveUpTo(0.0, 2000.0);
+        passive_bore_mm: f64 ["mm"], check Range(10.0, 2000.0);
         /// Oil volume of the passive chamber at full retraction, line included.
-        passive_dead_volume_l: f64 ["L"] = 10.0, check AboveUpTo(0.0, 1e4);
+        passive_dead_volume_l: f64 ["L"] = 10.0, check Range(0.01, 1e4);
         /// Passive piston and rod mass.
         passive_moving_mass_kg: f64 ["kg"] = 500.0, check Range(0.0, 1e6);
         /// Line loss between accumulator and passive cylinder at `line_rated_flow_lpm` (half
         /// laminar, half turbulent there).
-        line_pressure_drop_bar: f64 ["bar"] = 2.0, check AboveUpTo(0.0, 500.0);
+        line_pressure_drop_bar: f64 ["bar"] = 2.0, check Range(0.01, 500.0);
         /// Flow at which `line_pressure_drop_bar` is given.
-        line_rated_flow_lpm: f64 ["L/min"] = 1000.0, check AboveUpTo(0.0, 1e5);
+        line_rated_flow_lpm: f64 ["L/min"] = 1000.0, check Range(1.0, 1e5);
         /// Length of the line (its oil inertance ρ l/A).
-        line_length_m: f64 ["m"] = 10.0, check AboveUpTo(0.0, 1000.0);
+        line_length_m: f64 ["m"] = 10.0, check Range(0.1, 1000.0);
         /// Inner diameter of the line.
-        line_diameter_mm: f64 ["mm"] = 50.0, check AboveUpTo(0.0, 1000.0);
+        line_diameter_mm: f64 ["mm"] = 50.0, check Range(1.0, 1000.0);
     }
 }
 
@@ -495,13 +498,13 @@ params! {
     /// Winch drum (section 2.3).
     pub struct DrumSpec / RawDrum ("design.drum") {
         /// Core (empty) diameter d_D.
-        core_diameter_m: f64 ["m"], check AboveUpTo(0.0, 20.0);
+        core_diameter_m: f64 ["m"], check Range(0.05, 20.0);
         /// Width between flanges w_D.
-        width_m: f64 ["m"], check AboveUpTo(0.0, 20.0);
+        width_m: f64 ["m"], check Range(0.05, 20.0);
         /// Inertia of the empty drum J_d0.
-        empty_inertia_kg_m2: f64 ["kg·m²"], check AboveUpTo(0.0, 1e9);
+        empty_inertia_kg_m2: f64 ["kg·m²"], check Range(1.0, 1e9);
         /// Cable spooled on the drum with nothing paid out.
-        cable_capacity_m: f64 ["m"], check AboveUpTo(0.0, 20000.0);
+        cable_capacity_m: f64 ["m"], check Range(1.0, 20000.0);
         /// Largest number of layers the flanges allow.
         max_layers: u64 ["-"] = 12u64, check Range(1.0, 100.0);
     }
@@ -529,7 +532,7 @@ params! {
         /// F₀ + J·a + B·v, rather than at the static force F₀.
         dynamic_feedforward: bool ["-"] = true;
         /// Volumetric efficiency η_v of (5.6).
-        volumetric_efficiency: f64 ["-"] = 1.0, check AboveUpTo(0.0, 1.0);
+        volumetric_efficiency: f64 ["-"] = 1.0, check Range(0.3, 1.0);
     }
 }
 
@@ -594,19 +597,19 @@ params! {
         /// `constant`, `step`, `sine` or `chirp`.
         signal: SignalKind ["-"];
         /// Constant value, value before a step, or offset of a sine/chirp.
-        initial: f64 ["V or unit"] = 0.0;
+        initial: f64 ["V or unit"] = 0.0, check Range(-1e6, 1e6);
         /// Value after a step.
-        final_value: f64 ["V or unit"] = 0.0;
+        final_value: f64 ["V or unit"] = 0.0, check Range(-1e6, 1e6);
         /// Time of a step; start of a sine.
         start_s: f64 ["s"] = 0.0, check Range(0.0, 1e7);
         /// Amplitude of a sine or chirp.
-        amplitude: f64 ["V or unit"] = 0.0;
+        amplitude: f64 ["V or unit"] = 0.0, check Range(0.0, 1e6);
         /// Sine frequency; chirp start frequency.
-        frequency_hz: f64 ["Hz"] = 1.0, check AboveUpTo(0.0, 1e4);
+        frequency_hz: f64 ["Hz"] = 1.0, check Range(1e-3, 1e4);
         /// Chirp end frequency.
-        end_frequency_hz: f64 ["Hz"] = 10.0, check AboveUpTo(0.0, 1e4);
+        end_frequency_hz: f64 ["Hz"] = 10.0, check Range(1e-3, 1e4);
         /// Chirp sweep time.
-        sweep_s: f64 ["s"] = 10.0, check AboveUpTo(0.0, 1e7);
+        sweep_s: f64 ["s"] = 10.0, check Range(1e-3, 1e7);
     }
 }
 

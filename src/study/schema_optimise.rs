@@ -139,7 +139,7 @@ params! {
         /// Key path in summary.json (`load_error_m.max`) or sizing.json (`piston_diameter_m`).
         metric: String ["-"];
         /// Multiplier on heavecomp's value (e.g. 1000 for mm).
-        scale: f64 ["-"] = 1.0;
+        scale: f64 ["-"] = 1.0, check Range(-1e9, 1e9);
         /// Unit of the scaled value.
         unit: String ["-"] = "";
         /// An honest word where they differ and why.
@@ -152,15 +152,15 @@ params! {
     /// at each frequency (figures 8 and 12).
     pub struct BodeSpec / RawBode ("bode") {
         /// Frequencies of the sweep.
-        omega_rad_s: Vec<f64> ["rad/s"], check Positive;
+        omega_rad_s: Vec<f64> ["rad/s"], check Range(0.01, 1e5);
         /// Spool command amplitude (normalised opening, small-signal).
-        amplitude: f64 ["-"] = 0.05, check AboveUpTo(0.0, 1.0);
+        amplitude: f64 ["-"] = 0.05, check Range(1e-4, 1.0);
         /// Time before the fit starts.
-        settle_s: f64 ["s"] = 1.5, check NonNegative;
+        settle_s: f64 ["s"] = 1.5, check Range(0.0, 60.0);
         /// Periods fitted.
         periods: f64 ["-"] = 20.0, check AboveUpTo(1.0, 1000.0);
         /// RK4 step of the sweep.
-        step_s: f64 ["s"] = 2e-5, check AboveUpTo(0.0, 1e-3);
+        step_s: f64 ["s"] = 2e-5, check Range(1e-7, 1e-3);
     }
 }
 

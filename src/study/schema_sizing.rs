@@ -11,11 +11,11 @@ params! {
         /// Duration of the operation for the most probable maximum (DNV-RP-H103: 3 h sea state).
         operation_duration_h: f64 ["h"] = 3.0, check AboveUpTo(0.0, 1000.0);
         /// Design heave velocity at the crane tip; unset: from the sea.
-        design_heave_velocity_m_s: Option<f64> ["m/s"] = None, check Positive;
+        design_heave_velocity_m_s: Option<f64> ["m/s"] = None, check Range(0.01, 20.0);
         /// Design heave amplitude at the crane tip (half the excursion); unset: from the sea.
-        design_heave_amplitude_m: Option<f64> ["m"] = None, check Positive;
+        design_heave_amplitude_m: Option<f64> ["m"] = None, check Range(0.01, 30.0);
         /// Design heave acceleration at the crane tip; unset: from the sea.
-        design_heave_acceleration_m_s2: Option<f64> ["m/s²"] = None, check Positive;
+        design_heave_acceleration_m_s2: Option<f64> ["m/s²"] = None, check Range(0.01, 50.0);
         /// Fraction of the tip motion left on the load by the compensator; it sets the dynamic
         /// cable tension (M_tot + m_a)·r·a + drag(r·v).
         residual_motion_fraction: f64 ["-"] = 0.1, check Range(0.0, 1.0);
@@ -28,9 +28,9 @@ params! {
     /// is written.
     pub struct SizingSpec / RawSizing ("design.sizing") {
         /// Hydromechanical efficiency η_m of (3.5) and (3.23).
-        mechanical_efficiency: f64 ["-"] = 0.95, check AboveUpTo(0.0, 1.0);
+        mechanical_efficiency: f64 ["-"] = 0.95, check Range(0.3, 1.0);
         /// Volumetric efficiency η_v of (3.6) and (3.24).
-        volumetric_efficiency: f64 ["-"] = 0.95, check AboveUpTo(0.0, 1.0);
+        volumetric_efficiency: f64 ["-"] = 0.95, check Range(0.3, 1.0);
         /// Load pressure the actuator is sized at, p_L/p_s: 2/3 is the valve's maximum-power
         /// point (3.4). The convex sizing keeps p_L ≤ this fraction of p_s (valve authority).
         load_pressure_fraction: f64 ["-"] = 0.6666666666666666, check AboveUpTo(0.0, 1.0);

@@ -143,6 +143,9 @@ pub fn run_observed<P: Plant>(plant: &P, s: &RunSettings, y0: P::State, progress
                 let interval = s.output_interval_s;
                 let mut k_out: u64 = 0;
                 let eps = 1e-9 * interval;
+                // a run that crawls is stopped with its reason, not left to run for hours: every
+                // shipped run takes 1–3 steps per largest step; allow 200 times that
+                let step_limit = (200.0 * s.duration_s / h_max) as u64 + 1_000_000;
                 while t < s.duration_s - eps {
                     let out_time = k_out as f64 * interval;
                     let at_output = (t - out_time).abs() <= eps;
@@ -159,6 +162,13 @@ pub fn run_observed<P: Plant>(plant: &P, s: &RunSettings, y0: P::State, progress
                         }
                     };
                     plant.observe(&mut stats, t, h, &y_start, &probe);
+                    if steps >= step_limit {
+                        reason = Some(format!(
+                            "the adaptive integrator took {steps} steps to reach t = {t:.4} s (mean step {:.1e} s against the largest {h_max:.1e} s): the dynamics are far faster than the design should have (check valve, volume and mass values), or use rk4 with a small step",
+                            t / steps as f64
+                        ));
+                        break;
+                    }
                     if at_output {
                         record(&mut rows, t, &y_start, &probe);
                         k_out += 1;
@@ -204,4 +214,86 @@ pub fn run_observed<P: Plant>(plant: &P, s: &RunSettings, y0: P::State, progress
         energy_closure_error: energy.closure_error_fraction(),
     };
     RunResult { columns, rows, summary, stable, reason, energy, steps }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::solver::OdeSystem;
+    use crate::system::{PlantFigures, RigFigures, StepCheck};
+
+    /// ẏ = −λ (y − cos t): for an explicit method stable only at steps below about 3/λ.
+    struct Stiff {
+        lambda_per_s: f64,
+    }
+
+    impl OdeSystem for Stiff {
+        type State = [f64; 1];
+        type Probe = ();
+        fn derivatives(&self, t: f64, y: &[f64; 1], dy: &mut [f64; 1], _p: Option<&mut ()>) {
+            dy[0] = -self.lambda_per_s * (y[0] - t.cos());
+        }
+    }
+
+    impl Plant for Stiff {
+        type Stats = ();
+        fn observe(&self, _: &mut (), _: f64, _: f64, _: &[f64; 1], _: &()) {}
+        fn summarize(&self, _: &()) -> PlantFigures {
+            PlantFigures::Rig(RigFigures {
+                system: "rig",
+                motion: Default::default(),
+                tracking_error: crate::system::stats::MinMaxRms::default().finish(),
+                peak_pressure_bar: 0.0,
+                min_pressure_bar: 0.0,
+                peak_flow_lpm: 0.0,
+            })
+        }
+        fn initial_state(&self) -> [f64; 1] {
+            [1.0]
+        }
+        fn columns(&self) -> Vec<&'static str> {
+            vec!["time_s", "y"]
+        }
+        fn row(&self, t: f64, y: &[f64; 1], _: &(), out: &mut Vec<f64>) {
+            out.extend_from_slice(&[t, y[0]]);
+        }
+        fn check(&self, _: f64, _: &[f64; 1], _: &StepCheck) -> Result<(), String> {
+            Ok(())
+        }
+        fn energy(&self, _: f64, _: &[f64; 1], _: f64, _: &[f64; 1]) -> EnergyAccount {
+            EnergyAccount::default()
+        }
+        fn actuator_position(&self, y: &[f64; 1]) -> f64 {
+            y[0]
+        }
+        fn state_names(&self) -> Vec<String> {
+            vec!["y".into()]
+        }
+    }
+
+    fn settings(duration_s: f64) -> RunSettings {
+        RunSettings {
+            duration_s,
+            step_s: 1e-4,
+            output_interval_s: 0.01,
+            checks: StepCheck { max_pressure_pa: 1e9, max_load_error_m: 1.0, max_cable_speed_m_s: 1.0 },
+            integrator: Integrator::DormandPrince { rtol: 1e-6, max_step_s: 0.01 },
+            rows_in_memory_values: 1 << 20,
+        }
+    }
+
+    #[test]
+    fn a_run_that_crawls_is_stopped_with_its_reason() {
+        // λ = 1e9 /s needs steps of about 3e-9 s: 3e9 steps for 10 s; the limit is
+        // 200 × 10 s / 0.01 s + 1e6 = 1.2e6
+        let r = run(&Stiff { lambda_per_s: 1e9 }, &settings(10.0));
+        assert!(!r.stable);
+        let reason = r.reason.unwrap();
+        assert!(reason.contains("the adaptive integrator took 1200000 steps"), "{reason}");
+        assert_eq!(r.steps, 1_200_000);
+        // a mildly stiff plant runs to the end
+        let ok = run(&Stiff { lambda_per_s: 1e3 }, &settings(10.0));
+        assert!(ok.stable, "{:?}", ok.reason);
+        assert!((ok.summary.simulated_s - 10.0).abs() < 1e-12);
+    }
 }
