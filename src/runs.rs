@@ -10,7 +10,7 @@ use serde::Serialize;
 use std::path::{Path, PathBuf};
 
 /// One finished run.
-#[derive(Debug, Clone)]
+#[derive(Debug)]
 pub struct Finished {
     pub design: String,
     /// Load case; `None` for a rig.

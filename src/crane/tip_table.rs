@@ -136,8 +136,7 @@ impl TipTable {
     /// Tabulates `[0, duration_s]` on a grid of `dt_s`: whole up to
     /// [`FULL_TABLE_LIMIT_BYTES`], streamed beyond.
     pub fn new(crane: &Crane, motion: Arc<dyn VesselMotion>, duration_s: f64, dt_s: f64) -> Self {
-        let points = Self::points_for(duration_s, dt_s);
-        if points * BYTES_PER_POINT <= FULL_TABLE_LIMIT_BYTES {
+        if Self::points_for(duration_s, dt_s) * BYTES_PER_POINT <= FULL_TABLE_LIMIT_BYTES {
             Self::whole(crane, motion.as_ref(), duration_s, dt_s)
         } else {
             Self::streamed(crane, motion, duration_s, dt_s)
@@ -146,6 +145,18 @@ impl TipTable {
 
     fn points_for(duration_s: f64, dt_s: f64) -> usize {
         (duration_s / dt_s).ceil() as usize + 2
+    }
+
+    /// Bytes a table of `[0, duration_s]` on a grid of `dt_s` holds, as [`Self::new`] builds
+    /// it (whole, or the window of a streamed one).
+    pub fn held_bytes(duration_s: f64, dt_s: f64) -> f64 {
+        let whole = (duration_s / dt_s).ceil() + 2.0;
+        let points = if whole * BYTES_PER_POINT as f64 <= FULL_TABLE_LIMIT_BYTES as f64 {
+            whole
+        } else {
+            whole.min(WINDOW_POINTS as f64)
+        };
+        points * BYTES_PER_POINT as f64
     }
 
     /// Every grid point held.
@@ -267,16 +278,23 @@ mod tests {
     }
     use crate::sea::{Harmonics, SpectralSea, Spectrum};
 
-    #[test]
-    fn table_matches_exact_kinematics() {
+    /// A JONSWAP sea (Hs 3 m, Tp 7 s) with roll and pitch, its phases from `seed`, `seed + 1`
+    /// and `seed + 2`.
+    fn sea(seed: u64) -> SpectralSea {
         let s = Spectrum::Jonswap { hs_m: 3.0, tp_s: 7.0, gamma: 3.3 };
         let (lo, hi) = s.default_band_rad_s();
-        let sea = SpectralSea {
-            heave: Harmonics::from_spectrum(&s, 38, lo, hi, 1.0, 1),
-            roll: Harmonics::from_spectrum(&s, 38, lo, hi, 0.02, 2),
-            pitch: Harmonics::from_spectrum(&s, 38, lo, hi, 0.01, 3),
-        };
-        let crane = Crane { d1_m: 3.0, a2_m: 15.0, a3_m: 12.0, q1_rad: 1.57, q2_rad: 0.78, q3_rad: -1.0 };
+        SpectralSea {
+            heave: Harmonics::from_spectrum(&s, 38, lo, hi, 1.0, seed),
+            roll: Harmonics::from_spectrum(&s, 38, lo, hi, 0.02, seed + 1),
+            pitch: Harmonics::from_spectrum(&s, 38, lo, hi, 0.01, seed + 2),
+        }
+    }
+
+    const CRANE: Crane = Crane { d1_m: 3.0, a2_m: 15.0, a3_m: 12.0, q1_rad: 1.57, q2_rad: 0.78, q3_rad: -1.0 };
+
+    #[test]
+    fn table_matches_exact_kinematics() {
+        let (sea, crane) = (sea(1), CRANE);
         let tab = TipTable::new(&crane, Arc::new(sea.clone()), 100.0, 0.01);
         for k in 0..500 {
             let t = 0.1987 * k as f64;
@@ -290,14 +308,7 @@ mod tests {
 
     #[test]
     fn streamed_table_gives_the_bits_of_the_whole_table() {
-        let s = Spectrum::Jonswap { hs_m: 3.0, tp_s: 7.0, gamma: 3.3 };
-        let (lo, hi) = s.default_band_rad_s();
-        let sea = SpectralSea {
-            heave: Harmonics::from_spectrum(&s, 38, lo, hi, 1.0, 4),
-            roll: Harmonics::from_spectrum(&s, 38, lo, hi, 0.02, 5),
-            pitch: Harmonics::from_spectrum(&s, 38, lo, hi, 0.01, 6),
-        };
-        let crane = Crane { d1_m: 3.0, a2_m: 15.0, a3_m: 12.0, q1_rad: 1.57, q2_rad: 0.78, q3_rad: -1.0 };
+        let (sea, crane) = (sea(4), CRANE);
         let (duration, dt) = (1000.0, 0.02); // 50 000 points: six windows
         let whole = TipTable::whole(&crane, &sea, duration, dt);
         let streamed = TipTable::streamed(&crane, Arc::new(sea), duration, dt);

@@ -34,11 +34,13 @@ pub fn run_figures(out: &Path, f: &Finished, tip: Option<&TipTable>) -> Result<V
     let read = |e: std::io::Error| format!("cannot read back the rows of {dir:?}: {e}", dir = f.folder());
     let index = |c: &str| r.column_index(c).ok_or_else(|| format!("the run has no column {c}"));
     let kt = index("time_s")?;
-    let series = |label: &str, c: &str| -> Result<Series, String> {
+    // column `c` against column `kx`
+    let against = |kx: usize, label: &str, c: &str| -> Result<Series, String> {
         let k = index(c)?;
-        let (x, y) = r.rows.envelope(BUCKETS, |row| (row[kt], row[k])).map_err(read)?;
+        let (x, y) = r.rows.envelope(BUCKETS, |row| (row[kx], row[k])).map_err(read)?;
         Ok(Series::line(label, x, y))
     };
+    let series = |label: &str, c: &str| against(kt, label, c);
     let name = match (&f.case, &f.sea) {
         (Some(c), Some(sea)) => format!("{} on {c}, {sea}", f.design),
         (Some(c), None) => format!("{} on {c}", f.design),
@@ -143,11 +145,7 @@ pub fn run_figures(out: &Path, f: &Finished, tip: Option<&TipTable>) -> Result<V
     }
     if has(f, "gas_pressure_bar") && has(f, "piston_position_m") {
         let kx = index("piston_position_m")?;
-        let against_x = |label: &str, c: &str| -> Result<Series, String> {
-            let k = index(c)?;
-            let (x, y) = r.rows.envelope(BUCKETS, |row| (row[kx], row[k])).map_err(read)?;
-            Ok(Series::line(label, x, y).with(Mark::Points))
-        };
+        let against_x = |label: &str, c: &str| Ok::<_, String>(against(kx, label, c)?.with(Mark::Points));
         put(
             "accumulator",
             format!("Accumulator gas pressure and temperature against the piston position ({name}); figure 17"),

@@ -211,6 +211,63 @@ where
     Ok(())
 }
 
+/// Grouped bars: one group of `groups.len()` bars of width `w` per category.
+struct BarChart<'a> {
+    caption: &'a str,
+    y_label: &'a str,
+    n: usize,
+    groups: &'a [(String, Vec<f64>)],
+    w: f64,
+    x_fmt: &'a dyn Fn(&f64) -> String,
+}
+
+impl BarChart<'_> {
+    /// Draws the bars on `y_axis` (linear or log), each from `base` up to its value, the values
+    /// `keep` admits (and finite).
+    fn draw<DB: DrawingBackend, Y>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        y_axis: Y,
+        base: f64,
+        y_fmt: &dyn Fn(&f64) -> String,
+        keep: impl Fn(f64) -> bool,
+    ) -> Result<(), String>
+    where
+        DB::ErrorType: 'static,
+        Y: plotters::coord::ranged1d::AsRangedCoord<Value = f64>,
+        Y::CoordDescType: plotters::coord::ranged1d::ValueFormatter<f64>,
+    {
+        let e = |x: DrawingAreaErrorKind<DB::ErrorType>| format!("plot: {x}");
+        let mut chart = ChartBuilder::on(area)
+            .caption(self.caption, ("sans-serif", 20))
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(70)
+            .build_cartesian_2d(-0.5f64..(self.n as f64 - 0.5), y_axis)
+            .map_err(e)?;
+        chart
+            .configure_mesh()
+            .disable_x_mesh()
+            .x_labels(self.n)
+            .x_label_formatter(self.x_fmt)
+            .y_label_formatter(y_fmt)
+            .y_desc(self.y_label)
+            .label_style(("sans-serif", 14))
+            .draw()
+            .map_err(e)?;
+        for (gi, (_, vals)) in self.groups.iter().enumerate() {
+            let c = color(gi);
+            chart
+                .draw_series(vals.iter().enumerate().filter(|(_, v)| v.is_finite() && keep(**v)).map(|(k, v)| {
+                    let x0 = k as f64 - 0.4 + gi as f64 * self.w;
+                    Rectangle::new([(x0, base), (x0 + self.w * 0.9, *v)], c.filled())
+                }))
+                .map_err(e)?;
+        }
+        Ok(())
+    }
+}
+
 fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, p: &Panel) -> Result<(), String>
 where
     DB::ErrorType: 'static,
@@ -237,67 +294,18 @@ where
         let g = groups.len().max(1) as f64;
         let w = 0.8 / g;
         let caption = if log { format!("{} (log scale)", p.title) } else { p.title.clone() };
+        let bars = BarChart { caption: &caption, y_label: &p.y_label, n, groups, w, x_fmt: &x_fmt };
         if log {
             let (lo, hi) = (vmin / 2.0, vmax * 2.0);
-            let mut chart = ChartBuilder::on(&plot)
-                .caption(&caption, ("sans-serif", 20))
-                .margin(12)
-                .x_label_area_size(40)
-                .y_label_area_size(70)
-                .build_cartesian_2d(-0.5f64..(n as f64 - 0.5), (lo..hi).log_scale())
-                .map_err(e)?;
             let y_fmt = |v: &f64| {
                 let d = (1 - v.log10().floor() as i32).max(0) as usize;
                 format!("{v:.d$}")
             };
-            chart
-                .configure_mesh()
-                .disable_x_mesh()
-                .x_labels(n)
-                .x_label_formatter(&x_fmt)
-                .y_label_formatter(&y_fmt)
-                .y_desc(&p.y_label)
-                .label_style(("sans-serif", 14))
-                .draw()
-                .map_err(e)?;
-            for (gi, (_, vals)) in groups.iter().enumerate() {
-                let c = color(gi);
-                chart
-                    .draw_series(vals.iter().enumerate().filter(|(_, v)| v.is_finite() && **v > 0.0).map(|(k, v)| {
-                        let x0 = k as f64 - 0.4 + gi as f64 * w;
-                        Rectangle::new([(x0, lo), (x0 + w * 0.9, *v)], c.filled())
-                    }))
-                    .map_err(e)?;
-            }
+            // a bar on a log axis starts at the bottom of the axis and needs a positive value
+            bars.draw(&plot, (lo..hi).log_scale(), lo, &y_fmt, |v| v > 0.0)?;
         } else {
             let (lo, hi) = range(values.iter().copied().chain([0.0]));
-            let mut chart = ChartBuilder::on(&plot)
-                .caption(&caption, ("sans-serif", 20))
-                .margin(12)
-                .x_label_area_size(40)
-                .y_label_area_size(70)
-                .build_cartesian_2d(-0.5f64..(n as f64 - 0.5), lo.min(0.0)..hi)
-                .map_err(e)?;
-            let y_fmt = tick_format(lo.min(0.0), hi);
-            chart
-                .configure_mesh()
-                .disable_x_mesh()
-                .x_labels(n)
-                .x_label_formatter(&x_fmt)
-                .y_label_formatter(&y_fmt)
-                .y_desc(&p.y_label)
-                .label_style(("sans-serif", 14))
-                .draw()
-                .map_err(e)?;
-            for (gi, (_, vals)) in groups.iter().enumerate() {
-                let c = color(gi);
-                chart
-                    .draw_series(vals.iter().enumerate().filter(|(_, v)| v.is_finite()).map(|(k, v)| {
-                        let x0 = k as f64 - 0.4 + gi as f64 * w;
-                        Rectangle::new([(x0, 0.0), (x0 + w * 0.9, *v)], c.filled())
-                    }))
-                    .map_err(e)?;
-            }
+            bars.draw(&plot, lo.min(0.0)..hi, 0.0, &tick_format(lo.min(0.0), hi), |_| true)?;
         }
         let entries: Vec<(String, RGBColor, bool)> =
             groups.iter().enumerate().map(|(gi, (name, _))| (name.clone(), color(gi), true)).collect();

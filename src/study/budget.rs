@@ -4,7 +4,7 @@
 
 use super::model::Study;
 use super::schema::IntegratorKind;
-use crate::crane::tip_table::{FULL_TABLE_LIMIT_BYTES, WINDOW_POINTS};
+use crate::crane::tip_table::TipTable;
 use crate::system::rows::MEMORY_LIMIT_VALUES;
 
 /// The largest work a run may ask for without `--allow-large`.
@@ -44,9 +44,6 @@ pub struct Budget {
 const COLUMNS: f64 = 18.0;
 /// Bytes of one CSV number (10 significant digits and a separator).
 const CSV_NUMBER_BYTES: f64 = 13.0;
-/// Arrays of the crane-tip table per grid point (position, velocity, acceleration, heave and
-/// heave rate).
-const TIP_ARRAYS: f64 = 5.0;
 
 impl Budget {
     /// The estimate for a run of `duration_s` under the study's `[simulation]` settings.
@@ -58,12 +55,7 @@ impl Budget {
         };
         let rows = duration_s / s.output_interval_s + 1.0;
         // the crane-tip table held whole up to its limit, beyond that a window (streamed)
-        let tip_whole = (duration_s / s.tip_table_step_s + 2.0) * TIP_ARRAYS * 8.0;
-        let tip = if tip_whole <= FULL_TABLE_LIMIT_BYTES as f64 {
-            tip_whole
-        } else {
-            (WINDOW_POINTS as f64) * TIP_ARRAYS * 8.0
-        };
+        let tip = TipTable::held_bytes(duration_s, s.tip_table_step_s);
         // rows in memory up to their limit (the rest spill to a temporary file; the CSV is
         // streamed), and the last 30 % of two columns for the oscillation check
         let held = (rows * COLUMNS).min(MEMORY_LIMIT_VALUES as f64) * 8.0;

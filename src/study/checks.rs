@@ -182,6 +182,33 @@ pub fn check_rig_load(p: &str, cylinder: bool, l: &RawRigLoad, errs: &mut Vec<Ke
     }
 }
 
+/// The actuator's and the load's inertia together: a rig that moves (next to) no mass has no
+/// equation of motion. The smallest industrial hydraulic motors have about 1e-4 kg·m² of rotor
+/// inertia; a cylinder's piston and rod weigh more than 0.1 kg.
+pub fn check_rig_inertia(
+    p: &str,
+    cylinder: Option<&CylinderSpec>,
+    motor: Option<&MotorSpec>,
+    l: &RigLoadSpec,
+    errs: &mut Vec<KeyError>,
+) {
+    let (own, least, key, unit) = match (cylinder, motor) {
+        (Some(c), _) => (c.moving_mass_kg + l.mass_kg, 0.1, "load.mass_kg", "kg"),
+        (None, Some(m)) => (m.inertia_kg_m2 + l.inertia_kg_m2, 1e-4, "load.inertia_kg_m2", "kg·m²"),
+        _ => return,
+    };
+    if own < least {
+        errs.push(KeyError::value(
+            format!("{p}.{key}"),
+            format!(
+                "the rig moves {} {unit} with its actuator, less than the {} {unit} any hydraulic actuator has: give the load its mass or inertia",
+                super::params::number(own),
+                super::params::number(least)
+            ),
+        ));
+    }
+}
+
 /// Pairs and ordering in `[design.sizing]`.
 pub fn check_sizing(p: &str, s: &SizingSpec, errs: &mut Vec<KeyError>) {
     for (k, v) in

@@ -371,25 +371,8 @@ fn resolve(path: &Path, raw: &RawStudy, errs: &mut Vec<KeyError>) -> Option<Stud
                 ));
             }
         }
-        // the actuator's and the load's inertia together: a rig that moves (next to) no mass
-        // has no equation of motion; the smallest industrial hydraulic motors have about
-        // 1e-4 kg·m² of rotor inertia, a cylinder's piston and rod weigh more than 0.1 kg
         if let Some(l) = &load {
-            let (own, least, key, unit) = match (&h.cylinder, &h.motor) {
-                (Some(c), _) => (c.moving_mass_kg + l.mass_kg, 0.1, "load.mass_kg", "kg"),
-                (None, Some(m)) => (m.inertia_kg_m2 + l.inertia_kg_m2, 1e-4, "load.inertia_kg_m2", "kg·m²"),
-                _ => (1.0, 0.0, "", ""),
-            };
-            if own < least {
-                errs.push(KeyError::value(
-                    format!("{p}.{key}"),
-                    format!(
-                        "the rig moves {} {unit} with its actuator, less than the {} {unit} any hydraulic actuator has: give the load its mass or inertia",
-                        super::params::number(own),
-                        super::params::number(least)
-                    ),
-                ));
-            }
+            check_rig_inertia(&p, h.cylinder.as_ref(), h.motor.as_ref(), l, errs);
         }
         if let (Some(head), Some(supply), Some(fluid), Some(valve), Some(load), Some(control)) =
             (head, h.supply, h.fluid, h.valve, load, control)

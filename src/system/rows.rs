@@ -43,15 +43,6 @@ impl Drop for Spill {
     }
 }
 
-impl Clone for Rows {
-    /// A copy held in memory.
-    fn clone(&self) -> Self {
-        let mut tail = self.to_vec().unwrap_or_else(|_| self.tail.clone());
-        tail.shrink_to_fit();
-        Rows { width: self.width, limit_values: usize::MAX, tail, spill: None, spilled_values: 0, spill_error: None }
-    }
-}
-
 impl Rows {
     /// Empty rows of `width` values, spilled beyond [`MEMORY_LIMIT_VALUES`].
     pub fn new(width: usize) -> Self {
@@ -294,9 +285,6 @@ mod tests {
         assert_eq!(a.len(), 300_000);
         assert!(a.iter().zip(&b).all(|(x, y)| x.to_bits() == y.to_bits()));
         assert_eq!(spilled.column_from(2, 99_998).unwrap(), vec![-99_998.0, -99_999.0]);
-        // a clone is a copy in memory
-        let c = spilled.clone();
-        assert!(!c.is_spilled() && c.to_vec().unwrap() == b);
     }
 
     #[test]

@@ -31,7 +31,7 @@ pub enum Integrator {
 }
 
 /// A finished run.
-#[derive(Debug, Clone)]
+#[derive(Debug)]
 pub struct RunResult {
     pub columns: Vec<&'static str>,
     /// Output rows (`columns.len()` values per row; a long run's spilled to a file).
