@@ -112,5 +112,22 @@ fn power_unit(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench, accumulator, sensors, power_unit);
+/// One operability unit of studies/operability_site_A.toml: the robust cylinder on load case 1
+/// at the H_s 1.5–2 m, T_z 7–8 s cell, 1200 s with typical sensors (the study runs 1890 such).
+fn operability(c: &mut Criterion) {
+    use heavecomp::operability::assess::{base_study, run_unit, units};
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/operability_site_A.toml");
+    let s = heavecomp::study::load(&path).unwrap();
+    let def = s.operability.as_ref().unwrap();
+    let base = base_study(&s);
+    let design = def.designs.iter().position(|d| d == "robust-cylinder").unwrap();
+    let cell = def.cells.iter().position(|c| c.hs_m == 1.75 && c.period_s == 7.5).unwrap();
+    let u = units(def).into_iter().find(|u| u.design == design && u.case == 0 && u.cell == cell).unwrap();
+    let mut g = c.benchmark_group("operability_site_a");
+    g.sample_size(10);
+    g.bench_function("unit_robust_cylinder_lc1_1200s", |b| b.iter(|| black_box(run_unit(&base, def, &u).stable)));
+    g.finish();
+}
+
+criterion_group!(benches, bench, accumulator, sensors, power_unit, operability);
 criterion_main!(benches);

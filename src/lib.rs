@@ -13,6 +13,7 @@ pub mod gas;
 pub mod hydraulics;
 pub mod mechanics;
 pub mod operability;
+pub mod operations;
 pub mod optimise;
 pub mod output;
 pub mod report;

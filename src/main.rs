@@ -49,6 +49,21 @@ enum Command {
         /// Run even when a run would take more steps, memory or output than the limits.
         #[arg(long)]
         allow_large: bool,
+        /// Run shard K of N (1 ≤ K ≤ N) of the operability runs (design × case × cell × seed
+        /// units K, K+N, …) and write only its part, `part-K-of-N.json`, into the output folder;
+        /// `heavecomp merge` joins the parts.
+        #[arg(long, value_name = "K/N")]
+        shard: Option<tasks::operability::Shard>,
+    },
+    /// Join the parts of a sharded run (`run --shard K/N`) into exactly the files the unsharded
+    /// run writes (the figures, the report and the study's other tasks included).
+    Merge {
+        /// Output folder.
+        #[arg(value_name = "OUT")]
+        out: PathBuf,
+        /// Every part file, `part-K-of-N.json`, K = 1 … N.
+        #[arg(required = true, value_name = "PARTS")]
+        parts: Vec<PathBuf>,
     },
     /// Simulate design × load case (and rigs): timeseries.csv and summary.json per run, runs.csv.
     Simulate {
@@ -246,11 +261,24 @@ fn unstable(runs: &[Finished]) -> heavecomp::Result<()> {
 fn real_main() -> heavecomp::Result<()> {
     let cli = Cli::parse();
     match cli.command {
-        Command::Run { studies, out, resume, allow_large } => {
+        Command::Run { studies, out, resume, allow_large, shard } => {
             if out.is_some() && studies.len() > 1 {
                 return Err(Error::Invalid(
                     "--out takes one study; without it each study writes reports/<stem>/".into(),
                 ));
+            }
+            if let Some(shard) = shard {
+                let [study] = studies.as_slice() else {
+                    return Err(Error::Invalid("--shard takes one study".into()));
+                };
+                let s = load(study)?;
+                within_limits(&s, allow_large)?;
+                let out = out.unwrap_or_else(|| default_out(&s.stem));
+                let t0 = std::time::Instant::now();
+                let lines = tasks::operability::run_shard(&s, &out, shard, true)?;
+                print(&lines.iter().map(|l| format!("{l}\n")).collect::<String>())?;
+                eprintln!("done in {:.1} s", t0.elapsed().as_secs_f64());
+                return Ok(());
             }
             // every study is checked before any work
             let loaded: Vec<Study> = studies.iter().map(|p| load(p)).collect::<Result<_, _>>()?;
@@ -283,6 +311,12 @@ fn real_main() -> heavecomp::Result<()> {
                     return Err(if code_2 { Error::Invalid(msg) } else { Error::Failed(msg) });
                 }
             }
+        }
+        Command::Merge { out, parts } => {
+            let (s, results) = tasks::operability::read_parts(&parts)?;
+            let opts = RunOptions { progress: true, operability_results: Some(results), ..Default::default() };
+            let lines = tasks::run_all(&s, &out, &opts)?;
+            print(&lines.iter().map(|l| format!("{l}\n")).collect::<String>())?;
         }
         Command::Simulate { study, design, case, out, allow_large } => {
             let s = load(&study)?;

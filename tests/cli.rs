@@ -3,28 +3,10 @@
 
 mod common;
 use common::Edit;
-use std::path::Path;
 use std::process::Command;
 
 fn heavecomp() -> Command {
     Command::new(env!("CARGO_BIN_EXE_heavecomp"))
-}
-
-fn files(dir: &Path) -> Vec<(String, Vec<u8>)> {
-    let mut out = Vec::new();
-    let mut stack = vec![dir.to_path_buf()];
-    while let Some(d) = stack.pop() {
-        for e in std::fs::read_dir(&d).unwrap() {
-            let p = e.unwrap().path();
-            if p.is_dir() {
-                stack.push(p);
-            } else {
-                out.push((p.strip_prefix(dir).unwrap().display().to_string(), std::fs::read(&p).unwrap()));
-            }
-        }
-    }
-    out.sort();
-    out
 }
 
 #[test]
@@ -47,7 +29,7 @@ fn same_study_same_bytes_whatever_the_thread_count() {
             .output()
             .unwrap();
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-        outs.push(files(&out));
+        outs.push(common::output_files(&out));
     }
     let names: Vec<&String> = outs[0].iter().map(|(n, _)| n).collect();
     assert!(names.iter().any(|n| n.ends_with("timeseries.csv")) && names.iter().any(|n| n.ends_with("summary.json")));

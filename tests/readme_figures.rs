@@ -174,3 +174,34 @@ fn the_readme_quotes_the_power_unit_runs() {
     }
     assert_quoted(&r, &quotes);
 }
+
+#[test]
+fn the_readme_quotes_the_site_operability() {
+    let r = readme();
+    let o = json("operability_site_A/operability.json");
+    let a = |d: &str, c: &str| {
+        o["assessments"].as_array().unwrap().iter().find(|a| a["design"] == d && a["case"] == c).unwrap().clone()
+    };
+    let pct = |v: &serde_json::Value| format!("{:.1} %", 100.0 * v.as_f64().unwrap());
+    let (lc1, lc2) = ("lc1-3000m", "lc2-100m");
+    let robust = a("robust-cylinder", lc1);
+    // a design's row: its label and the operability on both cases
+    let row = |label: &str, d: &str, bold: bool| {
+        let (x, y) = (pct(&a(d, lc1)["operability"]), pct(&a(d, lc2)["operability"]));
+        if bold { format!("| {label} | **{x}** | **{y}** |") } else { format!("| {label} | {x} | {y} |") }
+    };
+    let quotes = vec![
+        row("cylinder (table 6, report's gains)", "cylinder", false),
+        row("motor (table 6)", "motor", false),
+        row("improved cylinder (table 7)", "improved-cylinder", false),
+        row("variable motor (table 7)", "improved-motor", false),
+        row("robust cylinder (optimised)", "robust-cylinder", true),
+        format!(
+            "{} of the time in windows of 24 h or more, with a mean wait of\n{:.1} h",
+            pct(&robust["windows"][2]["fraction_in_windows"]),
+            robust["windows"][2]["mean_wait_h"].as_f64().unwrap()
+        ),
+        format!("{} runs of 1200 s", o["runs"]),
+    ];
+    assert_quoted(&r, &quotes);
+}

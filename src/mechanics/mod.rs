@@ -3,9 +3,11 @@
 pub mod cable;
 pub mod drum;
 pub mod load;
+pub mod splash;
 pub mod suspension;
 
 pub use cable::{Cable, CableSpan};
 pub use drum::{Drum, DrumState};
 pub use load::{GRAVITY_M_S2, Load};
+pub use splash::{SplashBody, SplashForces};
 pub use suspension::{CableForces, Suspension, SuspensionState};

@@ -188,6 +188,19 @@ impl ScatterTable {
         ScatterTable { bins, period: record.period, counts, outside }
     }
 
+    /// A table of given occurrences, [Hs bin][period bin]; Err when the shape is not that of
+    /// `bins`.
+    pub fn from_counts(bins: Bins, period: PeriodKind, counts: Vec<Vec<u64>>) -> Result<Self, String> {
+        let (nh, np) = bins.shape();
+        if counts.len() != nh {
+            return Err(format!("{} rows for {nh} H_s bins", counts.len()));
+        }
+        if let Some(i) = counts.iter().position(|r| r.len() != np) {
+            return Err(format!("row {i} has {} values for {np} period bins", counts[i].len()));
+        }
+        Ok(ScatterTable { bins, period, counts, outside: 0 })
+    }
+
     /// Hours inside the table.
     pub fn total(&self) -> u64 {
         self.counts.iter().flatten().sum()

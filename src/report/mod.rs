@@ -4,7 +4,9 @@
 //! inlined).
 
 pub mod figures;
+pub mod operability;
 pub mod plot;
+mod plot_heatmap;
 pub mod power_unit;
 pub mod uncertainty;
 
@@ -31,6 +33,8 @@ pub struct Parts<'a> {
     pub inspected: Option<&'a [crate::analysis::InspectFigures]>,
     /// The `sweep` task's sweeps.
     pub sweeps: Option<&'a [crate::tasks::sweep::Sweep]>,
+    /// The `operability` task's section.
+    pub operability: Option<String>,
     pub figures: Vec<Figure>,
 }
 
@@ -310,6 +314,9 @@ pub fn write(out: &Path, study: &Study, p: &Parts) -> crate::Result<Vec<String>>
     }
     if let Some(sw) = p.sweeps {
         md.push_str(&sweeps_section(sw));
+    }
+    if let Some(o) = &p.operability {
+        md.push_str(o);
     }
     if !p.figures.is_empty() {
         md.push_str("## Figures\n\n");

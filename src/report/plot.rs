@@ -68,6 +68,8 @@ pub struct Panel {
     pub log_x: bool,
     /// Grouped bars instead of series.
     pub bars: Option<Bars>,
+    /// A heatmap instead of series.
+    pub heatmap: Option<super::plot_heatmap::Heatmap>,
 }
 
 impl Panel {
@@ -79,6 +81,7 @@ impl Panel {
             series,
             log_x: false,
             bars: None,
+            heatmap: None,
         }
     }
     /// Grouped bars: one group per category, one bar per named value set.
@@ -90,6 +93,19 @@ impl Panel {
             series: Vec::new(),
             log_x: false,
             bars: Some((categories, groups)),
+            heatmap: None,
+        }
+    }
+    /// A heatmap of binned cells (x and y edges, one cell per [y bin][x bin]).
+    pub fn heatmap(title: &str, x_label: &str, y_label: &str, h: super::plot_heatmap::Heatmap) -> Self {
+        Panel {
+            title: title.into(),
+            x_label: x_label.into(),
+            y_label: y_label.into(),
+            series: Vec::new(),
+            log_x: false,
+            bars: None,
+            heatmap: Some(h),
         }
     }
 }
@@ -187,7 +203,7 @@ fn tick_format(lo: f64, hi: f64) -> impl Fn(&f64) -> String {
 }
 
 /// Draws the legend of `entries` (name, colour, filled box or line) into its column.
-fn draw_legend<DB: DrawingBackend>(
+pub(super) fn draw_legend<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     entries: &[(String, RGBColor, bool)],
 ) -> Result<(), String>
@@ -276,6 +292,9 @@ where
     let tx = |x: f64| if p.log_x { x.log10() } else { x };
     // the legend in a column of its own, beside the data, never over it
     let (plot, legend) = area.split_horizontally(WIDTH - LEGEND_WIDTH);
+    if let Some(h) = &p.heatmap {
+        return super::plot_heatmap::draw(&plot, &legend, &p.title, (&p.x_label, &p.y_label), h);
+    }
     if let Some((cats, groups)) = &p.bars {
         let n = cats.len().max(1);
         let names = cats.clone();

@@ -72,6 +72,30 @@ impl Spectrum {
         }
         s * h / 3.0
     }
+
+    /// Mean zero-up-crossing period T_z = 2π √(m0/m2) in s (DNV-RP-C205 eq. 3.5.3.2): the
+    /// moments over [0.05 ω_p, 20 ω_p] by quadrature, and beyond 20 ω_p the ω⁻⁵ tail in closed
+    /// form (it holds 0.3 % of m2; below 0.05 ω_p the spectrum is below e⁻²⁰⁰⁰⁰⁰).
+    pub fn zero_crossing_period_s(&self) -> f64 {
+        let wp = self.peak_omega_rad_s();
+        let (lo, hi) = (0.05 * wp, 20.0 * wp);
+        // S ≈ c ω⁻⁵ beyond hi (γ^r → 1, exp → 1 to 8e-6): c = A_γ 5/16 H_s² ω_p⁴
+        let c = self.density(hi) * hi.powi(5);
+        let m0 = self.moment(0, lo, hi) + c / (4.0 * hi.powi(4));
+        let m2 = self.moment(2, lo, hi) + c / (2.0 * hi * hi);
+        2.0 * PI * (m0 / m2).sqrt()
+    }
+}
+
+/// T_z/T_p of a JONSWAP spectrum of peak enhancement `gamma` (1: Pierson–Moskowitz), from
+/// its own moments; the ratio depends on γ alone.
+pub fn tz_over_tp(gamma: f64) -> f64 {
+    let s = if gamma == 1.0 {
+        Spectrum::PiersonMoskowitz { hs_m: 1.0, tp_s: 1.0 }
+    } else {
+        Spectrum::Jonswap { hs_m: 1.0, tp_s: 1.0, gamma }
+    };
+    s.zero_crossing_period_s()
 }
 
 #[cfg(test)]
@@ -99,6 +123,23 @@ mod tests {
         let p = Spectrum::PiersonMoskowitz { hs_m: 2.0, tp_s: 10.0 };
         for w in [0.3, 0.6, 0.9, 1.5] {
             assert!((j.density(w) - p.density(w)).abs() < 1e-15);
+        }
+    }
+
+    #[test]
+    fn zero_crossing_period_matches_pm_closed_form_and_dnv_fit() {
+        // PM: m0 = Hs²/16, m2 = (5/64) √(π/1.25) Hs² ω_p², so T_z/T_p = √(m0/m2) ω_p
+        let exact = (1.0 / 16.0 / (5.0 / 64.0 * (PI / 1.25).sqrt())).sqrt();
+        let pm = tz_over_tp(1.0);
+        // measured 8e-9
+        assert!((pm - exact).abs() < 5e-8 * exact, "{pm} against {exact}");
+        // DNV-RP-C205 (3.5.5.x) fit T_z/T_p = 0.6673 + 0.05037γ − 0.006230γ² + 0.0003341γ³, itself
+        // 0.197 % off the closed form at γ = 1 (measured: −0.197, +0.086, −0.036, +0.015 % at γ 1,
+        // 2, 3.3, 5)
+        for gamma in [1.0f64, 2.0, 3.3, 5.0] {
+            let fit = 0.6673 + 0.05037 * gamma - 0.006230 * gamma.powi(2) + 0.0003341 * gamma.powi(3);
+            let r = tz_over_tp(gamma);
+            assert!((r - fit).abs() < 0.0025 * fit, "γ {gamma}: {r} against the fit {fit}");
         }
     }
 }

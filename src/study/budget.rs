@@ -105,6 +105,9 @@ pub fn check_study(study: &Study, limits: &Limits) -> Result<(), String> {
     {
         Budget::of(study, d).check(limits, study)?;
     }
+    if let Some(o) = &study.operability {
+        Budget::of(study, o.spec.duration_s).check(limits, study)?;
+    }
     if let Some(b) = &study.bode {
         // one RK4 run per frequency: settling and the fitted periods
         let steps: f64 =

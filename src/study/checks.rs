@@ -307,7 +307,7 @@ pub fn check_variable(p: &str, v: &VariableSpec, errs: &mut Vec<KeyError>) {
 }
 
 /// Errs at `key` for every value of `values` that is there twice.
-fn unique<T: PartialEq + std::fmt::Debug>(key: &str, values: &[T], errs: &mut Vec<KeyError>) {
+pub(crate) fn unique<T: PartialEq + std::fmt::Debug>(key: &str, values: &[T], errs: &mut Vec<KeyError>) {
     for (i, v) in values.iter().enumerate() {
         if values[..i].contains(v) {
             errs.push(KeyError::value(format!("{key}[{i}]"), format!("{v:?} is listed twice")));
@@ -360,7 +360,7 @@ pub fn check_tasks(tasks: &[Task], has: impl Fn(Task) -> bool, errs: &mut Vec<Ke
     if tasks.is_empty() {
         errs.push(KeyError::value(
             "study.tasks",
-            "is empty: give at least one of `simulate`, `inspect`, `size`, `optimise`, `bode`, `sweep`",
+            "is empty: give at least one of `simulate`, `inspect`, `size`, `optimise`, `bode`, `sweep`, `operability`",
         ));
     }
     unique("study.tasks", tasks, errs);
@@ -372,6 +372,7 @@ pub fn check_tasks(tasks: &[Task], has: impl Fn(Task) -> bool, errs: &mut Vec<Ke
                 Task::Size => "a [design.sizing] table in some design",
                 Task::Simulate | Task::Inspect => "a [[design]] (or a [[rig]] for simulate)",
                 Task::Sweep => "a [[sweep]]",
+                Task::Operability => "an [operability] table",
             };
             errs.push(KeyError::value("study.tasks", format!("`{}` needs {need}", t.name())));
         }

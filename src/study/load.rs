@@ -534,6 +534,7 @@ fn resolve(path: &Path, raw: &RawStudy, errs: &mut Vec<KeyError>) -> Option<Stud
     if let Some(m) = meta.as_ref().filter(|_| resolved) {
         let has = |t: Task| match t {
             Task::Sweep => !raw.sweep.is_empty(),
+            Task::Operability => raw.operability.is_some(),
             Task::Optimise => optimise.is_some(),
             Task::Bode => raw.bode.is_some() && !raw.rig.is_empty(),
             Task::Size => designs.iter().any(|d| d.sizing.is_some()),
@@ -580,6 +581,10 @@ fn resolve(path: &Path, raw: &RawStudy, errs: &mut Vec<KeyError>) -> Option<Stud
             Some(sw)
         })
         .collect();
+    let operability = raw
+        .operability
+        .as_ref()
+        .and_then(|r| crate::study::check_operability::resolve(path, r, sea.as_ref(), &designs, &cases, errs));
     // whether each design works on each case, once every table is valid on its own
     if errs.is_empty() {
         for (di, d) in designs.iter().enumerate() {
@@ -608,6 +613,7 @@ fn resolve(path: &Path, raw: &RawStudy, errs: &mut Vec<KeyError>) -> Option<Stud
         references,
         bode: optional(&raw.bode, "bode", errs),
         sweeps,
+        operability,
         designs,
         cases,
         rigs,

@@ -88,6 +88,8 @@ pub struct Study {
     pub bode: Option<BodeSpec>,
     /// The one-key sweeps of the `sweep` task.
     pub sweeps: Vec<SweepSpec>,
+    /// The site and criteria of the `operability` task (its record read during checking).
+    pub operability: Option<crate::study::check_operability::OperabilityDef>,
     pub designs: Vec<Design>,
     pub cases: Vec<Case>,
     pub rigs: Vec<RigDef>,

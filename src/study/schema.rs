@@ -3,6 +3,7 @@
 
 use super::params::Check::*;
 pub use super::schema_control::*;
+pub use super::schema_operability::*;
 pub use super::schema_optimise::*;
 pub use super::schema_power::*;
 pub use super::schema_sizing::*;
@@ -126,6 +127,8 @@ pub enum Task {
     Bode,
     /// The one-key sweeps of `[[sweep]]`.
     Sweep,
+    /// Operability over the scatter table of `[operability]`.
+    Operability,
 }
 
 impl Task {
@@ -138,6 +141,7 @@ impl Task {
             Task::Optimise => "optimise",
             Task::Bode => "bode",
             Task::Sweep => "sweep",
+            Task::Operability => "operability",
         }
     }
 }
@@ -149,7 +153,8 @@ params! {
         name: String ["-"];
         /// What the study is for, and where its numbers come from.
         description: String ["-"] = "";
-        /// Tasks run by `heavecomp run`: `simulate`, `inspect`, `size`, `optimise`, `bode`.
+        /// Tasks run by `heavecomp run`: `simulate`, `inspect`, `size`, `optimise`, `bode`,
+        /// `sweep`, `operability`.
         tasks: Vec<Task> ["-"] = vec![Task::Simulate, Task::Inspect];
     }
 }
@@ -730,6 +735,7 @@ pub struct RawStudy {
     pub bode: Option<RawBode>,
     #[serde(default)]
     pub sweep: Vec<RawSweep>,
+    pub operability: Option<RawOperability>,
     #[serde(default)]
     pub design: Vec<RawDesign>,
     #[serde(default)]
@@ -770,6 +776,8 @@ pub fn all_tables() -> Vec<super::params::TableDoc> {
         ReferenceSpec::DOC,
         BodeSpec::DOC,
         SweepSpec::DOC,
+        OperabilitySpec::DOC,
+        CriterionSpec::DOC,
         RigHead::DOC,
         RigLoadSpec::DOC,
         RigControlSpec::DOC,

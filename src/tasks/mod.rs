@@ -1,6 +1,7 @@
 //! What a study asks for: `simulate` and `inspect`, and `run` doing the study's task list.
 
 pub mod bode;
+pub mod operability;
 pub mod optimise;
 pub mod simulate;
 pub mod size;
@@ -20,7 +21,7 @@ pub fn run_all(study: &Study, out: &Path, opts: &crate::optimise::RunOptions) ->
     let stopped = || opts.stop.as_ref().is_some_and(|s| s.load(std::sync::atomic::Ordering::SeqCst));
     let mut lines = Vec::new();
     let (mut runs, mut sized, mut sizing_text, mut optimised) = (None, None, None, None);
-    let (mut bode_sweeps, mut inspected, mut swept) = (None, None, None);
+    let (mut bode_sweeps, mut inspected, mut swept, mut operated) = (None, None, None, None);
     crate::report::check_references(study)?;
     for task in &study.meta.tasks {
         if stopped() {
@@ -72,6 +73,15 @@ pub fn run_all(study: &Study, out: &Path, opts: &crate::optimise::RunOptions) ->
                 }
                 swept = Some(sw);
             }
+            Task::Operability => {
+                let results = match &opts.operability_results {
+                    Some(r) => r.clone(),
+                    None => operability::run_units(study, None, progress)?,
+                };
+                let (o, l) = operability::finish(study, out, results)?;
+                lines.extend(l);
+                operated = Some(o);
+            }
             Task::Simulate => {
                 let r = crate::runs::simulate(study, &crate::runs::Selection::default(), progress)?;
                 simulate::write(out, &r)?;
@@ -105,6 +115,13 @@ pub fn run_all(study: &Study, out: &Path, opts: &crate::optimise::RunOptions) ->
     if let Some(s) = &swept {
         figures.extend(crate::report::figures::sweep_figures(out, s).map_err(fig)?);
     }
+    let operability = match (&operated, &study.operability) {
+        (Some(o), Some(def)) => {
+            figures.extend(crate::report::operability::figures(out, def, o).map_err(fig)?);
+            Some(crate::report::operability::section(def, o))
+        }
+        _ => None,
+    };
     let parts = crate::report::Parts {
         runs: runs.as_deref(),
         sized: sized.as_deref(),
@@ -112,6 +129,7 @@ pub fn run_all(study: &Study, out: &Path, opts: &crate::optimise::RunOptions) ->
         optimised: optimised.as_ref(),
         inspected: inspected.as_deref(),
         sweeps: swept.as_deref(),
+        operability,
         figures,
     };
     lines.extend(crate::report::write(out, study, &parts)?);

@@ -145,3 +145,21 @@ pub fn refused(name: &str, text: &str, expect: &[&str]) {
     }
     assert!(!out.exists(), "{name}: output written");
 }
+
+/// Every file under `dir` by its path relative to `dir`, with its bytes, sorted by path.
+pub fn output_files(dir: &Path) -> Vec<(String, Vec<u8>)> {
+    let mut out = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                stack.push(p);
+            } else {
+                out.push((p.strip_prefix(dir).unwrap().display().to_string(), std::fs::read(&p).unwrap()));
+            }
+        }
+    }
+    out.sort();
+    out
+}

@@ -1,0 +1,345 @@
+//! `[operability]` resolved against the rest of the study: the scatter table (binned from the
+//! hourly record or given inline), the sea each occupied cell runs, the criteria, and the
+//! designs and cases it assesses. Every failure names its key (and for the record its file and
+//! line) before any run starts.
+
+use super::checks::unique;
+use super::model::{Case, Design};
+use super::params::KeyError;
+use super::schema::*;
+use crate::operability::{Bins, PeriodKind, ScatterTable, SeaStateRecord};
+use std::path::Path;
+
+/// The sea one occupied cell runs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CellSea {
+    /// (H_s bin, period bin).
+    pub cell: (usize, usize),
+    /// Hours (occurrences) of the cell.
+    pub hours: u64,
+    /// Significant wave height the cell runs at, m.
+    pub hs_m: f64,
+    /// The table's period at the cell's centre (T_z or T_p), s.
+    pub period_s: f64,
+    /// Peak period of the spectrum run, s.
+    pub tp_s: f64,
+}
+
+/// The hourly record as the weather windows need it: the hour of each row since the epoch and
+/// its cell (`None`: outside the table).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Hourly {
+    pub hours: Vec<i64>,
+    pub cells: Vec<Option<(usize, usize)>>,
+}
+
+/// A checked `[operability]`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OperabilityDef {
+    pub spec: OperabilitySpec,
+    pub criteria: Vec<CriterionSpec>,
+    pub table: ScatterTable,
+    /// The occupied cells in row order, with their seas.
+    pub cells: Vec<CellSea>,
+    /// The record's hours, for the weather windows (a record with `time_utc`).
+    pub hourly: Option<Hourly>,
+    /// Designs and cases assessed, in study order.
+    pub designs: Vec<String>,
+    pub cases: Vec<String>,
+    /// T_z/T_p of the study's spectrum (1 for a T_p table).
+    pub tz_over_tp: f64,
+}
+
+/// Resolves and checks `[operability]`; errors go to `errs`.
+pub fn resolve(
+    path: &Path,
+    raw: &RawOperability,
+    sea: Option<&Sea>,
+    designs: &[Design],
+    cases: &[Case],
+    errs: &mut Vec<KeyError>,
+) -> Option<OperabilityDef> {
+    let spec = raw.resolve("operability").map_err(|e| errs.push(e)).ok()?;
+    let n0 = errs.len();
+    let criteria = criteria(&spec, errs);
+    let names = |v: &Option<Vec<String>>, all: Vec<&String>, key: &str, errs: &mut Vec<KeyError>| -> Vec<String> {
+        match v {
+            None => all.into_iter().cloned().collect(),
+            Some(list) => {
+                if list.is_empty() {
+                    errs.push(KeyError::value(format!("operability.{key}"), "is empty: leave it out for all"));
+                }
+                unique(&format!("operability.{key}"), list, errs);
+                for (i, n) in list.iter().enumerate() {
+                    if !all.contains(&n) {
+                        let known: Vec<String> = all.iter().map(|a| format!("`{a}`")).collect();
+                        errs.push(KeyError::value(
+                            format!("operability.{key}[{i}]"),
+                            format!("no {} named `{n}`; the study has {}", &key[..key.len() - 1], known.join(", ")),
+                        ));
+                    }
+                }
+                // study order
+                all.into_iter().filter(|a| list.contains(a)).cloned().collect()
+            }
+        }
+    };
+    let design_names = names(&spec.designs, designs.iter().map(|d| &d.head.name).collect(), "designs", errs);
+    let case_names = names(&spec.cases, cases.iter().map(|c| &c.spec.name).collect(), "cases", errs);
+    for d in designs.iter().filter(|d| design_names.contains(&d.head.name)) {
+        for (i, c) in criteria.iter().enumerate() {
+            if c.kind == CriterionKind::SupplyPressure && d.supply.kind == SupplyKind::Ideal {
+                errs.push(KeyError::new(
+                    format!("operability.criterion[{i}].kind"),
+                    format!(
+                        "design `{}` has an ideal supply, whose pressure never falls; give it a pumped supply or leave it out of `operability.designs`",
+                        d.head.name
+                    ),
+                ));
+            }
+        }
+    }
+    if spec.seeds.is_empty() {
+        errs.push(KeyError::value("operability.seeds", "is empty: give at least one seed"));
+    }
+    unique("operability.seeds", &spec.seeds, errs);
+    let bins = match Bins::new(spec.hs_edges_m.clone(), spec.period_edges_s.clone()) {
+        Ok(b) => Some(b),
+        Err((which, m)) => {
+            let key = if which == "hs" { "operability.hs_edges_m" } else { "operability.period_edges_s" };
+            errs.push(KeyError::value(key, m));
+            None
+        }
+    };
+    let (table, hourly) = match (&spec.record, &spec.occurrences) {
+        (Some(_), Some(_)) => {
+            errs.push(KeyError::new("operability", "give `record` or `occurrences`, not both"));
+            (None, None)
+        }
+        (None, None) => {
+            errs.push(KeyError::value(
+                "operability",
+                "no scatter table: give `record` (an hourly CSV) or `occurrences`",
+            ));
+            (None, None)
+        }
+        (Some(file), None) => match &bins {
+            None => (None, None),
+            Some(b) => from_record(path, file, raw, b, errs),
+        },
+        (None, Some(occ)) => match &bins {
+            None => (None, None),
+            Some(b) => (inline(occ, &spec, b, raw, errs), None),
+        },
+    };
+    let sea = match sea {
+        Some(s) if matches!(s.kind, SeaKind::Jonswap | SeaKind::PiersonMoskowitz) => Some(s),
+        _ => {
+            errs.push(KeyError::new(
+                "operability",
+                "needs a spectral `[sea]` (`jonswap` or `pierson-moskowitz`): each cell sets its H_s and T_p",
+            ));
+            None
+        }
+    };
+    if let Some(s) = sea {
+        for (k, set) in
+            [("omega_min_rad_s", s.omega_min_rad_s.is_some()), ("omega_max_rad_s", s.omega_max_rad_s.is_some())]
+        {
+            if set {
+                errs.push(KeyError::new(
+                    format!("sea.{k}"),
+                    "fixes the band for every cell: leave it out for `operability` (the band follows each cell's T_p)",
+                ));
+            }
+        }
+    }
+    let (table, sea) = (table?, sea?);
+    let gamma = if sea.kind == SeaKind::PiersonMoskowitz { 1.0 } else { sea.gamma };
+    let tz_over_tp = match table.period {
+        PeriodKind::Tz => crate::sea::spectrum::tz_over_tp(gamma),
+        PeriodKind::Tp => 1.0,
+    };
+    let mut cells = Vec::new();
+    for ((i, j), hours) in table.occupied() {
+        let b = &table.bins;
+        let (h0, h1) = (b.hs_edges_m[i], b.hs_edges_m[i + 1]);
+        let hs_m = match spec.hs_at {
+            HsAt::Centre => 0.5 * (h0 + h1),
+            HsAt::Upper => h1,
+        };
+        let period_s = 0.5 * (b.period_edges_s[j] + b.period_edges_s[j + 1]);
+        let tp_s = period_s / tz_over_tp;
+        if !(0.01..=30.0).contains(&hs_m) {
+            errs.push(KeyError::value(
+                "operability.hs_edges_m",
+                format!("the occupied cell {h0}–{h1} m runs at H_s {hs_m} m, outside the sea's 0.01 … 30 m"),
+            ));
+        }
+        if !(1.0..=40.0).contains(&tp_s) {
+            errs.push(KeyError::value(
+                "operability.period_edges_s",
+                format!(
+                    "the occupied cell {}–{} s runs at T_p {tp_s:.3} s, outside the sea's 1 … 40 s",
+                    b.period_edges_s[j],
+                    b.period_edges_s[j + 1]
+                ),
+            ));
+        }
+        cells.push(CellSea { cell: (i, j), hours, hs_m, period_s, tp_s });
+    }
+    if cells.is_empty() {
+        errs.push(KeyError::value("operability", "the scatter table has no occupied cell"));
+    }
+    (errs.len() == n0).then_some(OperabilityDef {
+        spec,
+        criteria,
+        table,
+        cells,
+        hourly,
+        designs: design_names,
+        cases: case_names,
+        tz_over_tp,
+    })
+}
+
+/// The `[[operability.criterion]]` list, each resolved and its keys checked against its kind.
+fn criteria(spec: &OperabilitySpec, errs: &mut Vec<KeyError>) -> Vec<CriterionSpec> {
+    if spec.criterion.is_empty() {
+        errs.push(KeyError::value("operability.criterion", "no [[operability.criterion]]: give at least one"));
+    }
+    let mut out = Vec::new();
+    for (i, r) in spec.criterion.iter().enumerate() {
+        let p = format!("operability.criterion[{i}]");
+        let Ok(c) = r.resolve(&p).map_err(|e| errs.push(e)) else { continue };
+        match c.kind {
+            CriterionKind::Summary => {
+                if c.metric.is_none() {
+                    errs.push(KeyError::value(format!("{p}.metric"), "missing value: `summary` needs a key path"));
+                }
+                if c.bound.is_none() {
+                    errs.push(KeyError::value(format!("{p}.bound"), "missing value: `summary` needs `max` or `min`"));
+                }
+            }
+            _ => {
+                for (k, set) in [("metric", c.metric.is_some()), ("bound", c.bound.is_some())] {
+                    if set {
+                        errs.push(KeyError::new(format!("{p}.{k}"), "only `kind = \"summary\"` reads it"));
+                    }
+                }
+            }
+        }
+        if c.kind == CriterionKind::Slack && c.limit >= 1.0 {
+            errs.push(KeyError::value(
+                format!("{p}.limit"),
+                format!("{} is not allowed: the least tension over the static tension is below 1 on any sea (DNV-RP-H103: 0.1)", c.limit),
+            ));
+        }
+        if c.kind == CriterionKind::Snap && c.limit <= 1.0 {
+            errs.push(KeyError::value(
+                format!("{p}.limit"),
+                format!(
+                    "{} is not allowed: the largest tension over the static tension is above 1 on any sea",
+                    c.limit
+                ),
+            ));
+        }
+        out.push(c);
+    }
+    let labels: Vec<String> = out.iter().map(|c| c.label()).collect();
+    unique("operability.criterion (labels)", &labels, errs);
+    out
+}
+
+/// The table binned from the hourly record, and its hours for the windows.
+fn from_record(
+    path: &Path,
+    file: &str,
+    raw: &RawOperability,
+    bins: &Bins,
+    errs: &mut Vec<KeyError>,
+) -> (Option<ScatterTable>, Option<Hourly>) {
+    let full = path.parent().unwrap_or(Path::new(".")).join(file);
+    let record = match SeaStateRecord::read(&full) {
+        Ok(r) => r,
+        Err(e) => {
+            errs.push(KeyError::value("operability.record", e.to_string()));
+            return (None, None);
+        }
+    };
+    let stated = raw.period.map(|p| match p {
+        PeriodColumn::Tz => PeriodKind::Tz,
+        PeriodColumn::Tp => PeriodKind::Tp,
+    });
+    if let Some(p) = stated.filter(|p| *p != record.period) {
+        errs.push(KeyError::new(
+            "operability.period",
+            format!(
+                "says `{}` but {} gives `{}`: leave `period` out for a record",
+                p.column(),
+                full.display(),
+                record.period.column()
+            ),
+        ));
+    }
+    let hourly = match (&record.time_utc, raw.window_hours.is_some()) {
+        (None, true) => {
+            errs.push(KeyError::new(
+                "operability.window_hours",
+                format!("weather windows need a `time_utc` column, which {} has not", full.display()),
+            ));
+            None
+        }
+        (None, false) => None,
+        (Some(_), _) => match crate::operability::hours(&record, &full) {
+            Ok(hours) => {
+                let cells = record.hs_m.iter().zip(&record.period_s).map(|(&h, &p)| bins.cell(h, p)).collect();
+                Some(Hourly { hours, cells })
+            }
+            Err(e) => {
+                errs.push(KeyError::value("operability.record", e.to_string()));
+                None
+            }
+        },
+    };
+    (Some(ScatterTable::from_record(&record, bins.clone())), hourly)
+}
+
+/// The inline table: whole, non-negative occurrences in the shape of the bins.
+fn inline(
+    occ: &[Vec<f64>],
+    spec: &OperabilitySpec,
+    bins: &Bins,
+    raw: &RawOperability,
+    errs: &mut Vec<KeyError>,
+) -> Option<ScatterTable> {
+    if raw.window_hours.is_some() {
+        errs.push(KeyError::new("operability.window_hours", "weather windows need an hourly `record`"));
+    }
+    let mut counts = Vec::new();
+    for (i, row) in occ.iter().enumerate() {
+        let mut r = Vec::new();
+        for (j, &v) in row.iter().enumerate() {
+            if !(v.is_finite() && v >= 0.0 && v.fract() == 0.0) {
+                errs.push(KeyError::value(
+                    format!("operability.occurrences[{i}][{j}]"),
+                    format!("{v} is not allowed: occurrences are whole numbers ≥ 0"),
+                ));
+                return None;
+            }
+            r.push(v as u64);
+        }
+        counts.push(r);
+    }
+    let period = match spec.period {
+        PeriodColumn::Tz => PeriodKind::Tz,
+        PeriodColumn::Tp => PeriodKind::Tp,
+    };
+    match ScatterTable::from_counts(bins.clone(), period, counts) {
+        Ok(t) => Some(t),
+        Err(m) => {
+            errs.push(KeyError::value("operability.occurrences", format!("{m} (the shape of the bin edges)")));
+            None
+        }
+    }
+}

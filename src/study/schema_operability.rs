@@ -1,0 +1,139 @@
+//! Study-file tables of the `operability` task: `[operability]` (the site's scatter table, the
+//! seeds and length of the runs per cell) and its `[[operability.criterion]]` list.
+
+use super::params::Check::*;
+use crate::params;
+use serde::{Deserialize, Serialize};
+
+/// Which period the scatter table's columns give.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PeriodColumn {
+    /// Zero-up-crossing period T_z (converted to T_p for the spectrum, DNV-RP-C205 (3.5.5.3)).
+    #[default]
+    Tz,
+    /// Spectral peak period T_p.
+    Tp,
+}
+
+/// Where in its H_s bin a cell is run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum HsAt {
+    /// The bin's centre.
+    #[default]
+    Centre,
+    /// The bin's upper edge (conservative: every hour of the cell is at or below it).
+    Upper,
+}
+
+/// What a criterion limits.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum CriterionKind {
+    /// Significant amplitude of the load's heave error, 2σ (DNV-RP-H103 4.3: significant
+    /// amplitude of a narrow-banded response), m; at most `limit`.
+    LoadMotionSignificant,
+    /// Largest |load heave error| over the run, m; at most `limit`.
+    LoadMotionMax,
+    /// Largest |crane-tip compensation error| over the run, m; at most `limit`.
+    TipErrorMax,
+    /// Slack cable (DNV-RP-H103 4.7.2): the least cable tension over the static tension (the
+    /// submerged load and the lower cable half), at least `limit` (the RP's 0.1).
+    Slack,
+    /// Snap load: the largest cable tension over the static tension (dynamic amplification
+    /// factor), at most `limit`.
+    Snap,
+    /// Highest chamber pressure (absolute), bar; at most `limit`.
+    PeakPressure,
+    /// Peak pump shaft power, kW; at most `limit`.
+    ShaftPower,
+    /// Lowest supply pressure of a pumped power unit (absolute), bar; at least `limit`.
+    SupplyPressure,
+    /// Any number of `summary.json` at the key path `metric`, bounded by `bound`.
+    Summary,
+}
+
+/// Which side of the limit passes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Bound {
+    /// The figure must stay at or below the limit.
+    Max,
+    /// The figure must stay at or above the limit.
+    Min,
+}
+
+params! {
+    /// Operability over a site's scatter diagram (DNV-ST-N001 marine operations): every design
+    /// on every case runs each occupied Hs × period cell for `seeds` × `duration_s`; a cell
+    /// passes when every criterion holds on every seed, and the operability is the
+    /// occurrence-weighted fraction of passing cells. The table comes from an hourly record
+    /// (`record`) or is given inline (`occurrences`).
+    pub struct OperabilitySpec / RawOperability ("operability") {
+        /// Hourly sea-state record (CSV with `hs_m` and `tz_s` or `tp_s`, optionally
+        /// `time_utc` in ISO 8601 for the weather windows), relative to the study file.
+        record: Option<String> ["path"] = None;
+        /// Inline scatter table instead of a record: occurrences (hours, or any weights) per
+        /// H_s bin (rows) and period bin (columns).
+        occurrences: Option<Vec<Vec<f64>>> ["h"] = None;
+        /// Period of an inline table's columns, `tz` or `tp` (a record says by its column).
+        period: PeriodColumn ["-"] = PeriodColumn::Tz;
+        /// Edges of the H_s bins (at least two, increasing).
+        hs_edges_m: Vec<f64> ["m"], check NonNegative;
+        /// Edges of the period bins (at least two, increasing).
+        period_edges_s: Vec<f64> ["s"], check Positive;
+        /// Where in its H_s bin a cell runs: `centre` or `upper` (the period is the bin's
+        /// centre).
+        hs_at: HsAt ["-"] = HsAt::Centre;
+        /// Random-phase seeds per cell: the same ones for every design and cell.
+        seeds: Vec<u64> ["-"] = vec![1u64, 2u64, 3u64];
+        /// Simulated time per run.
+        duration_s: f64 ["s"] = 1200.0, check AboveUpTo(0.0, 1e6);
+        /// Designs to assess (default: all).
+        designs: Option<Vec<String>> ["-"] = None;
+        /// Load cases to assess (default: all).
+        cases: Option<Vec<String>> ["-"] = None;
+        /// Least lengths of the workable weather windows counted in the hourly record (needs
+        /// its `time_utc` column).
+        window_hours: Vec<f64> ["h"] = vec![6.0, 12.0, 24.0], check AboveUpTo(0.0, 87600.0);
+        /// The criteria (`[[operability.criterion]]`), at least one.
+        criterion: Vec<RawCriterion> ["table"] = vec![];
+    }
+}
+
+params! {
+    /// One operability criterion: the figure a run must keep within `limit` (see `kind`).
+    pub struct CriterionSpec / RawCriterion ("operability.criterion") {
+        /// `load-motion-significant`, `load-motion-max`, `tip-error-max`, `slack`, `snap`,
+        /// `peak-pressure`, `shaft-power`, `supply-pressure` or `summary`.
+        kind: CriterionKind ["-"];
+        /// The limit, in the kind's unit (m, the tension ratio, bar, kW, or the metric's).
+        limit: f64 ["kind's unit"], check Positive;
+        /// Key path of `summary.json` (`kind = "summary"`), e.g. `end_stop.hits`.
+        metric: Option<String> ["-"] = None;
+        /// `max` or `min` for `kind = "summary"`.
+        bound: Option<Bound> ["-"] = None;
+        /// Label in the outputs (default: the kind).
+        name: Option<String> ["-"] = None;
+    }
+}
+
+impl CriterionSpec {
+    /// The label of the outputs.
+    pub fn label(&self) -> String {
+        self.name.clone().unwrap_or_else(|| match self.kind {
+            CriterionKind::Summary => self.metric.clone().unwrap_or_default(),
+            k => serde_json::to_value(k).ok().and_then(|v| v.as_str().map(String::from)).unwrap_or_default(),
+        })
+    }
+
+    /// Which side of the limit passes.
+    pub fn bound(&self) -> Bound {
+        match self.kind {
+            CriterionKind::Slack | CriterionKind::SupplyPressure => Bound::Min,
+            CriterionKind::Summary => self.bound.unwrap_or(Bound::Max),
+            _ => Bound::Max,
+        }
+    }
+}

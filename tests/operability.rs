@@ -1,0 +1,336 @@
+//! The operability task: the scatter table and the operability recomputed from the outputs with
+//! the test's own code, a stricter criterion never more operable, three shards in separate
+//! processes merged byte for byte into the unsharded run's files, bad input refused, and the
+//! shipped site study's optimised design against the designs it came from.
+
+mod common;
+
+use common::{Edit, output_files, refused, root};
+use heavecomp::operability::assess::assess;
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+use std::process::Command;
+
+fn small_path() -> PathBuf {
+    root().join("tests/data/operability_small.toml")
+}
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_heavecomp"))
+}
+
+#[test]
+fn three_shards_in_separate_processes_merge_into_the_unsharded_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let (whole, parts, merged) = (dir.path().join("whole"), dir.path().join("parts"), dir.path().join("merged"));
+    let o = bin().arg("run").arg(small_path()).arg("--out").arg(&whole).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let mut children = Vec::new();
+    for k in 1..=3 {
+        // one shard on one thread, the others on two: the bytes do not depend on it
+        let threads = if k == 1 { "1" } else { "2" };
+        children.push(
+            bin()
+                .arg("run")
+                .arg(small_path())
+                .arg("--shard")
+                .arg(format!("{k}/3"))
+                .arg("--out")
+                .arg(&parts)
+                .env("RAYON_NUM_THREADS", threads)
+                .spawn()
+                .unwrap(),
+        );
+    }
+    for mut c in children {
+        assert!(c.wait().unwrap().success());
+    }
+    // a shard writes its part only
+    let written: Vec<String> = output_files(&parts).into_iter().map(|(n, _)| n).collect();
+    assert_eq!(written, (1..=3).map(|k| format!("part-{k}-of-3.json")).collect::<Vec<_>>());
+    let part = |k: usize| parts.join(format!("part-{k}-of-3.json"));
+    let o = bin().arg("merge").arg(&merged).args([part(1), part(2), part(3)]).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let (a, b) = (output_files(&whole), output_files(&merged));
+    let names = |v: &[(String, Vec<u8>)]| v.iter().map(|(n, _)| n.clone()).collect::<Vec<_>>();
+    assert_eq!(names(&a), names(&b), "different files");
+    assert!(a.len() > 10, "{} files", a.len());
+    for ((k, x), (_, y)) in a.iter().zip(&b) {
+        assert!(x == y, "{k} differs between the unsharded and the merged run");
+    }
+    // a missing or repeated part is refused, and nothing is written
+    for (args, expect) in
+        [(vec![part(1), part(2)], "shard(s) 3 of 3 missing"), (vec![part(1), part(2), part(2), part(3)], "given twice")]
+    {
+        let out = dir.path().join("refused");
+        let o = bin().arg("merge").arg(&out).args(&args).output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{err}");
+        assert!(err.contains(expect), "{err}");
+        assert!(!out.exists());
+    }
+    // a shard of a study that cannot be sharded
+    let text = std::fs::read_to_string(small_path())
+        .unwrap()
+        .edit("tasks = [\"operability\"]", "tasks = [\"operability\", \"simulate\"]");
+    let study = dir.path().join("mixed.toml");
+    std::fs::write(
+        &study,
+        text.edit(
+            "record = \"sea_states_A_first2000h.csv\"",
+            &format!("record = {:?}", root().join("tests/data/sea_states_A_first2000h.csv")),
+        ),
+    )
+    .unwrap();
+    let o =
+        bin().arg("run").arg(&study).arg("--shard").arg("1/2").arg("--out").arg(dir.path().join("m")).output().unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("the `simulate` task cannot be sharded"));
+    let o = bin().arg("run").arg(small_path()).arg("--shard").arg("4/3").output().unwrap();
+    assert_eq!(o.status.code(), Some(2));
+}
+
+#[test]
+fn the_table_and_the_operability_recomputed_from_the_outputs() {
+    let dir = tempfile::tempdir().unwrap();
+    let study = heavecomp::study::load(&small_path()).unwrap();
+    heavecomp::tasks::run_all(&study, dir.path(), &Default::default()).unwrap();
+    // the cell counts, by the test's own binning of the record
+    let hs_edges = [0.0, 1.0, 2.0, 3.0, 4.0, 6.0];
+    let tz_edges = [2.0, 4.0, 6.0, 8.0, 10.0, 14.0];
+    let bin = |e: &[f64], v: f64| (0..e.len() - 1).find(|&k| e[k] <= v && v < e[k + 1]);
+    let mut counts: BTreeMap<(usize, usize), u64> = BTreeMap::new();
+    let mut r = csv::Reader::from_path(root().join("tests/data/sea_states_A_first2000h.csv")).unwrap();
+    let mut outside = 0;
+    for rec in r.records() {
+        let rec = rec.unwrap();
+        let (h, t): (f64, f64) = (rec[1].parse().unwrap(), rec[2].parse().unwrap());
+        match (bin(&hs_edges, h), bin(&tz_edges, t)) {
+            (Some(i), Some(j)) => *counts.entry((i, j)).or_default() += 1,
+            _ => outside += 1,
+        }
+    }
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("operability.json")).unwrap()).unwrap();
+    let table = &json["table"];
+    assert_eq!(table["outside"], outside);
+    assert_eq!(table["occupied_cells"], counts.len());
+    for (&(i, j), &n) in &counts {
+        assert_eq!(table["counts"][i][j], n, "cell ({i}, {j})");
+    }
+    let total: u64 = counts.values().sum();
+    assert_eq!(table["hours"], total);
+    // operability: the hours of the passing cells (the cells file) over all the hours
+    let mut passed: BTreeMap<(String, String), u64> = BTreeMap::new();
+    let mut r = csv::Reader::from_path(dir.path().join("operability_cells.csv")).unwrap();
+    let head = r.headers().unwrap().clone();
+    let col = |n: &str| head.iter().position(|h| h == n).unwrap();
+    let (cd, cc, ch, cp, cu) = (col("design"), col("case"), col("hours"), col("pass"), col("utilisation"));
+    let mut cells = 0;
+    for rec in r.records() {
+        let rec = rec.unwrap();
+        cells += 1;
+        let e = passed.entry((rec[cd].to_string(), rec[cc].to_string())).or_default();
+        let pass = &rec[cp] == "true";
+        // a cell passes exactly when its limiting utilisation is at most 1
+        let u: f64 = rec[cu].parse().unwrap_or(f64::INFINITY);
+        assert_eq!(pass, u <= 1.0, "{rec:?}");
+        if pass {
+            *e += rec[ch].parse::<u64>().unwrap();
+        }
+    }
+    assert_eq!(cells, 2 * counts.len());
+    let mut ops = Vec::new();
+    for a in json["assessments"].as_array().unwrap() {
+        let key = (a["design"].as_str().unwrap().to_string(), a["case"].as_str().unwrap().to_string());
+        let expect = passed[&key] as f64 / total as f64;
+        let got = a["operability"].as_f64().unwrap();
+        assert!((got - expect).abs() < 1e-15, "{key:?}: {got} against {expect}");
+        ops.push(got);
+    }
+    // the criteria split the table: neither design passes everything nor nothing
+    assert!(ops.iter().all(|&o| o > 0.0 && o < 1.0), "{ops:?}");
+}
+
+#[test]
+fn a_stricter_criterion_never_raises_operability() {
+    let study = heavecomp::study::load(&small_path()).unwrap();
+    let results = heavecomp::tasks::operability::run_units(&study, None, false).unwrap();
+    let def = study.operability.as_ref().unwrap();
+    let base = assess(def, &results);
+    let mut strictly_lower = 0;
+    for (k, factor) in [(0usize, 0.5), (1, 0.5), (3, 0.9)] {
+        // the same runs judged against a tighter limit of criterion k
+        let mut d = def.clone();
+        d.criteria[k].limit *= factor;
+        let tight = assess(&d, &results);
+        for (a, b) in base.iter().zip(&tight) {
+            assert!(b.operability <= a.operability, "{} {}: {} > {}", a.design, a.case, b.operability, a.operability);
+            strictly_lower += usize::from(b.operability < a.operability);
+            for (x, y) in a.by_criterion.iter().zip(&b.by_criterion) {
+                assert!(y.operability <= x.operability);
+            }
+        }
+    }
+    assert!(strictly_lower > 0, "no tighter limit changed anything: the test cannot fail");
+    // and the windows: a workable spell of 24 h is rarer than one of 6 h
+    for a in &base {
+        assert_eq!(a.windows.len(), 2);
+        assert!(a.windows[1].fraction_in_windows <= a.windows[0].fraction_in_windows);
+        assert!(a.windows[0].fraction_in_windows <= a.operability + 1e-12);
+    }
+}
+
+#[test]
+fn bad_operability_input_is_refused_with_its_key_or_file_and_line() {
+    let text = std::fs::read_to_string(small_path()).unwrap();
+    let record = root().join("tests/data/sea_states_A_first2000h.csv");
+    let text = text.edit("record = \"sea_states_A_first2000h.csv\"", &format!("record = {record:?}"));
+    refused(
+        "edges_not_increasing",
+        &text.edit("hs_edges_m = [0.0, 1.0, 2.0, 3.0, 4.0, 6.0]", "hs_edges_m = [0.0, 1.0, 3.0, 2.0, 6.0]"),
+        &["operability.hs_edges_m", "edges must increase"],
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let csv = |name: &str, body: &str| {
+        let p = dir.path().join(name);
+        std::fs::write(&p, body).unwrap();
+        text.edit(&format!("record = {record:?}"), &format!("record = {p:?}"))
+    };
+    refused(
+        "no_period_column",
+        &csv("no_period.csv", "time_utc,hs_m\n1996-01-01T00:00Z,1.0\n"),
+        &["operability.record", "no_period.csv:1", "needs the columns `hs_m` and `tz_s` or `tp_s`"],
+    );
+    refused(
+        "nan_hs",
+        &csv("nan.csv", "time_utc,hs_m,tz_s\n1996-01-01T00:00Z,1.0,5.0\n1996-01-01T01:00Z,NaN,5.0\n"),
+        &["nan.csv:3", "`hs_m` = NaN"],
+    );
+    refused(
+        "negative_hs",
+        &csv("neg.csv", "time_utc,hs_m,tz_s\n1996-01-01T00:00Z,-0.5,5.0\n"),
+        &["neg.csv:2", "`hs_m` = -0.5"],
+    );
+    refused(
+        "summary_without_metric",
+        &text.edit_once("kind = \"load-motion-max\"", "kind = \"summary\""),
+        &["operability.criterion[0].metric", "operability.criterion[0].bound"],
+    );
+    refused("slack_limit", &text.edit("limit = 0.1", "limit = 1.5"), &["operability.criterion[2].limit"]);
+    refused(
+        "supply_pressure_on_ideal",
+        &text.edit("kind = \"peak-pressure\"", "kind = \"supply-pressure\""),
+        &["operability.criterion[3].kind", "ideal supply"],
+    );
+    refused(
+        "unknown_design",
+        &text.edit("seeds = [1, 2]", "seeds = [1, 2]\ndesigns = [\"motor\", \"winch\"]"),
+        &["operability.designs[1]", "no design named `winch`"],
+    );
+    let (a, b) = (text.find("[[operability.criterion]]").unwrap(), text.find("[cable]").unwrap());
+    refused("no_criterion", &format!("{}{}", &text[..a], &text[b..]), &["operability.criterion", "give at least one"]);
+    refused(
+        "both_tables",
+        &text.edit("seeds = [1, 2]", "seeds = [1, 2]\noccurrences = [[1.0]]"),
+        &["give `record` or `occurrences`, not both"],
+    );
+    refused(
+        "regular_sea",
+        &text.edit(
+            "kind = \"jonswap\"\nhs_m = 1.5\ntp_s = 8.0\ngamma = 3.3\ncomponents = 38",
+            "kind = \"regular\"\namplitude_m = 1.0\nperiod_s = 8.0",
+        ),
+        &["needs a spectral `[sea]`"],
+    );
+    // an inline table of the wrong shape, and one with a fraction of an hour
+    let inline = text
+        .edit(&format!("record = {record:?}"), "occurrences = [[10.0, 20.0, 0.0, 0.0, 0.0], [5.0, 5.0, 1.0, 0.0, 0.0]]")
+        .edit("window_hours = [6.0, 24.0]\n", "");
+    refused("inline_shape", &inline, &["operability.occurrences", "2 rows for 5 H_s bins"]);
+    let inline = inline.edit(
+        "[5.0, 5.0, 1.0, 0.0, 0.0]]",
+        "[5.0, 5.0, 1.0, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0, 0.5]]",
+    );
+    refused("inline_fraction", &inline, &["operability.occurrences[4][4]", "whole numbers"]);
+}
+
+#[test]
+fn the_shipped_site_study_and_its_optimised_design() {
+    let study = common::shipped("operability_site_A.toml");
+    let def = study.operability.as_ref().unwrap();
+    assert_eq!(def.table.total(), 82_805);
+    assert_eq!(def.table.outside, 0);
+    assert_eq!(def.cells.len(), 63);
+    assert_eq!(def.designs.len(), 5);
+    // T_p = T_z / 0.7774 for γ 3.3 (DNV-RP-C205's fit: 0.7777)
+    assert!((def.tz_over_tp - 0.7774).abs() < 1e-4, "{}", def.tz_over_tp);
+    // the committed report: the optimised cylinder is at least as operable as the table 6
+    // cylinder it came from on each case, or the report says which criterion it trades
+    let out = root().join("reports/operability_site_A");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("operability.json")).unwrap()).unwrap();
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    let op = |d: &str, c: &str| {
+        json["assessments"].as_array().unwrap().iter().find(|a| a["design"] == d && a["case"] == c).unwrap()["operability"]
+            .as_f64()
+            .unwrap()
+    };
+    for c in &def.cases {
+        let (robust, start) = (op("robust-cylinder", c), op("cylinder", c));
+        assert!(
+            robust >= start || report.contains(&format!("On {c}, cylinder is more operable than robust-cylinder")),
+            "{c}: {robust} < {start} without the trade in the report"
+        );
+    }
+}
+
+#[test]
+fn the_slurm_script_submits_an_array_and_a_dependent_merge_and_runs_both_roles() {
+    let dir = tempfile::tempdir().unwrap();
+    let script = root().join("scripts/slurm/run-sharded.sbatch");
+    let out = dir.path().join("out");
+    // a stand-in `sbatch` that logs its arguments and answers with a job id
+    let fake = dir.path().join("bin");
+    std::fs::create_dir_all(&fake).unwrap();
+    let log = dir.path().join("sbatch.log");
+    std::fs::write(fake.join("sbatch"), format!("#!/bin/sh\necho \"$@\" >> {log:?}\necho 4242\n")).unwrap();
+    Command::new("chmod").arg("+x").arg(fake.join("sbatch")).status().unwrap();
+    let path = format!("{}:{}", fake.display(), std::env::var("PATH").unwrap_or_default());
+    let o = Command::new("bash")
+        .arg(&script)
+        .args(["submit"])
+        .arg(small_path())
+        .arg(&out)
+        .arg("3")
+        .env("PATH", &path)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let calls = std::fs::read_to_string(&log).unwrap();
+    let lines: Vec<&str> = calls.lines().collect();
+    assert_eq!(lines.len(), 2, "{calls}");
+    assert!(lines[0].contains("--array=1-3") && lines[0].contains(" shard "), "{}", lines[0]);
+    assert!(lines[1].contains("--dependency=afterok:4242") && lines[1].contains(" merge "), "{}", lines[1]);
+    // the roles Slurm runs: each task from its array index alone, then the merge
+    let role = |mode: &str, task: Option<usize>| {
+        let mut c = Command::new("bash");
+        c.arg(&script).arg(mode).arg(small_path()).arg(&out).arg("3");
+        c.env("HEAVECOMP", env!("CARGO_BIN_EXE_heavecomp")).env_remove("SLURM_ARRAY_TASK_ID");
+        if let Some(k) = task {
+            c.env("SLURM_ARRAY_TASK_ID", k.to_string());
+        }
+        c.output().unwrap()
+    };
+    for k in 1..=3 {
+        let o = role("shard", Some(k));
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    let o = role("merge", None);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(out.join("operability.json").exists() && out.join("report.md").exists());
+    // outside an array, shard mode says so
+    let o = role("shard", None);
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("SLURM_ARRAY_TASK_ID"));
+}
