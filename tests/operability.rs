@@ -219,6 +219,21 @@ fn bad_operability_input_is_refused_with_its_key_or_file_and_line() {
     );
     refused("slack_limit", &text.edit("limit = 0.1", "limit = 1.5"), &["operability.criterion[2].limit"]);
     refused(
+        "wave_band_without_cutoff",
+        &text.edit_once("kind = \"load-motion-max\"", "kind = \"load-motion-wave-band\""),
+        &["operability.criterion[0].cutoff_hz", "missing value"],
+    );
+    refused(
+        "cutoff_above_the_rows",
+        &text.edit_once("kind = \"load-motion-max\"", "kind = \"load-motion-wave-band\"\ncutoff_hz = 3.0"),
+        &["operability.criterion[0].cutoff_hz", "Nyquist"],
+    );
+    refused(
+        "cutoff_on_another_kind",
+        &text.edit_once("kind = \"load-motion-max\"", "kind = \"load-motion-max\"\ncutoff_hz = 0.02"),
+        &["operability.criterion[0].cutoff_hz", "only `kind = \"load-motion-wave-band\"` reads it"],
+    );
+    refused(
         "supply_pressure_on_ideal",
         &text.edit("kind = \"peak-pressure\"", "kind = \"supply-pressure\""),
         &["operability.criterion[3].kind", "ideal supply"],

@@ -108,7 +108,7 @@ pub fn run_unit(base: &Study, def: &OperabilityDef, u: &Unit) -> UnitResult {
         return result;
     }
     let static_n = build::case_statics(c).static_tension_n;
-    result.figures = def.criteria.iter().map(|k| figure(k, &r.summary, static_n)).collect();
+    result.figures = def.criteria.iter().map(|k| figure(k, &r, static_n)).collect();
     result
 }
 

@@ -2,17 +2,24 @@
 //! its utilisation against the limit (≤ 1 passes).
 
 use crate::study::schema::{Bound, CriterionKind, CriterionSpec};
-use crate::system::RunSummary;
+use crate::system::RunResult;
 
 /// The figure of criterion `c` on a finished, stable run, in the criterion's unit; `None` when
 /// the run has no such figure. `static_tension_n` is the case's static cable tension (the
 /// submerged load and the lower cable half, (2.6)–(2.7)).
-pub fn figure(c: &CriterionSpec, summary: &RunSummary, static_tension_n: f64) -> Option<f64> {
+pub fn figure(c: &CriterionSpec, run: &RunResult, static_tension_n: f64) -> Option<f64> {
+    let summary = &run.summary;
     let h = summary.heave()?;
     let v = match c.kind {
         // significant amplitude of a narrow-banded response: 2σ (DNV-RP-H103 4.3)
         CriterionKind::LoadMotionSignificant => 2.0 * h.load_error_m.rms,
         CriterionKind::LoadMotionMax => h.load_error_peak_m(),
+        CriterionKind::LoadMotionWaveBand => {
+            let t = run.read_column("time_s", 0)?.ok()?;
+            let e = run.read_column("load_error_m", 0)?.ok()?;
+            let dt = (t.last()? - t.first()?) / (t.len().max(2) - 1) as f64;
+            wave_band_significant_m(&e, dt, c.cutoff_hz?)?
+        }
         CriterionKind::TipErrorMax => h.tip_error_m.max.abs().max(h.tip_error_m.min.abs()),
         // DNV-RP-H103 4.7.2: slack when the tension falls below 10 % of the static tension
         CriterionKind::Slack => h.cable_tension_kn.min * 1e3 / static_tension_n,
@@ -26,6 +33,45 @@ pub fn figure(c: &CriterionSpec, summary: &RunSummary, static_tension_n: f64) ->
         }
     };
     v.is_finite().then_some(v)
+}
+
+/// 2σ of `x` (sampled every `dt_s`) high-passed at `cutoff_hz`: a second-order Butterworth
+/// biquad (bilinear transform, Q = 1/√2; Bristow-Johnson's audio-EQ cookbook) run forwards and
+/// backwards (zero phase, |H|² overall), the first and last 1/f_c left out (the filter's
+/// start-up). `None` when the record is shorter than three times that.
+pub fn wave_band_significant_m(x: &[f64], dt_s: f64, cutoff_hz: f64) -> Option<f64> {
+    if dt_s.is_nan() || dt_s <= 0.0 {
+        return None;
+    }
+    let edge = (1.0 / (cutoff_hz * dt_s)).ceil() as usize;
+    if x.len() < 3 * edge {
+        return None;
+    }
+    let w0 = 2.0 * std::f64::consts::PI * cutoff_hz * dt_s;
+    let alpha = w0.sin() / std::f64::consts::SQRT_2; // sin w0 / (2Q), Q = 1/√2
+    let a0 = 1.0 + alpha;
+    let (b0, b1, b2) = ((1.0 + w0.cos()) / 2.0 / a0, -(1.0 + w0.cos()) / a0, (1.0 + w0.cos()) / 2.0 / a0);
+    let (a1, a2) = (-2.0 * w0.cos() / a0, (1.0 - alpha) / a0);
+    let pass = |v: &mut Vec<f64>| {
+        // direct form I from rest on the signal less its first value (a step is what a high-pass
+        // rejects slowest)
+        let x0 = v[0];
+        let (mut x1, mut x2, mut y1, mut y2) = (0.0, 0.0, 0.0, 0.0);
+        for s in v.iter_mut() {
+            let xn = *s - x0;
+            let yn = b0 * xn + b1 * x1 + b2 * x2 - a1 * y1 - a2 * y2;
+            (x2, x1, y2, y1) = (x1, xn, y1, yn);
+            *s = yn;
+        }
+    };
+    let mut y = x.to_vec();
+    pass(&mut y);
+    y.reverse();
+    pass(&mut y);
+    let inner = &y[edge..y.len() - edge];
+    let mean = inner.iter().sum::<f64>() / inner.len() as f64;
+    let var = inner.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / inner.len() as f64;
+    Some(2.0 * var.sqrt())
 }
 
 /// Utilisation of `figure` against the criterion's limit, above 1 failing: figure/limit for an
@@ -68,7 +114,32 @@ mod tests {
     use super::*;
 
     fn crit(kind: CriterionKind, limit: f64) -> CriterionSpec {
-        CriterionSpec { kind, limit, metric: None, bound: None, name: None }
+        CriterionSpec { kind, limit, metric: None, bound: None, cutoff_hz: None, name: None }
+    }
+
+    #[test]
+    fn the_wave_band_keeps_the_waves_and_drops_the_drift() {
+        // a 0.125 Hz wave of 0.1 m amplitude on a slow 0.3 m wander (0.002 Hz) and a ramp
+        let dt = 0.1;
+        let x: Vec<f64> = (0..12_000)
+            .map(|i| {
+                let t = i as f64 * dt;
+                let w = std::f64::consts::TAU;
+                0.1 * (w * 0.125 * t).sin() + 0.3 * (w * 0.002 * t).sin() + 1e-4 * t
+            })
+            .collect();
+        let sig = wave_band_significant_m(&x, dt, 0.02).unwrap();
+        // 2σ of the wave alone is 2·0.1/√2; the high-pass keeps |H(0.125 Hz)|² = 1/(1 + (0.02/0.125)⁴)
+        let keep = 1.0 / (1.0 + (0.02f64 / 0.125).powi(4));
+        let expect = 2.0 * 0.1 / 2f64.sqrt() * keep;
+        // measured 2.3e-6 (the edges' share)
+        assert!((sig - expect).abs() < 2e-5 * expect, "{sig} against {expect}");
+        // the drift alone is almost all removed: |H(0.002 Hz)|² = 1e-4
+        let drift: Vec<f64> =
+            (0..12_000).map(|i| 0.3 * (std::f64::consts::TAU * 0.002 * i as f64 * dt).sin()).collect();
+        // measured 4.6e-5 m of 2σ = 0.42 m: 1e-4 of it
+        assert!(wave_band_significant_m(&drift, dt, 0.02).unwrap() < 1e-4);
+        assert_eq!(wave_band_significant_m(&x[..100], dt, 0.02), None);
     }
 
     #[test]

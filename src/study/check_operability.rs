@@ -55,13 +55,14 @@ pub fn resolve(
     path: &Path,
     raw: &RawOperability,
     sea: Option<&Sea>,
+    output_interval_s: f64,
     designs: &[Design],
     cases: &[Case],
     errs: &mut Vec<KeyError>,
 ) -> Option<OperabilityDef> {
     let spec = raw.resolve("operability").map_err(|e| errs.push(e)).ok()?;
     let n0 = errs.len();
-    let criteria = criteria(&spec, errs);
+    let criteria = criteria(&spec, output_interval_s, errs);
     let names = |v: &Option<Vec<String>>, all: Vec<&String>, key: &str, errs: &mut Vec<KeyError>| -> Vec<String> {
         match v {
             None => all.into_iter().cloned().collect(),
@@ -204,7 +205,7 @@ pub fn resolve(
 }
 
 /// The `[[operability.criterion]]` list, each resolved and its keys checked against its kind.
-fn criteria(spec: &OperabilitySpec, errs: &mut Vec<KeyError>) -> Vec<CriterionSpec> {
+fn criteria(spec: &OperabilitySpec, output_interval_s: f64, errs: &mut Vec<KeyError>) -> Vec<CriterionSpec> {
     if spec.criterion.is_empty() {
         errs.push(KeyError::value("operability.criterion", "no [[operability.criterion]]: give at least one"));
     }
@@ -228,6 +229,25 @@ fn criteria(spec: &OperabilitySpec, errs: &mut Vec<KeyError>) -> Vec<CriterionSp
                     }
                 }
             }
+        }
+        match (c.kind, c.cutoff_hz) {
+            (CriterionKind::LoadMotionWaveBand, None) => errs.push(KeyError::value(
+                format!("{p}.cutoff_hz"),
+                "missing value: `load-motion-wave-band` needs the high-pass corner (Hz)",
+            )),
+            (CriterionKind::LoadMotionWaveBand, Some(f)) if f >= 0.25 / output_interval_s => errs.push(KeyError::value(
+                format!("{p}.cutoff_hz"),
+                format!(
+                    "{f} Hz is not below half the Nyquist frequency of the output rows ({} Hz at `simulation.output_interval_s` = {output_interval_s} s)",
+                    0.25 / output_interval_s
+                ),
+            )),
+            (CriterionKind::LoadMotionWaveBand, Some(_)) => {}
+            (_, Some(_)) => errs.push(KeyError::new(
+                format!("{p}.cutoff_hz"),
+                "only `kind = \"load-motion-wave-band\"` reads it",
+            )),
+            (_, None) => {}
         }
         if c.kind == CriterionKind::Slack && c.limit >= 1.0 {
             errs.push(KeyError::value(

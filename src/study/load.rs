@@ -581,10 +581,10 @@ fn resolve(path: &Path, raw: &RawStudy, errs: &mut Vec<KeyError>) -> Option<Stud
             Some(sw)
         })
         .collect();
-    let operability = raw
-        .operability
-        .as_ref()
-        .and_then(|r| crate::study::check_operability::resolve(path, r, sea.as_ref(), &designs, &cases, errs));
+    let operability = raw.operability.as_ref().and_then(|r| {
+        let dt = simulation.as_ref().map_or(f64::INFINITY, |s| s.output_interval_s);
+        crate::study::check_operability::resolve(path, r, sea.as_ref(), dt, &designs, &cases, errs)
+    });
     // whether each design works on each case, once every table is valid on its own
     if errs.is_empty() {
         for (di, d) in designs.iter().enumerate() {

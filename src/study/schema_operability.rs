@@ -36,6 +36,11 @@ pub enum CriterionKind {
     LoadMotionSignificant,
     /// Largest |load heave error| over the run, m; at most `limit`.
     LoadMotionMax,
+    /// Significant amplitude (2σ) of the load's heave error in the wave band: the output rows'
+    /// `load_error_m` high-passed at `cutoff_hz` (second-order Butterworth run forwards and
+    /// backwards, zero phase), so that a slow drift an operator corrects with the winch does not
+    /// count, m; at most `limit`.
+    LoadMotionWaveBand,
     /// Largest |crane-tip compensation error| over the run, m; at most `limit`.
     TipErrorMax,
     /// Slack cable (DNV-RP-H103 4.7.2): the least cable tension over the static tension (the
@@ -105,8 +110,9 @@ params! {
 params! {
     /// One operability criterion: the figure a run must keep within `limit` (see `kind`).
     pub struct CriterionSpec / RawCriterion ("operability.criterion") {
-        /// `load-motion-significant`, `load-motion-max`, `tip-error-max`, `slack`, `snap`,
-        /// `peak-pressure`, `shaft-power`, `supply-pressure` or `summary`.
+        /// `load-motion-significant`, `load-motion-max`, `load-motion-wave-band`,
+        /// `tip-error-max`, `slack`, `snap`, `peak-pressure`, `shaft-power`, `supply-pressure`
+        /// or `summary`.
         kind: CriterionKind ["-"];
         /// The limit, in the kind's unit (m, the tension ratio, bar, kW, or the metric's).
         limit: f64 ["kind's unit"], check Positive;
@@ -114,6 +120,9 @@ params! {
         metric: Option<String> ["-"] = None;
         /// `max` or `min` for `kind = "summary"`.
         bound: Option<Bound> ["-"] = None;
+        /// Corner frequency of the high-pass for `kind = "load-motion-wave-band"` (below the
+        /// wave band: 0.02 Hz keeps periods under 50 s).
+        cutoff_hz: Option<f64> ["Hz"] = None, check Positive;
         /// Label in the outputs (default: the kind).
         name: Option<String> ["-"] = None;
     }
