@@ -243,23 +243,23 @@ pub fn assess(def: &OperabilityDef, results: &[UnitResult]) -> Vec<Assessment> {
                 })
                 .collect();
             let curve = curve(def, &cells);
+            // whether each cell of the table passes ([H_s bin][period bin]; unoccupied: no)
+            let (nh, np) = def.table.bins.shape();
+            let mut passes = vec![vec![false; np]; nh];
+            for x in cells.iter().filter(|x| x.pass) {
+                passes[x.hs_bin][x.period_bin] = true;
+            }
             let windows = match &def.hourly {
                 None => Vec::new(),
                 Some(h) => {
-                    let pass: Vec<bool> = h
-                        .cells
-                        .iter()
-                        .map(|c| c.is_some_and(|c| cells.iter().any(|x| x.pass && (x.hs_bin, x.period_bin) == c)))
-                        .collect();
+                    let pass: Vec<bool> = h.cells.iter().map(|c| c.is_some_and(|(i, j)| passes[i][j])).collect();
                     def.spec.window_hours.iter().map(|&d| windows(&h.hours, &pass, d)).collect()
                 }
             };
             out.push(Assessment {
                 design: design.clone(),
                 case: case.clone(),
-                operability: def
-                    .table
-                    .operability(|i, j| cells.iter().any(|x| x.pass && (x.hs_bin, x.period_bin) == (i, j))),
+                operability: def.table.operability(|i, j| passes[i][j]),
                 by_criterion,
                 unstable_fraction: hours_where(&|x: &CellResult| !x.stable),
                 cells_passed: cells.iter().filter(|c| c.pass).count(),

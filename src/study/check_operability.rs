@@ -287,10 +287,7 @@ fn from_record(
             return (None, None);
         }
     };
-    let stated = raw.period.map(|p| match p {
-        PeriodColumn::Tz => PeriodKind::Tz,
-        PeriodColumn::Tp => PeriodKind::Tp,
-    });
+    let stated = raw.period.map(PeriodKind::from);
     if let Some(p) = stated.filter(|p| *p != record.period) {
         errs.push(KeyError::new(
             "operability.period",
@@ -351,11 +348,7 @@ fn inline(
         }
         counts.push(r);
     }
-    let period = match spec.period {
-        PeriodColumn::Tz => PeriodKind::Tz,
-        PeriodColumn::Tp => PeriodKind::Tp,
-    };
-    match ScatterTable::from_counts(bins.clone(), period, counts) {
+    match ScatterTable::from_counts(bins.clone(), spec.period.into(), counts) {
         Ok(t) => Some(t),
         Err(m) => {
             errs.push(KeyError::value("operability.occurrences", format!("{m} (the shape of the bin edges)")));

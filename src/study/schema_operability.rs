@@ -16,6 +16,15 @@ pub enum PeriodColumn {
     Tp,
 }
 
+impl From<PeriodColumn> for crate::operability::PeriodKind {
+    fn from(p: PeriodColumn) -> Self {
+        match p {
+            PeriodColumn::Tz => Self::Tz,
+            PeriodColumn::Tp => Self::Tp,
+        }
+    }
+}
+
 /// Where in its H_s bin a cell is run.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, Serialize)]
 #[serde(rename_all = "kebab-case")]
