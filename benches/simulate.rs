@@ -129,5 +129,27 @@ fn operability(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench, accumulator, sensors, power_unit, operability);
+/// The descent of studies/lowering_3000m.toml on the table 6 motor, 10 m to 3000 m through the
+/// splash zone (3200 s, drum layers, wave elevation at the load), and the same 3200 s with the
+/// load held at 3000 m: what the operation costs the simulator.
+fn lowering(c: &mut Criterion) {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/lowering_3000m.toml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let s = heavecomp::study::parse(&path, &text).unwrap();
+    let mut fixed_case = s.cases[0].clone();
+    fixed_case.operation = None;
+    fixed_case.spec.depth_m = 3000.0;
+    let d = s.designs.iter().find(|d| d.head.name == "motor").unwrap();
+    let mut g = c.benchmark_group("lowering_3000m_motor_3200s");
+    g.sample_size(10);
+    for (name, case) in [("descent", &s.cases[0]), ("held-at-3000m", &fixed_case)] {
+        let tip = build::tip_table(&s, s.simulation.duration_s);
+        let settings = build::run_settings(&s, s.simulation.duration_s);
+        let AnySystem::Rotational(p) = build::system(&s, d, case, tip).unwrap() else { panic!() };
+        g.bench_function(name, |b| b.iter(|| black_box(run(&p, &settings).steps)));
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench, accumulator, sensors, power_unit, operability, lowering);
 criterion_main!(benches);

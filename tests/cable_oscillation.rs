@@ -54,20 +54,6 @@ kp_v_per_m = 10.0
     )
 }
 
-/// Mean period of the load error from its upward zero crossings (linear interpolation).
-fn frequency_hz(t: &[f64], x: &[f64]) -> f64 {
-    let mean = x.iter().sum::<f64>() / x.len() as f64;
-    let mut crossings = Vec::new();
-    for i in 1..x.len() {
-        let (a, b) = (x[i - 1] - mean, x[i] - mean);
-        if a < 0.0 && b >= 0.0 {
-            crossings.push(t[i - 1] + (t[i] - t[i - 1]) * (-a) / (b - a));
-        }
-    }
-    assert!(crossings.len() >= 4, "too few oscillations");
-    (crossings.len() - 1) as f64 / (crossings.last().unwrap() - crossings[0])
-}
-
 /// The initial state with the load lifted 0.2 m off its static position.
 fn displaced(y: [f64; heavecomp::system::heave::N]) -> [f64; heavecomp::system::heave::N] {
     let mut s = HeaveState::read(&y);
@@ -97,7 +83,7 @@ fn load_oscillates_at_the_cable_natural_frequency() {
                 AnySystem::Rotational(p) => run_from(&p, &settings, displaced(p.initial_state())),
             };
             assert!(r.stable, "{:?}", r.reason);
-            let f = frequency_hz(&r.column("time_s"), &r.column("load_error_m"));
+            let f = common::frequency_hz(&r.column("time_s"), &r.column("load_error_m"));
             let err = (f - expect) / expect;
             eprintln!("{kind} {}: simulated {f:.5} Hz, (2.5) {expect:.5} Hz, {:+.2} %", c.spec.name, 100.0 * err);
             assert!(err.abs() < 0.005, "{kind} {}: {f} Hz vs {expect} Hz", c.spec.name);

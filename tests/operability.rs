@@ -268,6 +268,14 @@ fn bad_operability_input_is_refused_with_its_key_or_file_and_line() {
         "[5.0, 5.0, 1.0, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0, 0.5]]",
     );
     refused("inline_fraction", &inline, &["operability.occurrences[4][4]", "whole numbers"]);
+    refused(
+        "operation_case",
+        &text.edit(
+            "name = \"lc2-100m\"\ndepth_m = 100.0\n[case.load]\nmass_t = 30.0\n",
+            "name = \"lc2-100m\"\ndepth_m = 100.0\n[case.load]\nmass_t = 30.0\n[case.operation]\ntarget_length_m = 110.0\nstart_s = 0.0\n",
+        ),
+        &["operability.cases", "case `lc2-100m` lowers or hoists"],
+    );
 }
 
 #[test]

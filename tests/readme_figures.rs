@@ -205,3 +205,36 @@ fn the_readme_quotes_the_site_operability() {
     ];
     assert_quoted(&r, &quotes);
 }
+
+#[test]
+fn the_readme_quotes_the_lowering_runs() {
+    let r = readme();
+    let mut quotes = Vec::new();
+    for (design, case, short) in [
+        ("cylinder", "lower-10-3000m", "lower"),
+        ("cylinder", "hoist-3000-10m", "hoist"),
+        ("motor", "lower-10-3000m", "lower"),
+        ("motor", "hoist-3000-10m", "hoist"),
+    ] {
+        let s = json(&format!("lowering_3000m/{design}/{case}/summary.json"));
+        let comp = s["compensation"]["load_percent"].as_f64().unwrap();
+        let rms = 1e3 * s["load_error_m"]["rms"].as_f64().unwrap();
+        let closure = s["energy_closure_error"].as_f64().unwrap();
+        let exp = closure.log10().floor() as i32;
+        let residual = format!("{:.1}e{exp}", closure / 10f64.powi(exp));
+        quotes.push(format!("| {design} | {short} | {comp:.1} | {} |", sig3(rms)));
+        quotes.push(format!("| {residual} |"));
+        let least = s["operation"]["phases"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|p| p["min_tension_fraction"].as_f64().unwrap())
+            .fold(f64::INFINITY, f64::min);
+        if design == "motor" {
+            quotes.push(format!("least {least:.2}"));
+        }
+    }
+    let s = json("lowering_3000m/motor/lower-10-3000m/summary.json");
+    quotes.push(format!("Its largest load error, {:.2} m", s["load_error_m"]["max"].as_f64().unwrap()));
+    assert_quoted(&r, &quotes);
+}

@@ -15,7 +15,7 @@ struct Piece {
 }
 
 /// The paid-out length, its speed and acceleration at one time.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct PayoutState {
     /// Paid-out (unstretched) cable length L, m.
     pub length_m: f64,

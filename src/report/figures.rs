@@ -165,6 +165,47 @@ pub fn run_figures(out: &Path, f: &Finished, tip: Option<&TipTable>) -> Result<V
             ],
         )?;
     }
+    if has(f, "paid_out_m") {
+        let slack = r.summary.heave().and_then(|h| h.operation.as_ref()).map_or(0.1, |o| o.slack_limit);
+        let kw = index("static_submerged_weight_kn")?;
+        let (x, y) = r.rows.envelope(BUCKETS, |row| (row[kt], slack * row[kw])).map_err(read)?;
+        put(
+            "operation",
+            format!(
+                "Lowering or hoisting: the load's height against the surface at it, the cable tension against the slack limit ({slack} × the static submerged weight, DNV-RP-H103 §4.7.2), the submerged fraction and the slamming force ({name})"
+            ),
+            vec![
+                Panel::new(
+                    &format!("Load and water surface, {name}"),
+                    "time (s)",
+                    "height above mean water level (m)",
+                    vec![series("load top", "load_top_height_m")?, series("surface at the load", "surface_at_load_m")?],
+                ),
+                Panel::new(
+                    &format!("Cable tension, {name}"),
+                    "time (s)",
+                    "tension (kN)",
+                    vec![
+                        series("tension", "cable_tension_kn")?,
+                        series("quasi-static", "quasi_static_tension_kn")?,
+                        Series::line("slack limit", x, y),
+                    ],
+                ),
+                Panel::new(
+                    &format!("Submerged fraction, {name}"),
+                    "time (s)",
+                    "fraction (-)",
+                    vec![series("submerged", "submerged_fraction")?],
+                ),
+                Panel::new(
+                    &format!("Slamming force, {name}"),
+                    "time (s)",
+                    "force (kN)",
+                    vec![series("slamming", "slamming_kn")?],
+                ),
+            ],
+        )?;
+    }
     if has(f, "supply_pressure_bar") {
         let mut pressure = vec![series("supply", "supply_pressure_bar")?];
         let mut panels = Vec::new();

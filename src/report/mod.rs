@@ -5,6 +5,7 @@
 
 pub mod figures;
 pub mod operability;
+pub mod operation;
 pub mod plot;
 mod plot_heatmap;
 pub mod power_unit;
@@ -295,6 +296,7 @@ pub fn write(out: &Path, study: &Study, p: &Parts) -> crate::Result<Vec<String>>
         md.push_str(&runs_table(runs));
         md.push_str(&uncertainty::section(runs));
         md.push_str(&power_unit::section(runs));
+        md.push_str(&operation::section(runs));
         let designs: std::collections::BTreeSet<&str> =
             runs.iter().filter(|f| f.case.is_some()).map(|f| f.design.as_str()).collect();
         if designs.len() > 1 || runs.iter().any(|f| f.sea.is_some()) {

@@ -4,6 +4,7 @@ pub mod motion;
 pub mod mru_file;
 pub mod realisation;
 pub mod spectrum;
+pub mod surface;
 
 pub use motion::{Calm, MruSample, VesselMotion};
 pub use mru_file::MruRecord;

@@ -15,6 +15,7 @@ use crate::system::heave::Passive;
 use crate::system::sampled::SampledLoop;
 use crate::system::{HeaveSystem, SystemKind};
 use std::f64::consts::PI;
+use std::sync::Arc;
 
 /// Controller.
 pub fn controller(c: &ControllerSpec) -> Controller {
@@ -117,6 +118,7 @@ fn assemble<A: Actuator>(
         tip,
         passive: None,
         sampled: None,
+        operation: None,
     }
 }
 
@@ -217,6 +219,7 @@ pub fn system_as_built(
 ) -> Result<AnySystem, String> {
     let (d, c, sensors) = built;
     let op = operating_point(d, c)?;
+    let operation = super::build_operation::lowering_in_study(study, d, c).transpose()?.map(Arc::new);
     let dm = believed(nominal.0);
     let opm = operating_point(&dm, nominal.1)?;
     let sampled = sampled_loop_with(study, sensors, nominal.0, nominal.1);
@@ -230,6 +233,7 @@ pub fn system_as_built(
             let mut sys = assemble(SystemKind::Translational, act, d, &op, tip, extra, view);
             sys.passive = passive;
             sys.sampled = sampled;
+            sys.operation = operation;
             sys.power.source = super::build_power::supply(d, 0.0)?;
             sys.settle_supply()?;
             AnySystem::Translational(sys)
@@ -248,6 +252,7 @@ pub fn system_as_built(
             let drum_inertia = op.drum.map_or(0.0, |s| s.inertia_kg_m2);
             let mut sys = assemble(SystemKind::Rotational, motor_on(d, &op), d, &op, tip, drum_inertia, view);
             sys.sampled = sampled;
+            sys.operation = operation;
             sys.power.source = super::build_power::supply(d, 0.0)?;
             sys.settle_supply()?;
             AnySystem::Rotational(sys)

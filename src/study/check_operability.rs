@@ -87,6 +87,15 @@ pub fn resolve(
     };
     let design_names = names(&spec.designs, designs.iter().map(|d| &d.head.name).collect(), "designs", errs);
     let case_names = names(&spec.cases, cases.iter().map(|c| &c.spec.name).collect(), "cases", errs);
+    for c in cases.iter().filter(|c| case_names.contains(&c.spec.name) && c.operation.is_some()) {
+        errs.push(KeyError::new(
+            "operability.cases",
+            format!(
+                "case `{}` lowers or hoists (`[case.operation]`); operability runs hold each case at its depth for `operability.duration_s`: leave it out of `operability.cases`",
+                c.spec.name
+            ),
+        ));
+    }
     for d in designs.iter().filter(|d| design_names.contains(&d.head.name)) {
         for (i, c) in criteria.iter().enumerate() {
             if c.kind == CriterionKind::SupplyPressure && d.supply.kind == SupplyKind::Ideal {

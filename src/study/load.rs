@@ -3,7 +3,7 @@
 //! and the key path, and happens before any work.
 
 use super::checks::*;
-use super::model::{Case, Design, RigDef, Study};
+use super::model::{Case, CaseOperation, Design, RigDef, Study};
 use super::params::{KeyError, defaulted, optional, required};
 use super::schema::*;
 use std::fmt;
@@ -387,9 +387,14 @@ fn resolve(path: &Path, raw: &RawStudy, errs: &mut Vec<KeyError>) -> Option<Stud
         if let Some(s) = &spec {
             check_name(&format!("{p}.name"), &s.name, errs);
         }
+        let operation = optional(&c.operation, &format!("{p}.operation"), errs).map(|spec| CaseOperation {
+            tip_height_m: spec.crane_base_height_m
+                + crane.as_ref().map_or(0.0, |cr| super::build::crane(cr).tip_in_base_m().z),
+            spec,
+        });
         if let (Some(spec), Some(load), Some(cable)) = (spec, load, cable) {
             let water_density_kg_m3 = sea.as_ref().map_or(DEFAULT_WATER_DENSITY_KG_M3, |s| s.water_density_kg_m3);
-            cases.push(Case { spec, load, cable, water_density_kg_m3 });
+            cases.push(Case { spec, load, cable, water_density_kg_m3, operation });
         }
     }
 
@@ -585,6 +590,11 @@ fn resolve(path: &Path, raw: &RawStudy, errs: &mut Vec<KeyError>) -> Option<Stud
         let dt = simulation.as_ref().map_or(f64::INFINITY, |s| s.output_interval_s);
         crate::study::check_operability::resolve(path, r, sea.as_ref(), dt, &designs, &cases, errs)
     });
+    if let (true, Some(sim)) = (errs.is_empty(), &simulation) {
+        for (ci, c) in cases.iter().enumerate() {
+            super::check_operation::check_operation(ci, c, &designs, sim, sea.as_ref(), errs);
+        }
+    }
     // whether each design works on each case, once every table is valid on its own
     if errs.is_empty() {
         for (di, d) in designs.iter().enumerate() {

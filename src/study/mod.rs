@@ -3,8 +3,10 @@
 mod assemble;
 pub mod budget;
 pub mod build;
+pub mod build_operation;
 pub mod build_power;
 pub mod check_operability;
+mod check_operation;
 mod checks;
 pub mod load;
 mod merge;
@@ -13,6 +15,7 @@ pub mod params;
 pub mod schema;
 pub mod schema_control;
 pub mod schema_operability;
+pub mod schema_operation;
 pub mod schema_optimise;
 pub mod schema_power;
 pub mod schema_sizing;

@@ -37,6 +37,17 @@ pub struct Case {
     pub cable: CableSpec,
     /// Sea-water density of the study's `[sea]` (buoyancy, added mass and drag), kg/m³.
     pub water_density_kg_m3: f64,
+    /// Lowering or hoisting during the run (`[case.operation]`).
+    pub operation: Option<CaseOperation>,
+}
+
+/// A case's operation with what the study around it sets.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CaseOperation {
+    pub spec: OperationSpec,
+    /// The crane tip above the mean water level at rest: the base height plus the tip's
+    /// height in the base frame, m.
+    pub tip_height_m: f64,
 }
 
 /// A resolved rig.

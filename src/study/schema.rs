@@ -4,6 +4,7 @@
 use super::params::Check::*;
 pub use super::schema_control::*;
 pub use super::schema_operability::*;
+pub use super::schema_operation::*;
 pub use super::schema_optimise::*;
 pub use super::schema_power::*;
 pub use super::schema_sizing::*;
@@ -693,6 +694,8 @@ pub struct RawCase {
     pub load: Option<RawLoad>,
     /// Overrides the study's `[cable]`.
     pub cable: Option<RawCable>,
+    /// Lowering or hoisting during the run.
+    pub operation: Option<RawOperation>,
 }
 
 /// A rig entry.
@@ -757,6 +760,7 @@ pub fn all_tables() -> Vec<super::params::TableDoc> {
         CableSpec::DOC,
         CaseSpec::DOC,
         LoadSpec::DOC,
+        OperationSpec::DOC,
         DesignHead::DOC,
         SupplySpec::DOC,
         PumpSpec::DOC,

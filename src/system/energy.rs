@@ -54,6 +54,21 @@ pub struct EnergyAccount {
     /// The power unit's own entries (a pumped supply; `None` for the ideal source).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub power_unit: Option<PowerUnitEnergy>,
+    /// A lowering or hoisting operation's entries (`None` at a fixed depth).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub operation: Option<OperationEnergy>,
+}
+
+/// Energy into the system through a lowering or hoisting operation, J.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+pub struct OperationEnergy {
+    /// Work of the winch on the cable, −∫F_c L̇ dt (negative lowering: the winch brakes).
+    pub winch_work_j: f64,
+    /// Work of the water on the load: buoyancy, slamming and the added-mass force.
+    pub water_work_j: f64,
+    /// Energy the changing masses, weights, stiffness and drum inertia put into the stored
+    /// energies at a fixed state, ∫(½Ṁv² + Ẇz + ½k̇δ² + ½J̇q̇²) dt.
+    pub parametric_j: f64,
 }
 
 /// Energy through a hydraulic power unit, J. Its hydraulic output is the account's
@@ -106,7 +121,9 @@ impl EnergyAccount {
 
     /// Inputs minus everything accounted for, J.
     pub fn residual_j(&self) -> f64 {
-        self.pump_hydraulic_j + self.vessel_work_j
+        self.pump_hydraulic_j
+            + self.vessel_work_j
+            + self.operation.map_or(0.0, |o| o.winch_work_j + o.water_work_j + o.parametric_j)
             - (self.valve_throttling_j
                 + self.leakage_j
                 + self.relief_j
@@ -133,7 +150,8 @@ impl EnergyAccount {
             + self.leakage_j.abs()
             + self.friction_j.abs()
             + self.cable_damping_j.abs()
-            + self.power_unit.map_or(0.0, |e| e.shaft_j.abs());
+            + self.power_unit.map_or(0.0, |e| e.shaft_j.abs())
+            + self.operation.map_or(0.0, |o| o.winch_work_j.abs() + o.water_work_j.abs() + o.parametric_j.abs());
         if gross > 0.0 { self.residual_j().abs() / gross } else { 0.0 }
     }
 }

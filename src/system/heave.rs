@@ -12,9 +12,14 @@
 //! feels its weight, inertia and the tip's acceleration:
 //! (J + i² m_top) q̈ = F_hyd − F_fric + F_stop − i[F_c + m_top(g' + a_tip)].
 //! The load: M_tot ẍ_l = F_c − (F_g − F_b) − b_l(ẋ_l)ẋ_l  (2.6).
+//!
+//! During a lowering or hoisting operation ([`Lowering`], `heave_operation`) the cable length,
+//! its halves, the drum's ratio and inertia and the water's forces on the load change with the
+//! pay-out; the cable hauled in is then a state of its own.
 
-use super::energy::{EnergyAccount, Stored};
+use super::energy::{EnergyAccount, OperationEnergy, Stored};
 pub use super::heave_figures::HeaveStats;
+use super::heave_operation::{OperationProbe, OperationState};
 use super::sampled::{LoopState, SampledLoop};
 use super::summary::PlantFigures;
 use super::{Plant, StepCheck};
@@ -25,8 +30,10 @@ use crate::hydraulics::actuator::{self, ActuatorLoads, ActuatorState};
 use crate::hydraulics::power::PowerUnitState;
 use crate::hydraulics::supply::{PumpedSupply, Supply, SupplyFlows, SupplyState};
 use crate::hydraulics::{Actuator, PowerUnit};
-use crate::mechanics::{Suspension, SuspensionState};
+use crate::mechanics::{CableForces, Suspension, SuspensionState};
+use crate::operations::Lowering;
 use crate::solver::OdeSystem;
+use std::sync::Arc;
 
 crate::state_block! {
     /// What a digital controller holds between its cycles (zero-order hold): constant between
@@ -49,6 +56,7 @@ crate::state_layout! {
         tension: TensionLoopState,
         passive: PassiveState,
         held: HeldState,
+        operation: OperationState,
     }
 }
 
@@ -89,6 +97,9 @@ pub struct HeaveSystem<A: Actuator> {
     /// A digital controller with its sensors; `None`: the continuous controller on exact
     /// signals (the report's).
     pub sampled: Option<SampledLoop>,
+    /// Lowering or hoisting during the run; `None`: the case's fixed depth. `suspension` then
+    /// holds the start's statics.
+    pub operation: Option<Arc<Lowering>>,
 }
 
 /// A passive unit and its initial state.
@@ -122,6 +133,8 @@ pub struct HeaveProbe {
     /// Heat into the oil from the valve, the actuator's leakage, the relief valves, the pumps
     /// and the accumulator lines, W.
     pub oil_heat_w: f64,
+    /// A lowering or hoisting operation at this point.
+    pub operation: OperationProbe,
 }
 
 impl<A: Actuator> HeaveSystem<A> {
@@ -185,6 +198,10 @@ impl<A: Actuator> HeaveSystem<A> {
     /// Stored energies at (t, y).
     pub fn stored(&self, t: f64, y: &[f64; N]) -> Stored {
         let s = HeaveState::read(y);
+        if let Some(op) = &self.operation {
+            let gas_bank = self.stored_hydraulic(&s);
+            return Stored { gas_j: gas_bank.0, bank_j: gas_bank.1, ..self.stored_in_operation(op, t, y) };
+        }
         let (a, l, sp) = (&s.actuator, &s.suspension, &self.suspension);
         let tip = self.tip.at(t);
         let i = self.ratio;
@@ -198,12 +215,18 @@ impl<A: Actuator> HeaveSystem<A> {
                 + 0.5 * sp.load_end_mass_kg * l.v_m_s.powi(2),
             elastic_j: sp.span.elastic_energy_j(stretch) + self.actuator.end_stop(a.q, 0.0).energy_j,
             potential_j: sp.top_mass_kg * sp.cable_gravity_m_s2 * z_top + sp.load_weight_n * l.z_m,
-            gas_j: self.passive.map_or(0.0, |p| {
-                let g = &s.passive;
-                p.unit.stored_energy_j(g.gas_volume_m3, g.gas_temperature_k, g.line_flow_m3_s, self.power.tank_pa)
-            }),
-            bank_j: self.pumped().map_or(0.0, |p| p.stored_energy_j(&s.supply)),
+            gas_j: self.stored_hydraulic(&s).0,
+            bank_j: self.stored_hydraulic(&s).1,
         }
+    }
+
+    /// Stored energies of the passive unit's gas and the power unit's bank, J.
+    fn stored_hydraulic(&self, s: &HeaveState) -> (f64, f64) {
+        let gas = self.passive.map_or(0.0, |p| {
+            let g = &s.passive;
+            p.unit.stored_energy_j(g.gas_volume_m3, g.gas_temperature_k, g.line_flow_m3_s, self.power.tank_pa)
+        });
+        (gas, self.pumped().map_or(0.0, |p| p.stored_energy_j(&s.supply)))
     }
 }
 
@@ -242,6 +265,9 @@ impl<A: Actuator> OdeSystem for HeaveSystem<A> {
         if self.passive.is_none() {
             absent("passive");
         }
+        if self.operation.is_none() {
+            absent("operation");
+        }
         if self.pumped().is_none() {
             absent("supply");
         }
@@ -264,11 +290,32 @@ impl<A: Actuator> OdeSystem for HeaveSystem<A> {
         let s = HeaveState::read(y);
         let a = &s.actuator;
         let tip = self.tip.at(t);
-        let i = self.ratio;
         let dq = a.q - self.q0;
 
-        // cable and load (2.1–2.8)
-        let cable = self.suspension.forces(tip.z_m, tip.v_m_s, i * dq, i * a.q_dot, &s.suspension);
+        // cable and load (2.1–2.8), at a fixed depth or on a changing length
+        let op = self.operation.as_deref().map(|op| (op, self.operation_at(op, t, y)));
+        let g = self.geometry(op.as_ref().map(|o| &o.1.0));
+        let i = g.ratio;
+        let quasi = op.as_ref().map(|(lw, (c, _, _))| lw.quasi_static(c));
+        let (cable, hauled, static_tension) = match &op {
+            None => (
+                self.suspension.forces(tip.z_m, tip.v_m_s, i * dq, i * a.q_dot, &s.suspension),
+                i * dq,
+                self.suspension.static_tension_n,
+            ),
+            Some((lw, (_, _, f))) => (
+                CableForces {
+                    stretch_m: f.stretch_m,
+                    stretch_rate_m_s: f.stretch_rate_m_s,
+                    tension_n: f.tension_n,
+                    drag_n: -f.water.drag_n,
+                    acceleration_m_s2: f.acceleration_m_s2,
+                },
+                s.operation.hauled_m,
+                quasi.map_or(lw.start.tension_n, |q| q.tension_n),
+            ),
+        };
+        let model_inertia = self.model_inertia_at(&g);
 
         // passive cylinder and accumulator (4.1, 4.21)
         let pr = match &self.passive {
@@ -280,15 +327,10 @@ impl<A: Actuator> OdeSystem for HeaveSystem<A> {
         let dw = if self.sampled.is_some() {
             0.0
         } else {
-            self.controller.tension_rate(
-                s.tension.w,
-                cable.tension_n - self.suspension.static_tension_n,
-                i,
-                self.model_inertia,
-            )
+            self.controller.tension_rate(s.tension.w, cable.tension_n - static_tension, i, model_inertia)
         };
         let meas = Measurements {
-            tip_error_m: tip.z_m + i * dq,
+            tip_error_m: tip.z_m + hauled,
             tip_error_rate_m_s: tip.v_m_s + i * a.q_dot,
             tip_velocity_m_s: tip.v_m_s,
             tension_velocity: s.tension.w,
@@ -320,20 +362,32 @@ impl<A: Actuator> OdeSystem for HeaveSystem<A> {
             push: pr.force_n,
             extra_friction: 0.0,
             pull: i * self.suspension.sheave_force_n(cable.tension_n, tip.a_m_s2),
-            inertia: self.effective_inertia(),
+            inertia: g.inertia + i * i * self.suspension.top_mass_on_actuator(),
         };
         let motion = actuator::motion(&self.actuator, a, &drive, loads);
         // when the upper half moves with the cable its acceleration is a_tip + i q̈
         let top_a = if self.suspension.top_moves_with_cable { tip.a_m_s2 + i * motion.rates.q_dot } else { tip.a_m_s2 };
 
+        let (suspension, operation, operation_probe) = match &op {
+            None => (
+                self.suspension.rates(&s.suspension, &cable, tip.v_m_s, top_a),
+                OperationState::default(),
+                OperationProbe::default(),
+            ),
+            Some((lw, (c, g, f))) => {
+                let q = quasi.unwrap_or(lw.start);
+                Self::operation_rates(lw, c, g, f, &q, &s, &tip)
+            }
+        };
         HeaveState {
             actuator: motion.rates,
-            suspension: self.suspension.rates(&s.suspension, &cable, tip.v_m_s, top_a),
+            suspension,
             power: self.power.rates(&s.power, valve_v, &drive),
             supply: supply.rates,
             tension: TensionLoopState { w: dw },
             passive: pr.rates,
             held: HeldState::default(),
+            operation,
         }
         .write(dy);
 
@@ -342,7 +396,10 @@ impl<A: Actuator> OdeSystem for HeaveSystem<A> {
                 heave_m: tip.heave_m,
                 tip_z_m: tip.z_m,
                 tip_error_m: meas.tip_error_m,
-                load_error_m: s.suspension.z_m,
+                load_error_m: match &op {
+                    None => s.suspension.z_m,
+                    Some((lw, (c, _, _))) => lw.load_error_m(c, s.suspension.z_m),
+                },
                 tension_n: cable.tension_n,
                 q1_m3_s: drive.flows.q_a,
                 q2_m3_s: drive.flows.q_b,
@@ -358,6 +415,7 @@ impl<A: Actuator> OdeSystem for HeaveSystem<A> {
                     + drive.relief_power_w
                     + pr.rates.line_loss_j
                     + supply.oil_heat_w,
+                operation: operation_probe,
             };
         }
     }
@@ -382,8 +440,11 @@ impl<A: Actuator> Plant for HeaveSystem<A> {
     }
 
     #[inline]
-    fn observe(&self, st: &mut HeaveStats, _t: f64, dt: f64, y: &[f64; N], p: &HeaveProbe) {
+    fn observe(&self, st: &mut HeaveStats, t: f64, dt: f64, y: &[f64; N], p: &HeaveProbe) {
         self.observe_step(st, dt, y, p);
+        if let Some(op) = &self.operation {
+            self.observe_operation(op, &mut st.operation, t, dt, &p.operation, p.tension_n);
+        }
     }
 
     fn summarize(&self, st: &HeaveStats) -> PlantFigures {
@@ -450,6 +511,9 @@ impl<A: Actuator> Plant for HeaveSystem<A> {
                 c.extend_from_slice(&["bank_gas_pressure_bar", "bank_oil_volume_l"]);
             }
         }
+        if let Some(op) = &self.operation {
+            super::heave_operation::columns(op, &mut c);
+        }
         c
     }
 
@@ -493,6 +557,9 @@ impl<A: Actuator> Plant for HeaveSystem<A> {
                 out.extend_from_slice(&[f.bank_gas_pa * 1e-5, b.oil_volume_m3(s.supply.gas_volume_m3) * 1e3]);
             }
         }
+        if let Some(op) = &self.operation {
+            super::heave_operation::row(op, &p.operation, out);
+        }
     }
 
     fn check(&self, t: f64, y: &[f64; N], limits: &StepCheck) -> Result<(), String> {
@@ -507,14 +574,17 @@ impl<A: Actuator> Plant for HeaveSystem<A> {
         if self.pumped().is_some() {
             limits.pressures(t, [("supply", s.supply.supply_pa), ("supply", s.supply.supply_pa)])?;
         }
-        let z = s.suspension.z_m;
+        let z = match &self.operation {
+            None => s.suspension.z_m,
+            Some(op) => op.load_error_m(&op.instant(t), s.suspension.z_m),
+        };
         if z.abs() > limits.max_load_error_m {
             return Err(format!(
                 "load excursion {z:.2} m at t = {t:.4} s exceeds {} m (growing oscillation)",
                 limits.max_load_error_m
             ));
         }
-        let v_top = self.ratio * a.q_dot;
+        let v_top = self.geometry(self.operation.as_ref().map(|op| op.instant(t)).as_ref()).ratio * a.q_dot;
         if v_top.abs() > limits.max_cable_speed_m_s {
             return Err(format!(
                 "cable speed {v_top:.1} m/s at t = {t:.4} s exceeds {} m/s (runaway actuator)",
@@ -534,6 +604,14 @@ impl<A: Actuator> Plant for HeaveSystem<A> {
         b.actuator.account(&a.actuator, &mut acc);
         b.suspension.account(&a.suspension, &mut acc);
         b.passive.account(&a.passive, &mut acc);
+        if self.operation.is_some() {
+            let (o0, o1) = (&a.operation, &b.operation);
+            acc.operation = Some(OperationEnergy {
+                winch_work_j: o1.winch_work_j - o0.winch_work_j,
+                water_work_j: o1.water_work_j - o0.water_work_j,
+                parametric_j: o1.parametric_j - o0.parametric_j,
+            });
+        }
         acc.add_stored_change(&self.stored(t0, y0), &self.stored(t1, y1));
         acc
     }

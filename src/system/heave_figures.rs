@@ -36,6 +36,7 @@ pub struct HeaveStats {
     gas_out_of_range_s: f64,
     gas_range_message: Option<String>,
     supply: SupplyStats,
+    pub(super) operation: super::heave_operation::OperationStats,
 }
 
 /// Step statistics of a power unit.
@@ -149,6 +150,7 @@ impl<A: Actuator> HeaveSystem<A> {
         if let Some(msg) = &st.gas_range_message {
             warnings.push(format!("gas model outside its range for {:.2} s: {msg}", st.gas_out_of_range_s));
         }
+        let operation = self.operation.as_ref().map(|op| self.operation_figures(op, &st.operation, &mut warnings));
         let power_unit = self.pumped().map(|pu| self.power_unit_figures(pu, &st.supply, st.duration_s, &mut warnings));
         let (gas_pressure_bar, gas_temperature_k) = if self.passive.is_some() {
             let (gp, gt) = (st.gas_pressure.finish(), st.gas_temperature.finish());
@@ -176,6 +178,7 @@ impl<A: Actuator> HeaveSystem<A> {
             gas_pressure_bar,
             gas_temperature_k,
             power_unit,
+            operation,
             warnings,
         })
     }

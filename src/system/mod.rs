@@ -3,6 +3,7 @@
 pub mod energy;
 pub mod heave;
 mod heave_figures;
+pub mod heave_operation;
 pub mod rig;
 pub mod rows;
 pub mod run;

@@ -105,7 +105,9 @@ impl<A: Actuator> HeaveSystem<A> {
         }
         st.next[0] += 1;
         let s = HeaveState::read(y);
-        let i = self.ratio;
+        let c = self.operation.as_ref().map(|op| op.instant(t));
+        let g = self.geometry(c.as_ref());
+        let i = g.ratio;
         let tip = self.tip.at(t);
         // the MRU's newest reading to arrive; before the first, the unit's start-up value
         let (z, v, a) = match &mut st.mru {
@@ -117,14 +119,21 @@ impl<A: Actuator> HeaveSystem<A> {
         };
         let tension = st.load_cell.as_ref().and_then(|c| c.reading_n()).unwrap_or(probe.tension_n);
         let q = lp.sensors.encoder.read(s.actuator.q);
+        // the cable hauled in as the controller counts it: the encoder's angle through the ratio
+        // (during an operation the outer layer's, which it knows from the paid-out length)
+        let (hauled, static_tension) = match (&self.operation, &c) {
+            (Some(op), Some(c)) => (s.operation.hauled_m + i * (q - s.actuator.q), op.quasi_static(c).tension_n),
+            _ => (i * (q - self.q0), self.suspension.static_tension_n),
+        };
         let readings = Readings {
-            tip_error_m: z + i * (q - self.q0),
+            tip_error_m: z + hauled,
             tip_velocity_m_s: v,
             tip_acceleration_m_s2: a,
-            dynamic_force_n: tension - self.suspension.static_tension_n,
+            dynamic_force_n: tension - static_tension,
             extra_force: if self.passive.is_some() { self.static_passive_force() - probe.passive_force_n } else { 0.0 },
         };
-        let u = self.controller.cycle(&lp.timing, &mut st.memory, &readings, i, self.model_inertia, &self.inverse);
+        let u =
+            self.controller.cycle(&lp.timing, &mut st.memory, &readings, i, self.model_inertia_at(&g), &self.inverse);
         let mut held = s.held;
         held.valve_v = u;
         held.tip_error_estimate_m = readings.tip_error_m;

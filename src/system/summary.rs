@@ -8,7 +8,7 @@ use serde::Serialize;
 use std::collections::BTreeMap;
 
 /// A minimum and a maximum.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
 pub struct MinMax {
     pub min: f64,
     pub max: f64,
@@ -69,6 +69,9 @@ pub struct HeaveFigures {
     /// The hydraulic power unit (a pumped supply; absent for the ideal source).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub power_unit: Option<PowerUnitFigures>,
+    /// A lowering or hoisting operation's figures per phase (absent at a fixed depth).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub operation: Option<super::heave_operation::OperationFigures>,
     pub warnings: Vec<String>,
 }
 
@@ -205,6 +208,20 @@ pub struct EnergyKwh {
     /// The power unit's entries (a pumped supply).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub power_unit: Option<PowerUnitKwh>,
+    /// A lowering or hoisting operation's entries.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub operation: Option<OperationKwh>,
+}
+
+/// Energy through a lowering or hoisting operation, kWh ([`super::energy::OperationEnergy`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct OperationKwh {
+    /// Work of the winch on the cable (negative lowering: it brakes).
+    pub winch_work: f64,
+    /// Work of buoyancy, slamming and the added-mass force on the load.
+    pub water_work: f64,
+    /// Energy of the changing masses, weights, stiffness and drum inertia at a fixed state.
+    pub parametric: f64,
 }
 
 /// A power unit's energy, kWh.
@@ -252,6 +269,11 @@ impl EnergyKwh {
             gas_heat_loss: kwh(e.gas_heat_loss_j),
             accumulator_line: kwh(e.line_loss_j),
             gas_stored_change: kwh(e.gas_stored_change_j),
+            operation: e.operation.map(|o| OperationKwh {
+                winch_work: kwh(o.winch_work_j),
+                water_work: kwh(o.water_work_j),
+                parametric: kwh(o.parametric_j),
+            }),
             power_unit: e.power_unit.map(|u| PowerUnitKwh {
                 electric: kwh(u.electric_j),
                 motor_losses: kwh(u.electric_j - u.shaft_j),
@@ -372,6 +394,7 @@ impl RunSummary {
             gas_pressure_bar: passive.then_some(mm),
             gas_temperature_k: passive.then_some(mm),
             power_unit: None,
+            operation: None,
             warnings: Vec::new(),
         });
         RunSummary {

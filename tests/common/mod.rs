@@ -163,3 +163,18 @@ pub fn output_files(dir: &Path) -> Vec<(String, Vec<u8>)> {
     out.sort();
     out
 }
+
+/// Mean frequency of `x` (its mean removed) from its upward zero crossings, linearly
+/// interpolated between samples at times `t`, Hz.
+pub fn frequency_hz(t: &[f64], x: &[f64]) -> f64 {
+    let mean = x.iter().sum::<f64>() / x.len() as f64;
+    let mut crossings = Vec::new();
+    for i in 1..x.len() {
+        let (a, b) = (x[i - 1] - mean, x[i] - mean);
+        if a < 0.0 && b >= 0.0 {
+            crossings.push(t[i - 1] + (t[i] - t[i - 1]) * (-a) / (b - a));
+        }
+    }
+    assert!(crossings.len() >= 4, "too few oscillations");
+    (crossings.len() - 1) as f64 / (crossings.last().unwrap() - crossings[0])
+}

@@ -1,0 +1,90 @@
+//! Rules of a case's `[case.operation]` against the run, the designs and the sea, checked
+//! before any work.
+
+use super::model::{Case, Design};
+use super::params::KeyError;
+use super::schema::*;
+use crate::operations::PayoutProfile;
+
+/// The operation of case `ci` (`c`): its holds, its profile within the run, its target within
+/// every drum's cable, and a sea that knows the waves where the load crosses them.
+pub fn check_operation(
+    ci: usize,
+    c: &Case,
+    designs: &[Design],
+    sim: &Simulation,
+    sea: Option<&Sea>,
+    errs: &mut Vec<KeyError>,
+) {
+    let Some(co) = &c.operation else { return };
+    let p = format!("case[{ci}]({}).operation", c.spec.name);
+    let op = &co.spec;
+    if op.hold_lengths_m.len() != op.hold_times_s.len() {
+        errs.push(KeyError::new(
+            format!("{p}.hold_times_s"),
+            format!(
+                "{} hold times for {} hold lengths: give one time per hold",
+                op.hold_times_s.len(),
+                op.hold_lengths_m.len()
+            ),
+        ));
+        return;
+    }
+    if c.cable.top_half_mass == TopHalfMass::MovesWithCable {
+        errs.push(KeyError::new(
+            format!("case[{ci}]({}).cable.top_half_mass", c.spec.name),
+            "an operation keeps the upper cable half at the crane tip (`crane-tip`); `moves-with-cable` is not modelled with a changing length",
+        ));
+    }
+    let profile = match PayoutProfile::new(&super::build_operation::payout_spec(c, op)) {
+        Ok(p) => p,
+        Err(e) => {
+            let key = if e.contains("hold") { "hold_lengths_m" } else { "max_speed_m_s" };
+            errs.push(KeyError::new(format!("{p}.{key}"), e));
+            return;
+        }
+    };
+    if profile.end_s > sim.duration_s {
+        errs.push(KeyError::new(
+            format!("{p}.target_length_m"),
+            format!(
+                "the pay-out from {} m (depth_m) cannot reach {} m within the run: at {} m/s and {} m/s² it arrives at {:.1} s, after simulation.duration_s = {} s; lengthen the run to at least {:.0} s, raise max_speed_m_s or max_acceleration_m_s2, or shorten the holds",
+                c.spec.depth_m,
+                op.target_length_m,
+                op.max_speed_m_s,
+                op.max_acceleration_m_s2,
+                profile.end_s,
+                sim.duration_s,
+                profile.end_s.ceil()
+            ),
+        ));
+    }
+    for d in designs.iter().filter(|d| d.head.kind == DesignKind::Rotational) {
+        if let Some(ds) = &d.drum
+            && op.target_length_m > ds.cable_capacity_m
+        {
+            errs.push(KeyError::new(
+                format!("{p}.target_length_m"),
+                format!(
+                    "{} m is beyond the {} m of cable on the drum of design `{}` (design.drum.cable_capacity_m)",
+                    op.target_length_m, ds.cable_capacity_m, d.head.name
+                ),
+            ));
+        }
+    }
+    if let Some(sea) = sea
+        && sea.kind == SeaKind::MruFile
+        && let Some(Ok(lw)) = super::build_operation::lowering(c)
+    {
+        // the load's top at the start and at the end against the mean water level
+        let top = |t: f64| lw.quasi_static(&lw.instant(t)).top_z_m;
+        let (a, b) = (top(0.0), top(profile.end_s));
+        let touches = |z: f64| z > -lw.body.height_m - 10.0;
+        if touches(a) || touches(b) {
+            errs.push(KeyError::new(
+                &p,
+                "the load comes within 10 m of the surface, but an `mru-file` sea has no wave elevation at the load: use a spectral or regular sea (or keep the operation deeper)",
+            ));
+        }
+    }
+}
