@@ -396,3 +396,76 @@ fn bad_operation_input_is_refused_with_its_key() {
         &["case[0](descent).operation.max_speed_m_s"],
     );
 }
+
+/// The controller's drum-radius estimate: believing the drum 2 % larger than it is
+/// (`controller_model.drum_radius_factor = 1.02`), PD + feedforward hold the *estimated* tip
+/// error at zero, so the true one keeps 1 − 1/1.02 = 1.96 % of the tip heave in phase with it
+/// (measured 1.99 % over the exact model's), and near the 3000 m cable's resonance the load
+/// moves 13 times more.
+#[test]
+fn a_drum_radius_believed_2_percent_large_leaves_2_percent_of_the_heave() {
+    let hardware = std::fs::read_to_string(common::root().join("studies/compare_table6.toml")).unwrap();
+    let motor = &hardware
+        [hardware.find("[[design]]\nname = \"motor\"").unwrap()..hardware.find("# The specification").unwrap()];
+    let motor = motor.edit("tension_feedback = true", "tension_feedback = false");
+    let believing = motor
+        .edit("name = \"motor\"", "name = \"motor-r102\"")
+        .edit("[design.controller]", "[design.controller_model]\ndrum_radius_factor = 1.02\n[design.controller]");
+    let text = format!(
+        r#"
+[study]
+name = "drum radius"
+[simulation]
+duration_s = 200.0
+output_interval_s = 0.05
+[sea]
+kind = "regular"
+amplitude_m = 1.0
+period_s = 10.0
+[cable]
+diameter_mm = 34.0
+axial_stiffness_mn = 51.0
+linear_mass_kg_per_m = 4.0
+[[case]]
+name = "lc1"
+depth_m = 3000.0
+[case.load]
+mass_t = 30.0
+{motor}
+{believing}
+"#
+    );
+    let s = common::study("radius.toml", &text);
+    // the true tip error's regression on the tip heave after the start-up, and the load error
+    let gain = |design: &str| {
+        let r = run_design(&s, design, "lc1");
+        let (t, z, e) = (r.column("time_s"), r.column("tip_position_m"), r.column("tip_error_m"));
+        let keep: Vec<usize> = (0..t.len()).filter(|&i| t[i] > 50.0).collect();
+        let mean = |x: &[f64]| keep.iter().map(|&i| x[i]).sum::<f64>() / keep.len() as f64;
+        let (mz, me) = (mean(&z), mean(&e));
+        let cov: f64 = keep.iter().map(|&i| (z[i] - mz) * (e[i] - me)).sum();
+        let var: f64 = keep.iter().map(|&i| (z[i] - mz).powi(2)).sum();
+        (cov / var, heave(&r).load_error_m.rms)
+    };
+    let (exact, load_exact) = gain("motor");
+    let (believing, load_believing) = gain("motor-r102");
+    let expect = 1.0 - 1.0 / 1.02;
+    eprintln!(
+        "in-phase tip residual {:.4} against {expect:.4}; load-error RMS {:.1} mm against {:.1} mm",
+        believing - exact,
+        1e3 * load_believing,
+        1e3 * load_exact
+    );
+    assert!(((believing - exact) - expect).abs() < 0.05 * expect, "{believing} − {exact}");
+    assert!(load_believing > 8.0 * load_exact);
+    // a sheave block's ratio is exact: the key is refused on a cylinder
+    let text = std::fs::read_to_string(common::root().join("studies/compare_table6.toml")).unwrap();
+    refused(
+        "radius_on_a_cylinder",
+        &text.edit_once(
+            "[design.controller]",
+            "[design.controller_model]\ndrum_radius_factor = 1.02\n[design.controller]",
+        ),
+        &["design[0](cylinder).controller_model.drum_radius_factor", "no drum"],
+    );
+}

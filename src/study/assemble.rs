@@ -119,6 +119,7 @@ fn assemble<A: Actuator>(
         passive: None,
         sampled: None,
         operation: None,
+        ratio_belief: 1.0,
     }
 }
 
@@ -251,6 +252,7 @@ pub fn system_as_built(
             let view = controller_view(&dm, &opm, &mm, opm.drum.map_or(0.0, |s| s.inertia_kg_m2));
             let drum_inertia = op.drum.map_or(0.0, |s| s.inertia_kg_m2);
             let mut sys = assemble(SystemKind::Rotational, motor_on(d, &op), d, &op, tip, drum_inertia, view);
+            sys.ratio_belief = nominal.0.controller_model.drum_radius_factor;
             sys.sampled = sampled;
             sys.operation = operation;
             sys.power.source = super::build_power::supply(d, 0.0)?;

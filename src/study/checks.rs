@@ -485,6 +485,12 @@ pub fn check_controller_model(
     if !motor && m.displacement_l_per_rad.is_some() {
         errs.push(KeyError::value(k("displacement_l_per_rad"), "the design has no motor"));
     }
+    if !motor && m.drum_radius_factor != 1.0 {
+        errs.push(KeyError::value(
+            k("drum_radius_factor"),
+            "the design has no drum for the controller to model (a sheave block's ratio is exact)",
+        ));
+    }
     if let (Some(b), Some(r)) = (m.bore_mm, m.rod_mm)
         && r >= b
     {

@@ -120,6 +120,11 @@ params! {
         leakage_factor: f64 ["-"] = 1.0, check Range(0.0, 100.0);
         /// Multiplier on the actuator inertia of the dynamic inverse and of (5.9).
         inertia_factor: f64 ["-"] = 1.0, check Range(0.1, 10.0);
+        /// The drum radius the controller's layer model gives over the true one: the real
+        /// layers pack tighter or looser than (2.9)'s 0.8·d_c pitch, and the rope flattens under
+        /// load (rotational designs; 1.01: it believes the drum 1 % larger, so it under-turns
+        /// by 1 %).
+        drum_radius_factor: f64 ["-"] = 1.0, check Range(0.8, 1.2);
     }
 }
 

@@ -100,6 +100,8 @@ pub struct HeaveSystem<A: Actuator> {
     /// Lowering or hoisting during the run; `None`: the case's fixed depth. `suspension` then
     /// holds the start's statics.
     pub operation: Option<Arc<Lowering>>,
+    /// The ratio the controller's drum model gives over the true one (1: exact).
+    pub ratio_belief: f64,
 }
 
 /// A passive unit and its initial state.
@@ -316,6 +318,8 @@ impl<A: Actuator> OdeSystem for HeaveSystem<A> {
             ),
         };
         let model_inertia = self.model_inertia_at(&g);
+        // the ratio as the controller's drum model has it (exact on a sheave block)
+        let ib = i * self.ratio_belief;
 
         // passive cylinder and accumulator (4.1, 4.21)
         let pr = match &self.passive {
@@ -327,11 +331,11 @@ impl<A: Actuator> OdeSystem for HeaveSystem<A> {
         let dw = if self.sampled.is_some() {
             0.0
         } else {
-            self.controller.tension_rate(s.tension.w, cable.tension_n - static_tension, i, model_inertia)
+            self.controller.tension_rate(s.tension.w, cable.tension_n - static_tension, ib, model_inertia)
         };
         let meas = Measurements {
-            tip_error_m: tip.z_m + hauled,
-            tip_error_rate_m_s: tip.v_m_s + i * a.q_dot,
+            tip_error_m: tip.z_m + hauled * self.ratio_belief,
+            tip_error_rate_m_s: tip.v_m_s + ib * a.q_dot,
             tip_velocity_m_s: tip.v_m_s,
             tension_velocity: s.tension.w,
             tip_acceleration_m_s2: tip.a_m_s2,
@@ -342,7 +346,7 @@ impl<A: Actuator> OdeSystem for HeaveSystem<A> {
         let valve_v = if self.sampled.is_some() {
             s.held.valve_v
         } else {
-            self.controller.command(&meas, i, &self.inverse).valve_v
+            self.controller.command(&meas, ib, &self.inverse).valve_v
         };
 
         // valve (3.2), chambers (3.10–3.11, 3.25) and actuator (3.12, 3.26): the actuator carries
@@ -395,7 +399,7 @@ impl<A: Actuator> OdeSystem for HeaveSystem<A> {
             *p = HeaveProbe {
                 heave_m: tip.heave_m,
                 tip_z_m: tip.z_m,
-                tip_error_m: meas.tip_error_m,
+                tip_error_m: tip.z_m + hauled,
                 load_error_m: match &op {
                     None => s.suspension.z_m,
                     Some((lw, (c, _, _))) => lw.load_error_m(c, s.suspension.z_m),

@@ -107,7 +107,7 @@ impl<A: Actuator> HeaveSystem<A> {
         let s = HeaveState::read(y);
         let c = self.operation.as_ref().map(|op| op.instant(t));
         let g = self.geometry(c.as_ref());
-        let i = g.ratio;
+        let i = g.ratio * self.ratio_belief;
         let tip = self.tip.at(t);
         // the MRU's newest reading to arrive; before the first, the unit's start-up value
         let (z, v, a) = match &mut st.mru {
@@ -122,7 +122,9 @@ impl<A: Actuator> HeaveSystem<A> {
         // the cable hauled in as the controller counts it: the encoder's angle through the ratio
         // (during an operation the outer layer's, which it knows from the paid-out length)
         let (hauled, static_tension) = match (&self.operation, &c) {
-            (Some(op), Some(c)) => (s.operation.hauled_m + i * (q - s.actuator.q), op.quasi_static(c).tension_n),
+            (Some(op), Some(c)) => {
+                (s.operation.hauled_m * self.ratio_belief + i * (q - s.actuator.q), op.quasi_static(c).tension_n)
+            }
             _ => (i * (q - self.q0), self.suspension.static_tension_n),
         };
         let readings = Readings {
