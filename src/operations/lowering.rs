@@ -123,6 +123,8 @@ pub struct Lowering {
     pub slack_limit: f64,
     /// The load hanging still at the start length.
     pub start: QuasiStatic,
+    /// Paid-out length at the start, m.
+    pub start_length_m: f64,
 }
 
 impl Lowering {
@@ -138,7 +140,9 @@ impl Lowering {
             drum: None,
             slack_limit: 0.1,
             start: QuasiStatic::default(),
+            start_length_m: 0.0,
         };
+        l.start_length_m = l.profile.at(0.0).length_m;
         l.start = l.quasi_static(&l.instant(0.0));
         l
     }
@@ -258,8 +262,7 @@ impl Lowering {
         z_m: f64,
         v_m_s: f64,
     ) -> LoadForces {
-        let l0 = self.profile.at(0.0).length_m;
-        let stretch = self.start.stretch_m + tip_z_m + hauled_m - z_m - (c.payout.length_m - l0);
+        let stretch = self.start.stretch_m + tip_z_m + hauled_m - z_m - (c.payout.length_m - self.start_length_m);
         let rate = tip_v_m_s + hauled_m_s - v_m_s - c.payout.speed_m_s;
         // (2.4); a cable cannot push, so the damping cannot take the tension below zero
         let tension =

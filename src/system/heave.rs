@@ -295,7 +295,7 @@ impl<A: Actuator> OdeSystem for HeaveSystem<A> {
         let dq = a.q - self.q0;
 
         // cable and load (2.1–2.8), at a fixed depth or on a changing length
-        let op = self.operation.as_deref().map(|op| (op, self.operation_at(op, t, y)));
+        let op = self.operation.as_deref().map(|op| (op, self.operation_at(op, t, &tip, y)));
         let g = self.geometry(op.as_ref().map(|o| &o.1.0));
         let i = g.ratio;
         let quasi = op.as_ref().map(|(lw, (c, _, _))| lw.quasi_static(c));

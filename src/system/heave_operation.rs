@@ -189,11 +189,16 @@ impl<A: Actuator> HeaveSystem<A> {
 
     /// The operation's instant, the geometry and the cable and load forces at (t, y).
     #[inline]
-    pub(super) fn operation_at(&self, op: &Lowering, t: f64, y: &[f64; N]) -> (Instant, Geometry, LoadForces) {
+    pub(super) fn operation_at(
+        &self,
+        op: &Lowering,
+        t: f64,
+        tip: &TipVertical,
+        y: &[f64; N],
+    ) -> (Instant, Geometry, LoadForces) {
         let s = HeaveState::read(y);
         let c = op.instant(t);
         let g = self.geometry(Some(&c));
-        let tip = self.tip.at(t);
         let f = op.forces(
             &c,
             t,
@@ -260,8 +265,8 @@ impl<A: Actuator> HeaveSystem<A> {
     /// Stored energies at (t, y) during an operation.
     pub(super) fn stored_in_operation(&self, op: &Lowering, t: f64, y: &[f64; N]) -> Stored {
         let s = HeaveState::read(y);
-        let (c, g, f) = self.operation_at(op, t, y);
         let tip = self.tip.at(t);
+        let (c, g, f) = self.operation_at(op, t, &tip, y);
         let (a, l) = (&s.actuator, &s.suspension);
         let elastic = if f.stretch_m > 0.0 { 0.5 * c.stiffness_n_per_m * f.stretch_m * f.stretch_m } else { 0.0 };
         Stored {
