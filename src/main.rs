@@ -271,6 +271,11 @@ fn real_main() -> heavecomp::Result<()> {
                 let [study] = studies.as_slice() else {
                     return Err(Error::Invalid("--shard takes one study".into()));
                 };
+                if resume {
+                    return Err(Error::Invalid(
+                        "--resume goes on with an interrupted optimisation; a shard has none: run the shard again (its part is written whole or not at all)".into(),
+                    ));
+                }
                 let s = load(study)?;
                 within_limits(&s, allow_large)?;
                 let out = out.unwrap_or_else(|| default_out(&s.stem));

@@ -88,6 +88,21 @@ fn three_shards_in_separate_processes_merge_into_the_unsharded_files() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("the `simulate` task cannot be sharded"));
     let o = bin().arg("run").arg(small_path()).arg("--shard").arg("4/3").output().unwrap();
     assert_eq!(o.status.code(), Some(2));
+    // a shard has no checkpoint to resume from
+    let out = dir.path().join("resumed");
+    let o = bin()
+        .arg("run")
+        .arg(small_path())
+        .arg("--shard")
+        .arg("1/3")
+        .arg("--resume")
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("a shard has none"));
+    assert!(!out.exists());
 }
 
 #[test]
