@@ -206,6 +206,67 @@ pub fn run_figures(out: &Path, f: &Finished, tip: Option<&TipTable>) -> Result<V
             ],
         )?;
     }
+    if has(f, "submerged_fraction") {
+        // the splash zone close up: from 10 s before the first wetting to 20 s after the last
+        // partial submergence (lowering, hoisting or a load the waves reach)
+        let col = |c: &str| -> Result<Vec<f64>, String> {
+            r.read_column(c, 0).ok_or_else(|| format!("the run has no column {c}"))?.map_err(read)
+        };
+        let (t, frac) = (col("time_s")?, col("submerged_fraction")?);
+        let partly: Vec<usize> = (0..t.len()).filter(|&i| frac[i] > 0.0 && frac[i] < 1.0).collect();
+        if let (Some(&a), Some(&b)) = (partly.first(), partly.last()) {
+            let (t0, t1) = (t[a] - 10.0, t[b] + 20.0);
+            let keep: Vec<usize> = (0..t.len()).filter(|&i| t[i] >= t0 && t[i] <= t1).collect();
+            let window = |label: &str, c: &str, scale: f64| -> Result<Series, String> {
+                let y = col(c)?;
+                Ok(Series::line(
+                    label,
+                    keep.iter().map(|&i| t[i]).collect(),
+                    keep.iter().map(|&i| scale * y[i]).collect(),
+                ))
+            };
+            let slack = r.summary.heave().and_then(|h| h.operation.as_ref()).map_or(0.1, |o| o.slack_limit);
+            put(
+                "splash_zone",
+                format!(
+                    "The splash zone close up: the load's top against the surface at it, the tension against the slack limit ({slack} × the static submerged weight), the submerged fraction and the slamming force ({name})"
+                ),
+                vec![
+                    Panel::new(
+                        &format!("Load and water surface in the splash zone, {name}"),
+                        "time (s)",
+                        "height above mean water level (m)",
+                        vec![
+                            window("load top", "load_top_height_m", 1.0)?,
+                            window("surface at the load", "surface_at_load_m", 1.0)?,
+                        ],
+                    ),
+                    Panel::new(
+                        &format!("Cable tension in the splash zone, {name}"),
+                        "time (s)",
+                        "tension (kN)",
+                        vec![
+                            window("tension", "cable_tension_kn", 1.0)?,
+                            window("quasi-static", "quasi_static_tension_kn", 1.0)?,
+                            window("slack limit", "static_submerged_weight_kn", slack)?,
+                        ],
+                    ),
+                    Panel::new(
+                        &format!("Submerged fraction in the splash zone, {name}"),
+                        "time (s)",
+                        "fraction (-)",
+                        vec![window("submerged", "submerged_fraction", 1.0)?],
+                    ),
+                    Panel::new(
+                        &format!("Slamming force in the splash zone, {name}"),
+                        "time (s)",
+                        "force (kN)",
+                        vec![window("slamming", "slamming_kn", 1.0)?],
+                    ),
+                ],
+            )?;
+        }
+    }
     if has(f, "supply_pressure_bar") {
         let mut pressure = vec![series("supply", "supply_pressure_bar")?];
         let mut panels = Vec::new();

@@ -64,16 +64,13 @@ pub fn lowering_in_study(study: &Study, d: &Design, c: &Case) -> Option<Result<L
         let tip = crane(&study.crane).tip_in_base_m();
         let dt = co.spec.surface_table_step_s;
         let duration = study.simulation.duration_s;
-        // first with the whole run to find the peak wave number and largest crest, then the
-        // table over the time the commanded load is within their reach
+        // first without a window to find the peak wave number, then the table over the time the
+        // commanded load is above the depth the waves reach
         let probe =
             SurfaceTable::at_point(&sea.heave, tip.x, tip.y, co.spec.wave_direction_deg.to_radians(), (0.0, 0.0), dt);
         let reach = wave_depth_m(probe.peak_wave_number_per_m);
-        let crest = 4.0 * sea.heave.variance().sqrt() * 2.0;
-        let near = |t: f64| {
-            let q = lw.quasi_static(&lw.instant(t));
-            q.top_z_m > -reach && q.top_z_m - lw.body.height_m < crest
-        };
+        // above the waves' reach (in the air too, so that the rows show the sea the load meets)
+        let near = |t: f64| lw.quasi_static(&lw.instant(t)).top_z_m > -reach;
         let step = 1.0;
         let n = (duration / step).ceil() as usize;
         let times: Vec<f64> = (0..=n).map(|k| k as f64 * step).filter(|&t| near(t)).collect();
