@@ -315,7 +315,13 @@ impl Lowering {
     /// quasi-static load would be at this pay-out, m.
     #[inline]
     pub fn load_error_m(&self, c: &Instant, z_m: f64) -> f64 {
-        self.start.top_z_m + z_m - self.quasi_static(c).top_z_m
+        self.load_error_against(&self.quasi_static(c), z_m)
+    }
+
+    /// As [`Self::load_error_m`] with the instant's quasi-static load `q` already known.
+    #[inline]
+    pub fn load_error_against(&self, q: &QuasiStatic, z_m: f64) -> f64 {
+        self.start.top_z_m + z_m - q.top_z_m
     }
 }
 

@@ -24,6 +24,51 @@ fn has(f: &Finished, c: &str) -> bool {
     f.result.columns.contains(&c)
 }
 
+/// The panels of an operation's figure, `place` naming the stretch of the run they show: the
+/// load against the surface, the tension against the slack limit (`slack` × the static
+/// submerged weight), the submerged fraction and the slamming force; `series(label, column,
+/// scale)` gives a column over that stretch.
+fn operation_panels(
+    place: &str,
+    name: &str,
+    slack: f64,
+    series: &dyn Fn(&str, &str, f64) -> Result<Series, String>,
+) -> Result<Vec<Panel>, String> {
+    Ok(vec![
+        Panel::new(
+            &format!("Load and water surface{place}, {name}"),
+            "time (s)",
+            "height above mean water level (m)",
+            vec![
+                series("load top", "load_top_height_m", 1.0)?,
+                series("surface at the load", "surface_at_load_m", 1.0)?,
+            ],
+        ),
+        Panel::new(
+            &format!("Cable tension{place}, {name}"),
+            "time (s)",
+            "tension (kN)",
+            vec![
+                series("tension", "cable_tension_kn", 1.0)?,
+                series("quasi-static", "quasi_static_tension_kn", 1.0)?,
+                series("slack limit", "static_submerged_weight_kn", slack)?,
+            ],
+        ),
+        Panel::new(
+            &format!("Submerged fraction{place}, {name}"),
+            "time (s)",
+            "fraction (-)",
+            vec![series("submerged", "submerged_fraction", 1.0)?],
+        ),
+        Panel::new(
+            &format!("Slamming force{place}, {name}"),
+            "time (s)",
+            "force (kN)",
+            vec![series("slamming", "slamming_kn", 1.0)?],
+        ),
+    ])
+}
+
 /// The figures of one run, written next to its CSV.
 pub fn run_figures(out: &Path, f: &Finished, tip: Option<&TipTable>) -> Result<Vec<Figure>, String> {
     let dir = f.folder();
@@ -167,46 +212,19 @@ pub fn run_figures(out: &Path, f: &Finished, tip: Option<&TipTable>) -> Result<V
     }
     if has(f, "paid_out_m") {
         let slack = r.summary.heave().and_then(|h| h.operation.as_ref()).map_or(0.1, |o| o.slack_limit);
-        let kw = index("static_submerged_weight_kn")?;
-        let (x, y) = r.rows.envelope(BUCKETS, |row| (row[kt], slack * row[kw])).map_err(read)?;
+        // column `c` times `scale` over the whole run
+        let whole = |label: &str, c: &str, scale: f64| -> Result<Series, String> {
+            let k = index(c)?;
+            let (x, y) = r.rows.envelope(BUCKETS, |row| (row[kt], scale * row[k])).map_err(read)?;
+            Ok(Series::line(label, x, y))
+        };
         put(
             "operation",
             format!(
                 "Lowering or hoisting: the load's height against the surface at it, the cable tension against the slack limit ({slack} × the static submerged weight, DNV-RP-H103 §4.7.2), the submerged fraction and the slamming force ({name})"
             ),
-            vec![
-                Panel::new(
-                    &format!("Load and water surface, {name}"),
-                    "time (s)",
-                    "height above mean water level (m)",
-                    vec![series("load top", "load_top_height_m")?, series("surface at the load", "surface_at_load_m")?],
-                ),
-                Panel::new(
-                    &format!("Cable tension, {name}"),
-                    "time (s)",
-                    "tension (kN)",
-                    vec![
-                        series("tension", "cable_tension_kn")?,
-                        series("quasi-static", "quasi_static_tension_kn")?,
-                        Series::line("slack limit", x, y),
-                    ],
-                ),
-                Panel::new(
-                    &format!("Submerged fraction, {name}"),
-                    "time (s)",
-                    "fraction (-)",
-                    vec![series("submerged", "submerged_fraction")?],
-                ),
-                Panel::new(
-                    &format!("Slamming force, {name}"),
-                    "time (s)",
-                    "force (kN)",
-                    vec![series("slamming", "slamming_kn")?],
-                ),
-            ],
+            operation_panels("", &name, slack, &whole)?,
         )?;
-    }
-    if has(f, "submerged_fraction") {
         // the splash zone close up: from 10 s before the first wetting to 20 s after the last
         // partial submergence (lowering, hoisting or a load the waves reach)
         let col = |c: &str| -> Result<Vec<f64>, String> {
@@ -225,45 +243,12 @@ pub fn run_figures(out: &Path, f: &Finished, tip: Option<&TipTable>) -> Result<V
                     keep.iter().map(|&i| scale * y[i]).collect(),
                 ))
             };
-            let slack = r.summary.heave().and_then(|h| h.operation.as_ref()).map_or(0.1, |o| o.slack_limit);
             put(
                 "splash_zone",
                 format!(
                     "The splash zone close up: the load's top against the surface at it, the tension against the slack limit ({slack} × the static submerged weight), the submerged fraction and the slamming force ({name})"
                 ),
-                vec![
-                    Panel::new(
-                        &format!("Load and water surface in the splash zone, {name}"),
-                        "time (s)",
-                        "height above mean water level (m)",
-                        vec![
-                            window("load top", "load_top_height_m", 1.0)?,
-                            window("surface at the load", "surface_at_load_m", 1.0)?,
-                        ],
-                    ),
-                    Panel::new(
-                        &format!("Cable tension in the splash zone, {name}"),
-                        "time (s)",
-                        "tension (kN)",
-                        vec![
-                            window("tension", "cable_tension_kn", 1.0)?,
-                            window("quasi-static", "quasi_static_tension_kn", 1.0)?,
-                            window("slack limit", "static_submerged_weight_kn", slack)?,
-                        ],
-                    ),
-                    Panel::new(
-                        &format!("Submerged fraction in the splash zone, {name}"),
-                        "time (s)",
-                        "fraction (-)",
-                        vec![window("submerged", "submerged_fraction", 1.0)?],
-                    ),
-                    Panel::new(
-                        &format!("Slamming force in the splash zone, {name}"),
-                        "time (s)",
-                        "force (kN)",
-                        vec![window("slamming", "slamming_kn", 1.0)?],
-                    ),
-                ],
+                operation_panels(" in the splash zone", &name, slack, &window)?,
             )?;
         }
     }

@@ -18,14 +18,12 @@ pub fn section(runs: &[Finished]) -> String {
     for f in with {
         let Some(o) = f.result.summary.heave().and_then(|h| h.operation.as_ref()) else { continue };
         for p in &o.phases {
-            let name =
-                serde_json::to_value(p.phase).ok().and_then(|v| v.as_str().map(str::to_owned)).unwrap_or_default();
             let _ = writeln!(
                 s,
                 "| {} | {} | {} | {} | {} | {} / {} | {} / {} | {} | {} | {} / {} |",
                 f.design,
                 f.case.clone().unwrap_or_default(),
-                name,
+                p.phase.name(),
                 sig(p.entered_s, 4),
                 sig(p.duration_s, 4),
                 sig(p.tension_kn.min, 4),

@@ -19,14 +19,12 @@ pub struct SurfaceTable {
     /// Wave number of the largest component k = ω²/g (deep water), 1/m: the decay of the wave
     /// kinematics with depth, e^{kz}.
     pub peak_wave_number_per_m: f64,
-    /// Largest |ζ| on the grid, m.
-    pub largest_elevation_m: f64,
 }
 
 impl SurfaceTable {
     /// Still water everywhere.
     pub fn still() -> Self {
-        SurfaceTable { t0_s: 0.0, dt_s: 1.0, points: Vec::new(), peak_wave_number_per_m: 0.0, largest_elevation_m: 0.0 }
+        SurfaceTable { t0_s: 0.0, dt_s: 1.0, points: Vec::new(), peak_wave_number_per_m: 0.0 }
     }
 
     /// The elevation ζ(x, y, t) of the harmonics `heave` (the realisation at x = y = 0, the
@@ -60,18 +58,17 @@ impl SurfaceTable {
                 [z, v, a]
             })
             .collect();
+        SurfaceTable { t0_s: t0, dt_s, points, peak_wave_number_per_m: Self::peak_wave_number_per_m(heave) }
+    }
+
+    /// Wave number k = ω²/g of the largest component of `heave` (deep water), 1/m.
+    pub fn peak_wave_number_per_m(heave: &Harmonics) -> f64 {
         let peak = heave
             .amplitude
             .iter()
             .zip(&heave.omega_rad_s)
             .fold((0.0, 0.0), |best, (&a, &w)| if a > best.0 { (a, w) } else { best });
-        SurfaceTable {
-            t0_s: t0,
-            dt_s,
-            largest_elevation_m: points.iter().fold(0.0, |m: f64, p| m.max(p[0].abs())),
-            points,
-            peak_wave_number_per_m: peak.1 * peak.1 / GRAVITY_M_S2,
-        }
+        peak.1 * peak.1 / GRAVITY_M_S2
     }
 
     /// Elevation, its rate and acceleration at `t_s` (m, m/s, m/s²); still water outside the
@@ -97,11 +94,6 @@ impl SurfaceTable {
         } else {
             surface_rate_m_s * (self.peak_wave_number_per_m * z_m.min(0.0)).exp()
         }
-    }
-
-    /// Bytes the table holds.
-    pub fn bytes(&self) -> usize {
-        self.points.len() * std::mem::size_of::<[f64; 3]>()
     }
 }
 

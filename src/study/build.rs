@@ -193,24 +193,21 @@ pub fn case_statics(c: &Case) -> CaseStatics {
     };
     let cable_gravity = GRAVITY_M_S2 * (1.0 - water / cab.material_density_kg_m3);
     let half = 0.5 * span.mass_kg; // (2.7), n = 2
-    if let Some(Ok(lw)) = super::build_operation::lowering(c) {
-        // an operation starts with the load hanging still at its start length, perhaps in the
-        // air or in the splash zone: its buoyancy and added mass those of its submerged
-        // fraction, the cable's weight that of its wet and dry parts
-        let f = lw.start.submerged_fraction;
-        let start = lw.instant(0.0);
-        let load =
-            Load { displaced_volume_m3: load.displaced_volume_m3 * f, added_mass_kg: load.added_mass_kg * f, ..load };
-        let cable_gravity = start.top_weight_n / half;
-        return CaseStatics {
-            cable: cab,
-            span,
-            load,
-            half_cable_kg: half,
-            cable_gravity_m_s2: cable_gravity,
-            static_tension_n: load.submerged_weight_n() + half * cable_gravity,
-        };
-    }
+    // an operation starts with the load hanging still at its start length, perhaps in the air
+    // or in the splash zone: its buoyancy and added mass those of its submerged fraction, the
+    // cable's weight that of its wet and dry parts
+    let (load, cable_gravity) = match super::build_operation::lowering(c) {
+        Some(Ok(lw)) => {
+            let f = lw.start.submerged_fraction;
+            let scaled = Load {
+                displaced_volume_m3: load.displaced_volume_m3 * f,
+                added_mass_kg: load.added_mass_kg * f,
+                ..load
+            };
+            (scaled, lw.instant(0.0).top_weight_n / half)
+        }
+        _ => (load, cable_gravity),
+    };
     CaseStatics {
         cable: cab,
         span,

@@ -64,12 +64,9 @@ pub fn lowering_in_study(study: &Study, d: &Design, c: &Case) -> Option<Result<L
         let tip = crane(&study.crane).tip_in_base_m();
         let dt = co.spec.surface_table_step_s;
         let duration = study.simulation.duration_s;
-        // first without a window to find the peak wave number, then the table over the time the
-        // commanded load is above the depth the waves reach
-        let probe =
-            SurfaceTable::at_point(&sea.heave, tip.x, tip.y, co.spec.wave_direction_deg.to_radians(), (0.0, 0.0), dt);
-        let reach = wave_depth_m(probe.peak_wave_number_per_m);
-        // above the waves' reach (in the air too, so that the rows show the sea the load meets)
+        // the table over the time the commanded load is above the depth the waves reach (in the
+        // air too, so that the rows show the sea the load meets)
+        let reach = wave_depth_m(SurfaceTable::peak_wave_number_per_m(&sea.heave));
         let near = |t: f64| lw.quasi_static(&lw.instant(t)).top_z_m > -reach;
         let step = 1.0;
         let n = (duration / step).ceil() as usize;

@@ -201,9 +201,10 @@ impl<A: Actuator> HeaveSystem<A> {
     pub fn stored(&self, t: f64, y: &[f64; N]) -> Stored {
         let s = HeaveState::read(y);
         if let Some(op) = &self.operation {
-            let gas_bank = self.stored_hydraulic(&s);
-            return Stored { gas_j: gas_bank.0, bank_j: gas_bank.1, ..self.stored_in_operation(op, t, y) };
+            let (gas_j, bank_j) = self.stored_hydraulic(&s);
+            return Stored { gas_j, bank_j, ..self.stored_in_operation(op, t, y) };
         }
+        let (gas_j, bank_j) = self.stored_hydraulic(&s);
         let (a, l, sp) = (&s.actuator, &s.suspension, &self.suspension);
         let tip = self.tip.at(t);
         let i = self.ratio;
@@ -217,8 +218,8 @@ impl<A: Actuator> HeaveSystem<A> {
                 + 0.5 * sp.load_end_mass_kg * l.v_m_s.powi(2),
             elastic_j: sp.span.elastic_energy_j(stretch) + self.actuator.end_stop(a.q, 0.0).energy_j,
             potential_j: sp.top_mass_kg * sp.cable_gravity_m_s2 * z_top + sp.load_weight_n * l.z_m,
-            gas_j: self.stored_hydraulic(&s).0,
-            bank_j: self.stored_hydraulic(&s).1,
+            gas_j,
+            bank_j,
         }
     }
 
@@ -402,7 +403,7 @@ impl<A: Actuator> OdeSystem for HeaveSystem<A> {
                 tip_error_m: tip.z_m + hauled,
                 load_error_m: match &op {
                     None => s.suspension.z_m,
-                    Some((lw, (c, _, _))) => lw.load_error_m(c, s.suspension.z_m),
+                    Some((lw, _)) => lw.load_error_against(&quasi.unwrap_or(lw.start), s.suspension.z_m),
                 },
                 tension_n: cable.tension_n,
                 q1_m3_s: drive.flows.q_a,

@@ -74,6 +74,16 @@ pub enum Phase {
 pub const PHASES: [Phase; 4] = [Phase::InAir, Phase::SplashZone, Phase::SubmergedMoving, Phase::SubmergedStill];
 
 impl Phase {
+    /// The phase's name as the outputs write it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Phase::InAir => "in-air",
+            Phase::SplashZone => "splash-zone",
+            Phase::SubmergedMoving => "submerged-moving",
+            Phase::SubmergedStill => "submerged-still",
+        }
+    }
+
     /// The phase of a probe point.
     pub fn of(p: &OperationProbe) -> Phase {
         if p.submerged_fraction <= 0.0 {
@@ -180,7 +190,8 @@ impl<A: Actuator> HeaveSystem<A> {
     /// drum's wound cable as the real one does).
     #[inline]
     pub fn model_inertia_at(&self, g: &Geometry) -> f64 {
-        if self.operation.is_some() && g.inertia != self.actuator_inertia() {
+        // the same inertia gives the very bits (x·a/a need not be x)
+        if g.inertia != self.actuator_inertia() {
             self.model_inertia * g.inertia / self.actuator_inertia()
         } else {
             self.model_inertia
@@ -343,7 +354,7 @@ impl<A: Actuator> HeaveSystem<A> {
         for ph in phases.iter().filter(|p| p.slack) {
             warnings.push(format!(
                 "slack cable in the {} phase (DNV-RP-H103 §4.7.2): the least tension {:.1} kN is {:.2} of the static submerged weight, below the limit {} ({:.2} s below it)",
-                serde_json::to_value(ph.phase).ok().and_then(|v| v.as_str().map(str::to_owned)).unwrap_or_default(),
+                ph.phase.name(),
                 ph.tension_kn.min,
                 ph.min_tension_fraction,
                 op.slack_limit,
