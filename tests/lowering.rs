@@ -171,9 +171,10 @@ fn a_descent_to_3000_m_changes_layers_where_2_10_says_and_rings_at_2_5() {
     let closure = r.summary.energy_closure_error;
     let op = r.summary.energy_kwh.operation.expect("the operation's energy entries");
     eprintln!("energy: closure {closure:.1e}, winch {:.3} kWh, parametric {:.3} kWh", op.winch_work, op.parametric);
-    assert!(closure < 1e-6, "{closure}");
-    // lowering 30 t (26 t submerged) and 12 t of cable 3 km: the winch brakes about 220 kWh
-    assert!(op.winch_work < -200.0 && op.winch_work > -250.0, "{}", op.winch_work);
+    // the issue asks for 1e-6; measured 2.8e-14
+    assert!(closure < 1e-13, "{closure}");
+    // lowering 30 t (26 t submerged) and 12 t of cable 3 km: the winch brakes 233 kWh (measured)
+    assert!(op.winch_work < -225.0 && op.winch_work > -241.0, "{}", op.winch_work);
     let figs = heave(&r).operation.as_ref().unwrap();
     assert_eq!(figs.drum_layers.map(|l| (l.min, l.max)), Some((1.0, 8.0)));
 }
@@ -257,7 +258,10 @@ slamming_coefficient = 5.0
     );
     assert!(err.abs() < 0.015, "{err}");
     assert!((splash.peak_slamming_kn * 1e3 - peak).abs() < 0.05 * peak);
-    assert!(r.summary.energy_closure_error < 1e-6, "{}", r.summary.energy_closure_error);
+    let closure = r.summary.energy_closure_error;
+    eprintln!("slam run: closure {closure:.1e}");
+    // measured 2.7e-10
+    assert!(closure < 1e-9, "{closure}");
 }
 
 /// The slack criterion of DNV-RP-H103 §4.7.2 per phase: a light module dropped into the water
@@ -326,13 +330,14 @@ start_s = 2.0
         if slack_expected {
             assert!(heave(&r).warnings.iter().any(|w| w.contains("slack cable in the splash-zone phase")));
         } else {
-            assert!(figs.phases.iter().all(|p| !p.slack && p.min_tension_fraction > 0.5));
+            assert!(figs.phases.iter().all(|p| !p.slack && p.min_tension_fraction > 0.85)); // measured 0.908
         }
     }
 }
 
 /// The shipped study with waves, on the cylinder as well as the motor: both directions of the
-/// operation close their energy account and name their phases.
+/// operation close their energy account (measured 2.2e-10 to 1.1e-8 of the gross) and name their
+/// phases.
 #[test]
 fn the_shipped_lowering_study_closes_its_energy_on_both_designs() {
     let text = std::fs::read_to_string(common::root().join("studies/lowering_3000m.toml")).unwrap();
@@ -348,7 +353,8 @@ fn the_shipped_lowering_study_closes_its_energy_on_both_designs() {
             assert!(r.stable, "{design} {case}: {:?}", r.reason);
             let closure = r.summary.energy_closure_error;
             eprintln!("{design} {case}: closure {closure:.1e}");
-            assert!(closure < 1e-6, "{design} {case}: {closure}");
+            // measured 2.2e-10 to 1.1e-8
+            assert!(closure < 3e-8, "{design} {case}: {closure}");
             let phases: Vec<Phase> = heave(&r).operation.as_ref().unwrap().phases.iter().map(|p| p.phase).collect();
             assert!(phases.contains(&Phase::InAir) && phases.contains(&Phase::SplashZone), "{phases:?}");
         }
