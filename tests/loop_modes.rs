@@ -3,7 +3,7 @@
 
 mod common;
 use heavecomp::analysis::modes::{LoopModes, heave_modes, modes_of};
-use heavecomp::mechanics::GRAVITY_M_S2;
+use heavecomp::constants::GRAVITY_M_S2;
 use heavecomp::study::build::{self, AnySystem};
 use heavecomp::system::Plant;
 use heavecomp::system::heave::HeaveState;

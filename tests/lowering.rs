@@ -5,7 +5,8 @@
 
 mod common;
 use common::{Edit, heave, refused, run_design};
-use heavecomp::mechanics::{Cable, Drum, GRAVITY_M_S2};
+use heavecomp::constants::GRAVITY_M_S2;
+use heavecomp::mechanics::{Cable, Drum};
 use heavecomp::system::heave_operation::Phase;
 
 /// A calm-sea study of the table 6 motor on the report's drum (studies/compare_table6.toml)

@@ -17,7 +17,7 @@ fn the_water_density_sets_the_buoyancy_in_the_static_tension() {
     let (sea, fresh) = (tension(1025.0), tension(1000.0));
     // 30 t of steel at 7850 kg/m³ and half of 3000 m × 4 kg/m of steel cable
     let volume = 30e3 / 7850.0 + 0.5 * 3000.0 * 4.0 / 7850.0;
-    let expect = 25.0 * heavecomp::mechanics::GRAVITY_M_S2 * volume;
+    let expect = 25.0 * heavecomp::constants::GRAVITY_M_S2 * volume;
     eprintln!(
         "static tension {sea:.1} N in sea water, {fresh:.1} N in fresh water: +{:.2} N, expected +{expect:.2} N",
         fresh - sea

@@ -10,8 +10,9 @@
 
 pub mod tip_table;
 
-use crate::sea::MruSample;
-use nalgebra::{Matrix3, Matrix4, Vector3};
+use crate::vessel::kinematics::{TipState, point_state};
+use crate::vessel::motion::MruSample;
+use nalgebra::{Matrix4, Vector3};
 
 /// Crane geometry: the DH parameters of table 1 (lengths in m, angles in rad).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -54,35 +55,6 @@ pub fn dh(a: f64, d: f64, alpha: f64, q: f64) -> Matrix4<f64> {
     )
 }
 
-/// Tip position, velocity and acceleration in the earth frame (m, m/s, m/s²).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct TipState {
-    pub position_m: Vector3<f64>,
-    pub velocity_m_s: Vector3<f64>,
-    pub acceleration_m_s2: Vector3<f64>,
-}
-
-fn rx(phi: f64) -> (Matrix3<f64>, Matrix3<f64>, Matrix3<f64>) {
-    let (s, c) = phi.sin_cos();
-    let r = Matrix3::new(1.0, 0.0, 0.0, 0.0, c, -s, 0.0, s, c);
-    let d = Matrix3::new(0.0, 0.0, 0.0, 0.0, -s, -c, 0.0, c, -s);
-    let dd = Matrix3::new(0.0, 0.0, 0.0, 0.0, -c, s, 0.0, -s, -c);
-    (r, d, dd)
-}
-
-fn ry(theta: f64) -> (Matrix3<f64>, Matrix3<f64>, Matrix3<f64>) {
-    let (s, c) = theta.sin_cos();
-    let r = Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c);
-    let d = Matrix3::new(-s, 0.0, c, 0.0, 0.0, 0.0, -c, 0.0, -s);
-    let dd = Matrix3::new(-c, 0.0, -s, 0.0, 0.0, 0.0, s, 0.0, -c);
-    (r, d, dd)
-}
-
-/// Base rotation R₀ʰ(φ, θ) of (1.28): R = R_y(θ) R_x(φ).
-pub fn base_rotation(roll_rad: f64, pitch_rad: f64) -> Matrix3<f64> {
-    ry(pitch_rad).0 * rx(roll_rad).0
-}
-
 impl Crane {
     /// End-effector transform T₃⁰ = A₁⁰ A₂¹ A₃² (1.3) with table 1.
     pub fn forward(&self) -> Matrix4<f64> {
@@ -119,30 +91,11 @@ impl Crane {
     }
 }
 
-/// State in the earth frame of the point `p3` (m, crane-base frame) fixed to the moving base
-/// (1.29–1.30).
-pub fn point_state(m: &MruSample, p3: &Vector3<f64>) -> TipState {
-    let (rx0, rx1, rx2) = rx(m.roll_rad);
-    let (ry0, ry1, ry2) = ry(m.pitch_rad);
-    let (pd, rd) = (m.pitch_rate_rad_s, m.roll_rate_rad_s);
-    let r = ry0 * rx0;
-    let r_dot = ry1 * rx0 * pd + ry0 * rx1 * rd;
-    let r_ddot = ry2 * rx0 * pd * pd
-        + ry1 * rx0 * m.pitch_accel_rad_s2
-        + 2.0 * ry1 * rx1 * pd * rd
-        + ry0 * rx2 * rd * rd
-        + ry0 * rx1 * m.roll_accel_rad_s2;
-    let z = Vector3::z();
-    TipState {
-        position_m: z * m.heave_m + r * p3,                      // (1.29)
-        velocity_m_s: z * m.heave_rate_m_s + r_dot * p3,         // (1.30), ṗ₃⁰ = 0
-        acceleration_m_s2: z * m.heave_accel_m_s2 + r_ddot * p3, // d/dt (1.30)
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::vessel::kinematics::base_rotation;
+    use nalgebra::Matrix3;
 
     fn crane() -> Crane {
         Crane { d1_m: 3.0, a2_m: 15.0, a3_m: 12.0, q1_rad: 1.2, q2_rad: 0.8, q3_rad: -1.0 }
@@ -177,15 +130,6 @@ mod tests {
                 assert!((dp[k] - j[(k, i)]).abs() < 1e-4, "J[{k},{i}]");
             }
         }
-    }
-
-    #[test]
-    fn base_rotation_matches_eq_1_28() {
-        let (phi, th) = (0.1, -0.07);
-        let r = base_rotation(phi, th);
-        let (sp, cp, st, ct) = (phi.sin(), phi.cos(), th.sin(), th.cos());
-        let e = Matrix3::new(ct, st * sp, cp * st, 0.0, cp, -sp, -st, ct * sp, ct * cp);
-        assert!((r - e).norm() < 1e-15);
     }
 
     #[test]

@@ -8,9 +8,9 @@
 //! frequencies below 4 rad/s, the error is below 1e-9 m.
 
 use super::Crane;
-use crate::sea::VesselMotion;
-use crate::sea::mru_file::hermite;
-use crate::sensors::MruTruth;
+use crate::vessel::VesselMotion;
+use crate::numerics::interpolation::{hermite, quintic_hermite};
+use crate::vessel::kinematics::MruTruth;
 use nalgebra::Vector3;
 use std::sync::{Arc, Mutex};
 
@@ -219,7 +219,7 @@ impl TipTable {
     ) -> Self {
         let per_point = BYTES_PER_POINT + if mru_at_m.is_some() { MRU_BYTES_PER_POINT } else { 0 };
         let mru_harmonics =
-            mru_at_m.and_then(|r| motion.spectral().map(|sea| Arc::new(sea.vertical_harmonics_at([r.x, r.y, r.z]))));
+            mru_at_m.and_then(|r| motion.vertical_harmonics_at([r.x, r.y, r.z]).map(Arc::new));
         let mut t = if Self::points_for(duration_s, dt_s) * per_point <= FULL_TABLE_LIMIT_BYTES {
             let points = Self::points_for(duration_s, dt_s);
             let z0_m = crane.tip_state(&motion.samples_from(dt_s, 0, 1)[0]).position_m.z;
@@ -357,61 +357,11 @@ impl TipTable {
     }
 }
 
-/// Quintic Hermite value, first and second derivative on [t0, t1] through (x, ẋ, ẍ) at both ends.
-#[inline]
-pub fn quintic_hermite(t0: f64, t1: f64, p0: [f64; 3], p1: [f64; 3], t: f64) -> (f64, f64, f64) {
-    let h = t1 - t0;
-    let s = (t - t0) / h;
-    let (s2, s3) = (s * s, s * s * s);
-    let (s4, s5) = (s3 * s, s3 * s2);
-    let b = [
-        1.0 - 10.0 * s3 + 15.0 * s4 - 6.0 * s5,
-        s - 6.0 * s3 + 8.0 * s4 - 3.0 * s5,
-        0.5 * (s2 - 3.0 * s3 + 3.0 * s4 - s5),
-        10.0 * s3 - 15.0 * s4 + 6.0 * s5,
-        -4.0 * s3 + 7.0 * s4 - 3.0 * s5,
-        0.5 * (s3 - 2.0 * s4 + s5),
-    ];
-    let d = [
-        -30.0 * s2 + 60.0 * s3 - 30.0 * s4,
-        1.0 - 18.0 * s2 + 32.0 * s3 - 15.0 * s4,
-        0.5 * (2.0 * s - 9.0 * s2 + 12.0 * s3 - 5.0 * s4),
-        30.0 * s2 - 60.0 * s3 + 30.0 * s4,
-        -12.0 * s2 + 28.0 * s3 - 15.0 * s4,
-        0.5 * (3.0 * s2 - 8.0 * s3 + 5.0 * s4),
-    ];
-    let dd = [
-        -60.0 * s + 180.0 * s2 - 120.0 * s3,
-        -36.0 * s + 96.0 * s2 - 60.0 * s3,
-        0.5 * (2.0 - 18.0 * s + 36.0 * s2 - 20.0 * s3),
-        60.0 * s - 180.0 * s2 + 120.0 * s3,
-        -24.0 * s + 84.0 * s2 - 60.0 * s3,
-        0.5 * (6.0 * s - 24.0 * s2 + 20.0 * s3),
-    ];
-    let c = [p0[0], h * p0[1], h * h * p0[2], p1[0], h * p1[1], h * h * p1[2]];
-    let dot = |w: &[f64; 6]| w.iter().zip(&c).map(|(a, b)| a * b).sum::<f64>();
-    (dot(&b), dot(&d) / h, dot(&dd) / (h * h))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn quintic_hermite_reproduces_a_quintic() {
-        let f = |t: f64| {
-            [
-                1.0 - t + 2.0 * t.powi(3) - 0.5 * t.powi(5),
-                -1.0 + 6.0 * t * t - 2.5 * t.powi(4),
-                12.0 * t - 10.0 * t.powi(3),
-            ]
-        };
-        let (t0, t1, t) = (0.3, 1.1, 0.77);
-        let (x, v, a) = quintic_hermite(t0, t1, f(t0), f(t1), t);
-        let e = f(t);
-        assert!((x - e[0]).abs() < 1e-12 && (v - e[1]).abs() < 1e-11 && (a - e[2]).abs() < 1e-10);
-    }
-    use crate::sea::{Harmonics, SpectralSea, Spectrum};
+    use crate::sea::{Harmonics, Spectrum};
+    use crate::vessel::SpectralSea;
 
     /// A JONSWAP sea (Hs 3 m, Tp 7 s) with roll and pitch, its phases from `seed`, `seed + 1`
     /// and `seed + 2`.

@@ -39,7 +39,7 @@ crate::state_block! {
 impl PassiveState {
     /// Adds the losses between `from` and `self` to the energy account (the gas's stored
     /// energy is a function of the state, see [`PassiveUnit::stored_energy_j`]).
-    pub fn account(&self, from: &PassiveState, acc: &mut crate::system::EnergyAccount) {
+    pub fn account(&self, from: &PassiveState, acc: &mut crate::energy::EnergyAccount) {
         acc.gas_heat_loss_j += self.heat_loss_j - from.heat_loss_j;
         acc.line_loss_j += self.line_loss_j - from.line_loss_j;
         acc.oil_compression_j += self.compression_j - from.compression_j;

@@ -78,7 +78,7 @@ pub fn motion<A: Actuator + ?Sized>(
 
 impl ActuatorState {
     /// Adds the losses between `from` and `self` to the energy account.
-    pub fn account(&self, from: &ActuatorState, acc: &mut crate::system::EnergyAccount) {
+    pub fn account(&self, from: &ActuatorState, acc: &mut crate::energy::EnergyAccount) {
         acc.leakage_j += self.leakage_j - from.leakage_j;
         acc.oil_compression_j += self.compression_j - from.compression_j;
         acc.friction_j += self.friction_j - from.friction_j;

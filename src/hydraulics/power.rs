@@ -100,7 +100,7 @@ impl PowerUnit {
 
     /// Adds the energy through the unit between `from` and `to` to the account (an ideal
     /// source's pump energy is what the valve draws; a power unit accounts its pumps itself).
-    pub fn account(&self, from: &PowerUnitState, to: &PowerUnitState, acc: &mut crate::system::EnergyAccount) {
+    pub fn account(&self, from: &PowerUnitState, to: &PowerUnitState, acc: &mut crate::energy::EnergyAccount) {
         if matches!(self.source, Supply::Ideal) {
             let pump = to.pump_hydraulic_j - from.pump_hydraulic_j;
             acc.pump_hydraulic_j += pump;

@@ -1,7 +1,6 @@
 //! Submerged load (section 2.2): gravity, buoyancy, added mass and quadratic drag (2.6–2.8).
 
-/// Standard gravity in m/s².
-pub const GRAVITY_M_S2: f64 = 9.80665;
+use crate::constants::GRAVITY_M_S2;
 
 /// Load properties.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -8,6 +8,6 @@ pub mod suspension;
 
 pub use cable::{Cable, CableSpan};
 pub use drum::{Drum, DrumState};
-pub use load::{GRAVITY_M_S2, Load};
+pub use load::Load;
 pub use splash::{SplashBody, SplashForces};
 pub use suspension::{CableForces, Suspension, SuspensionState};

@@ -9,7 +9,7 @@
 //! constant entry speed its impulse then equals m_a v_r, the momentum the fully developed added
 //! mass takes up (slamming as the rate of change of the fluid's momentum, DNV-RP-H103 §3.2).
 
-use super::GRAVITY_M_S2;
+use crate::constants::GRAVITY_M_S2;
 
 /// The load's splash-zone properties.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -124,7 +124,7 @@ impl Suspension {
 
 impl SuspensionState {
     /// Adds the energy through the cable between `from` and `self` to the account.
-    pub fn account(&self, from: &SuspensionState, acc: &mut crate::system::EnergyAccount) {
+    pub fn account(&self, from: &SuspensionState, acc: &mut crate::energy::EnergyAccount) {
         acc.vessel_work_j += self.vessel_work_j - from.vessel_work_j;
         acc.cable_damping_j += self.cable_damping_j - from.cable_damping_j;
         acc.load_drag_j += self.drag_j - from.drag_j;
@@ -135,7 +135,8 @@ impl SuspensionState {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::mechanics::{Cable, GRAVITY_M_S2};
+    use crate::constants::GRAVITY_M_S2;
+    use crate::mechanics::Cable;
 
     fn suspension(top_moves: bool) -> Suspension {
         let cable = Cable {

@@ -18,7 +18,8 @@
 //! changes a stored energy at a fixed state).
 
 use super::payout::{PayoutProfile, PayoutState};
-use crate::mechanics::{Cable, Drum, GRAVITY_M_S2, SplashBody, SplashForces};
+use crate::constants::GRAVITY_M_S2;
+use crate::mechanics::{Cable, Drum, SplashBody, SplashForces};
 use crate::sea::surface::SurfaceTable;
 
 /// The drum the cable is spooled on, when the compensating actuator turns it.

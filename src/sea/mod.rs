@@ -1,12 +1,9 @@
-//! Sea state and vessel motion (sections 1.4–1.5).
+//! The sea: wave spectra (section 1.5), seeded realisations of them (1.31) and the surface
+//! elevation along the wave's direction.
 
-pub mod motion;
-pub mod mru_file;
 pub mod realisation;
 pub mod spectrum;
 pub mod surface;
 
-pub use motion::{Calm, MruSample, VesselMotion};
-pub use mru_file::MruRecord;
-pub use realisation::{Harmonics, SpectralSea};
+pub use realisation::Harmonics;
 pub use spectrum::Spectrum;

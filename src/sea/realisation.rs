@@ -1,7 +1,6 @@
 //! Seeded sea-state realisation ζ(t) = Σ aᵢ cos(ωᵢ t + φᵢ), aᵢ = √(2 S(ωᵢ) Δωᵢ) (eq. 1.31 at
 //! x = y = 0).
 
-use super::motion::{MruSample, VesselMotion};
 use super::spectrum::Spectrum;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -92,46 +91,6 @@ impl Harmonics {
     /// Variance of the signal, Σ aᵢ²/2.
     pub fn variance(&self) -> f64 {
         self.amplitude.iter().map(|a| 0.5 * a * a).sum()
-    }
-}
-
-/// Vessel motion from independent realisations of heave, roll and pitch.
-#[derive(Debug, Clone)]
-pub struct SpectralSea {
-    pub heave: Harmonics,
-    pub roll: Harmonics,
-    pub pitch: Harmonics,
-}
-
-impl VesselMotion for SpectralSea {
-    fn samples_from(&self, dt: f64, k0: usize, n: usize) -> Vec<MruSample> {
-        let grid = |h: &Harmonics| h.eval_grid_from(dt, k0, n);
-        let (h, r, p) = (grid(&self.heave), grid(&self.roll), grid(&self.pitch));
-        (0..n).map(|k| MruSample::from_channels(h[k], r[k], p[k])).collect()
-    }
-
-    fn sample(&self, t: f64) -> MruSample {
-        MruSample::from_channels(self.heave.eval(t), self.roll.eval(t), self.pitch.eval(t))
-    }
-
-    fn spectral(&self) -> Option<&SpectralSea> {
-        Some(self)
-    }
-}
-
-impl SpectralSea {
-    /// Harmonics (amplitude m, ω rad/s, phase rad; cos(ωt + φ)) of the vertical motion of the
-    /// point `r` (m) of the vessel frame: heave plus the lever term of roll and pitch at small
-    /// angles, [R(φ, θ) r]_z − r_z ≈ φ·r_y − θ·r_x (1.28). Exact for a point on the roll and pitch
-    /// axes.
-    pub fn vertical_harmonics_at(&self, r: [f64; 3]) -> Vec<(f64, f64, f64)> {
-        let mut out = Vec::new();
-        for (h, scale) in [(&self.heave, 1.0), (&self.roll, r[1]), (&self.pitch, -r[0])] {
-            if scale != 0.0 {
-                out.extend((0..h.amplitude.len()).map(|i| (scale * h.amplitude[i], h.omega_rad_s[i], h.phase_rad[i])));
-            }
-        }
-        out
     }
 }
 

@@ -11,10 +11,9 @@ pub mod mru;
 
 pub use heave_filter::HeaveFilter;
 pub use load_cell::{Encoder, LoadCell, LoadCellSpec};
-pub use mru::{Mru, MruReading, MruSpec, MruTruth};
+pub use mru::{Mru, MruReading, MruSpec};
 
-/// Standard gravity, m/s² per g (accelerometer datasheets quote µg).
-pub const G_M_S2: f64 = 9.80665;
+use crate::constants::GRAVITY_M_S2;
 
 /// The sensors of a design, SI.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -145,8 +144,8 @@ impl SensorValues {
         let mru = (!mru_exact).then(|| MruSpec {
             sample_rate_hz: rate(self.mru_sample_rate_hz),
             latency_s: self.mru_latency_s,
-            accel_noise_density: self.mru_accel_noise_ug_per_sqrt_hz * 1e-6 * G_M_S2,
-            accel_bias_m_s2: self.mru_accel_bias_ug * 1e-6 * G_M_S2,
+            accel_noise_density: self.mru_accel_noise_ug_per_sqrt_hz * 1e-6 * GRAVITY_M_S2,
+            accel_bias_m_s2: self.mru_accel_bias_ug * 1e-6 * GRAVITY_M_S2,
             filter_order: self.mru_heave_filter_order as usize,
             filter_period_s: self.mru_heave_filter_period_s,
             angle_noise_rad: self.mru_angle_noise_deg.to_radians(),

@@ -11,7 +11,7 @@
 //! reading is released `latency_s` after its sample instant.
 
 use super::heave_filter::{HeaveEstimate, HeaveFilter};
-use crate::crane::base_rotation;
+use crate::vessel::kinematics::{MruTruth, base_rotation};
 use nalgebra::Vector3;
 use rand::Rng;
 use rand_distr::{Distribution, StandardNormal};
@@ -53,23 +53,6 @@ impl MruSpec {
     pub fn accel_noise_rms(&self) -> f64 {
         self.accel_noise_density * (0.5 * self.sample_rate_hz).sqrt()
     }
-}
-
-/// What the unit physically sees at one instant.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct MruTruth {
-    /// Vertical displacement, velocity and acceleration at the unit, earth frame (m, m/s, m/s²).
-    pub z_m: f64,
-    pub v_m_s: f64,
-    pub a_m_s2: f64,
-    /// Roll and pitch, rad.
-    pub roll_rad: f64,
-    pub pitch_rad: f64,
-    /// The crane tip's vertical displacement (from its initial height), velocity and
-    /// acceleration (m, m/s, m/s²): the monitoring point the unit reports.
-    pub tip_z_m: f64,
-    pub tip_v_m_s: f64,
-    pub tip_a_m_s2: f64,
 }
 
 /// The crane-tip motion the unit reports.

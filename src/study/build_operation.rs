@@ -60,13 +60,13 @@ pub fn lowering_in_study(study: &Study, d: &Design, c: &Case) -> Option<Result<L
         lw.drum = Some(WinchDrum { drum: drum(ds), capacity_m: ds.cable_capacity_m });
     }
     let motion = vessel_motion(study);
-    if let Some(sea) = motion.spectral() {
+    if let Some(elevation) = motion.wave_elevation() {
         let tip = crane(&study.crane).tip_in_base_m();
         let dt = co.spec.surface_table_step_s;
         let duration = study.simulation.duration_s;
         // the table over the time the commanded load is above the depth the waves reach (in the
         // air too, so that the rows show the sea the load meets)
-        let reach = wave_depth_m(SurfaceTable::peak_wave_number_per_m(&sea.heave));
+        let reach = wave_depth_m(SurfaceTable::peak_wave_number_per_m(elevation));
         let near = |t: f64| lw.quasi_static(&lw.instant(t)).top_z_m > -reach;
         let step = 1.0;
         let n = (duration / step).ceil() as usize;
@@ -74,7 +74,7 @@ pub fn lowering_in_study(study: &Study, d: &Design, c: &Case) -> Option<Result<L
         if let (Some(&a), Some(&b)) = (times.first(), times.last()) {
             let window = ((a - 5.0).max(0.0), (b + 5.0).min(duration + dt));
             lw.surface =
-                SurfaceTable::at_point(&sea.heave, tip.x, tip.y, co.spec.wave_direction_deg.to_radians(), window, dt);
+                SurfaceTable::at_point(elevation, tip.x, tip.y, co.spec.wave_direction_deg.to_radians(), window, dt);
         }
     }
     Some(Ok(lw))

@@ -81,7 +81,7 @@ pub fn check_cylinder(p: &str, c: &CylinderSpec, errs: &mut Vec<KeyError>) {
     }
 }
 
-pub fn check_sea(path: &Path, sea: &Sea, sim: &Simulation, errs: &mut Vec<KeyError>) -> Option<crate::sea::MruRecord> {
+pub fn check_sea(path: &Path, sea: &Sea, sim: &Simulation, errs: &mut Vec<KeyError>) -> Option<crate::vessel::MruRecord> {
     // keys the sea's kind does not read are mistakes, not silently ignored
     let given = [
         ("hs_m", sea.hs_m.is_some()),
@@ -134,7 +134,7 @@ pub fn check_sea(path: &Path, sea: &Sea, sim: &Simulation, errs: &mut Vec<KeyErr
             None => errs.push(KeyError::new("sea.file", "missing value: path of the MRU record")),
             Some(f) => {
                 let p = path.parent().unwrap_or(Path::new(".")).join(f);
-                match crate::sea::MruRecord::read(&p) {
+                match crate::vessel::MruRecord::read(&p) {
                     Err(e) => errs.push(KeyError::new("sea.file", e)),
                     Ok(r) => {
                         if r.end_time_s() < sim.duration_s {

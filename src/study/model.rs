@@ -105,7 +105,7 @@ pub struct Study {
     pub cases: Vec<Case>,
     pub rigs: Vec<RigDef>,
     /// The MRU record, read during checking when the sea is `mru-file`.
-    pub mru: Option<crate::sea::MruRecord>,
+    pub mru: Option<crate::vessel::MruRecord>,
 }
 
 impl Study {

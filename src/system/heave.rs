@@ -17,7 +17,7 @@
 //! its halves, the drum's ratio and inertia and the water's forces on the load change with the
 //! pay-out; the cable hauled in is then a state of its own.
 
-use super::energy::{EnergyAccount, OperationEnergy, Stored};
+use crate::energy::{EnergyAccount, OperationEnergy, Stored};
 pub use super::heave_figures::HeaveStats;
 use super::heave_operation::{OperationProbe, OperationState};
 use super::sampled::{LoopState, SampledLoop};

@@ -2,7 +2,7 @@
 //! changes at each instant (the drum's ratio and inertia, the cable, the masses), the stored
 //! energies with those, and the slack and snap figures of each phase.
 
-use super::energy::Stored;
+use crate::energy::Stored;
 use super::heave::{HeaveState, HeaveSystem, N};
 use super::summary::MinMax;
 use crate::crane::tip_table::TipVertical;

@@ -1,6 +1,5 @@
 //! Systems assembled from components, and the loop that runs them.
 
-pub mod energy;
 pub mod heave;
 mod heave_figures;
 pub mod heave_operation;
@@ -11,12 +10,12 @@ pub mod sampled;
 pub mod stats;
 pub mod summary;
 
-pub use energy::EnergyAccount;
 pub use heave::{HeaveSystem, SystemKind};
 pub use rows::Rows;
 pub use run::{Integrator, RunResult, RunSettings, run, run_from, run_observed};
 pub use summary::{HeaveFigures, PlantFigures, RigFigures, RunSummary};
 
+use crate::energy::EnergyAccount;
 use crate::solver::OdeSystem;
 
 /// Limits beyond which a run is declared unstable.

@@ -3,7 +3,7 @@
 //! under an open-loop spool command or a P/PD position or speed loop. Rigs check the hydraulic
 //! components against the transfer functions of chapter 3 and against other simulators.
 
-use super::energy::{EnergyAccount, Stored};
+use crate::energy::{EnergyAccount, Stored};
 use super::stats::MinMaxRms;
 use super::summary::{PlantFigures, RigFigures};
 use super::{Plant, StepCheck};

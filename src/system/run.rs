@@ -2,7 +2,8 @@
 
 use super::rows::Rows;
 use super::summary::{EnergyKwh, RunSummary};
-use super::{EnergyAccount, Plant, StepCheck};
+use super::{Plant, StepCheck};
+use crate::energy::EnergyAccount;
 use crate::solver::{Advance, DormandPrince, Rk4};
 
 /// How to run a plant.

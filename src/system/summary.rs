@@ -1,7 +1,7 @@
 //! What a run reports: typed figures, serialised as `summary.json` (the keys are the field
 //! names; units in the names).
 
-use super::energy::EnergyAccount;
+use crate::energy::EnergyAccount;
 use super::heave::SystemKind;
 use super::stats::Extremes;
 use serde::Serialize;
@@ -213,7 +213,7 @@ pub struct EnergyKwh {
     pub operation: Option<OperationKwh>,
 }
 
-/// Energy through a lowering or hoisting operation, kWh ([`super::energy::OperationEnergy`]).
+/// Energy through a lowering or hoisting operation, kWh ([`crate::energy::OperationEnergy`]).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct OperationKwh {
     /// Work of the winch on the cable (negative lowering: it brakes).

@@ -246,7 +246,7 @@ impl PumpedSupply {
 impl SupplyState {
     /// Adds the energy through the unit between `from` and `self` to the account; `motor_efficiency`
     /// turns shaft energy into electric energy.
-    pub fn account(&self, from: &SupplyState, motor_efficiency: f64, acc: &mut crate::system::EnergyAccount) {
+    pub fn account(&self, from: &SupplyState, motor_efficiency: f64, acc: &mut crate::energy::EnergyAccount) {
         let e = acc.power_unit.get_or_insert_with(Default::default);
         let shaft = self.shaft_j - from.shaft_j;
         let delivered = self.delivered_j - from.delivered_j;

@@ -7,6 +7,7 @@
 //! limiting), so positions are reproduced exactly at the samples.
 
 use super::motion::{MruSample, VesselMotion};
+use crate::numerics::interpolation::hermite;
 use std::path::Path;
 
 /// One channel on a time grid with values and slopes.
@@ -141,27 +142,6 @@ impl MruRecord {
     }
 }
 
-/// Cubic Hermite value, first and second derivative on [t0, t1].
-pub fn hermite(t0: f64, t1: f64, x0: f64, x1: f64, m0: f64, m1: f64, t: f64) -> (f64, f64, f64) {
-    let h = t1 - t0;
-    let s = (t - t0) / h;
-    let (s2, s3) = (s * s, s * s * s);
-    let h00 = 2.0 * s3 - 3.0 * s2 + 1.0;
-    let h10 = s3 - 2.0 * s2 + s;
-    let h01 = -2.0 * s3 + 3.0 * s2;
-    let h11 = s3 - s2;
-    let x = h00 * x0 + h10 * h * m0 + h01 * x1 + h11 * h * m1;
-    let d00 = 6.0 * s2 - 6.0 * s;
-    let d10 = 3.0 * s2 - 4.0 * s + 1.0;
-    let d11 = 3.0 * s2 - 2.0 * s;
-    let v = (d00 * x0 - d00 * x1) / h + d10 * m0 + d11 * m1;
-    let e00 = 12.0 * s - 6.0;
-    let e10 = 6.0 * s - 4.0;
-    let e11 = 6.0 * s - 2.0;
-    let a = (e00 * x0 - e00 * x1) / (h * h) + (e10 * m0 + e11 * m1) / h;
-    (x, v, a)
-}
-
 impl VesselMotion for MruRecord {
     fn sample(&self, t: f64) -> MruSample {
         MruSample::from_channels(self.interp(&self.heave, t), self.interp(&self.roll, t), self.interp(&self.pitch, t))
@@ -172,16 +152,6 @@ impl VesselMotion for MruRecord {
 mod tests {
     use super::*;
     use std::io::Write;
-
-    #[test]
-    fn hermite_reproduces_a_cubic() {
-        let f = |t: f64| 1.0 + 2.0 * t - t * t + 0.5 * t * t * t;
-        let df = |t: f64| 2.0 - 2.0 * t + 1.5 * t * t;
-        let (x, v, a) = hermite(0.5, 1.5, f(0.5), f(1.5), df(0.5), df(1.5), 1.1);
-        assert!((x - f(1.1)).abs() < 1e-12);
-        assert!((v - df(1.1)).abs() < 1e-12);
-        assert!((a - (-2.0 + 3.0 * 1.1)).abs() < 1e-12);
-    }
 
     #[test]
     fn reads_a_record_and_interpolates_a_sine() {

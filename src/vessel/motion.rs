@@ -1,6 +1,8 @@
 //! Vessel motion at the motion reference unit (MRU): heave, roll and pitch with their first and
 //! second time derivatives.
 
+use crate::sea::Harmonics;
+
 /// One MRU sample: heave z in m (up positive), roll φ and pitch θ in rad, and their rates.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct MruSample {
@@ -44,9 +46,16 @@ pub trait VesselMotion: Send + Sync {
         (k0..k0 + n).map(|k| self.sample(k as f64 * dt_s)).collect()
     }
 
-    /// The motion as sums of harmonics, when it is one (a spectral or regular sea): lets a
-    /// filter that has run on it forever start in its steady state.
-    fn spectral(&self) -> Option<&super::SpectralSea> {
+    /// The wave elevation ζ at the crane base as a sum of harmonics (1.31), when the motion
+    /// comes from one (a spectral or regular sea): the sea the load meets in the splash zone.
+    fn wave_elevation(&self) -> Option<&Harmonics> {
+        None
+    }
+
+    /// The vertical motion of the point `r` (m, crane-base frame) as harmonics (amplitude m,
+    /// ω rad/s, phase rad; cos(ωt + φ)), when the motion is a sum of harmonics: lets a filter
+    /// that has run on it forever start in its steady state.
+    fn vertical_harmonics_at(&self, _r_m: [f64; 3]) -> Option<Vec<(f64, f64, f64)>> {
         None
     }
 }

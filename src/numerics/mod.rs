@@ -1,0 +1,3 @@
+//! Numerical building blocks shared by the physics above: interpolation.
+
+pub mod interpolation;
