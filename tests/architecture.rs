@@ -3,8 +3,9 @@
 //! and the test fails, naming file, line and the two layers, on any import that runs up the order
 //! of [`heavecomp::LAYERS`], on any circle of files that spans folders, on any circle of top-level
 //! modules, and on a circle of files inside a folder that the folder's module doc does not
-//! explain in a `Circle:` line naming each of its files. A re-export (`pub use`) is a facade, not
-//! a dependency: a path through it leads to the file that defines the item.
+//! explain in a `Circle:` line naming each of its files. A re-export (`pub use`) in a folder's
+//! `mod.rs` (or `lib.rs`) is a facade, not a dependency: a path through it leads to the file that
+//! defines the item. Anywhere else a `pub use` is an import like any other.
 //!
 //! The checker is tested on small in-memory trees below, so that it is known to fail.
 
@@ -320,7 +321,10 @@ fn read_file(rel: &str, text: &str) -> FileInfo {
                 }
             }
             Tok::Ident(w) if w == "use" => {
-                let public = i >= 1
+                // a `pub use` is a facade (not an edge) only in a folder's mod.rs or lib.rs
+                let facade = rel == "lib.rs" || rel.ends_with("/mod.rs");
+                let public = facade
+                    && i >= 1
                     && (matches!(&toks[i - 1].0, Tok::Ident(p) if p == "pub")
                         || (i >= 4 && matches!(&toks[i - 4].0, Tok::Ident(p) if p == "pub")));
                 let here: Vec<String> =

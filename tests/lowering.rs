@@ -7,7 +7,7 @@ mod common;
 use common::{Edit, heave, refused, run_design};
 use heavecomp::constants::GRAVITY_M_S2;
 use heavecomp::mechanics::{Cable, Drum};
-use heavecomp::system::heave_operation::Phase;
+use heavecomp::system::operation::Phase;
 
 /// A calm-sea study of the table 6 motor on the report's drum (studies/compare_table6.toml)
 /// with the controller `control` (the lines of its `[design.controller]`); `cases` are the

@@ -5,6 +5,11 @@
 //! w ← e^{−T/τ} w − (1 − e^{−T/τ}) τ g i ΔF/J.
 
 use super::{Controller, InverseValve, Measurements};
+use crate::crane::tip_table::TipTable;
+use crate::sensors::{LoadCell, Mru, Sensors};
+use nalgebra::Vector3;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
 
 /// When and how the controller runs.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -87,6 +92,69 @@ impl Controller {
         } else {
             u
         }
+    }
+}
+
+/// A digital controller with its sensors.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SampledLoop {
+    pub timing: Timing,
+    pub sensors: Sensors,
+    /// Seed of the sensor noise (the same for every design of a study, so that designs meet the
+    /// same noise).
+    pub noise_seed: u64,
+    /// The crane tip in the crane-base frame (the MRU's lever), m.
+    pub tip_in_base_m: Vector3<f64>,
+}
+
+/// The discrete part's memory during a run.
+#[derive(Debug, Clone)]
+pub struct LoopState {
+    pub mru: Option<Mru>,
+    pub load_cell: Option<LoadCell>,
+    pub memory: Memory,
+    pub rng: ChaCha8Rng,
+    /// Index of the next instant of the controller, the MRU and the load cell.
+    pub next: [u64; 3],
+}
+
+impl SampledLoop {
+    /// Periods of the controller, the MRU and the load cell, s (∞: absent).
+    fn periods(&self) -> [f64; 3] {
+        let s = &self.sensors;
+        [
+            self.timing.cycle_s,
+            s.mru.map_or(f64::INFINITY, |m| m.sample_period_s()),
+            s.load_cell.map_or(f64::INFINITY, |l| 1.0 / l.sample_rate_hz),
+        ]
+    }
+
+    /// The memory at t = 0; the MRU settled on the sea of `tip` when it is spectral.
+    pub fn start(&self, tip: &TipTable) -> LoopState {
+        LoopState {
+            mru: self.sensors.mru.map(|m| {
+                let mut u = Mru::new(m, self.tip_in_base_m);
+                if let Some(h) = tip.mru_harmonics() {
+                    u.settle_on(h);
+                }
+                u
+            }),
+            load_cell: self.sensors.load_cell.map(LoadCell::new),
+            memory: Memory::default(),
+            rng: ChaCha8Rng::seed_from_u64(self.noise_seed),
+            next: [0; 3],
+        }
+    }
+
+    /// Instant of task `k` (controller, MRU, load cell) not yet taken, s (∞: absent).
+    pub fn instant(&self, st: &LoopState, k: usize) -> f64 {
+        let p = self.periods()[k];
+        if p.is_finite() { st.next[k] as f64 * p } else { f64::INFINITY }
+    }
+
+    /// The next instant not yet taken, s.
+    pub fn next_instant(&self, st: &LoopState) -> f64 {
+        (0..3).map(|k| self.instant(st, k)).fold(f64::INFINITY, f64::min)
     }
 }
 

@@ -6,7 +6,7 @@
 //! ∫ ω^{n−1} e^{αω²} dω): u = u⁰(T) + RT Σ mᵢ Bᵢ τ^mᵢ Iᵢ and c_v = c_v⁰(T) − R Σ mᵢ(mᵢ − 1) Bᵢ τ^mᵢ Iᵢ,
 //! with the ideal part from the NIST Shomate equation ([`super::cp0_n2`]).
 
-use super::{GasModel, R_N2, cp0_n2, u0_n2};
+use super::model::{GasModel, R_N2, cp0_n2, u0_n2};
 
 /// Exponents (n, m) of ω and τ in Yᵢ and whether Yᵢ carries e^{αω²} (table 4).
 const TERMS: [(i32, i32, bool); 19] = [

@@ -1,6 +1,6 @@
 //! Ideal gas pv = RT (4.2–4.4) with a constant heat capacity c_v = R/(κ − 1).
 
-use super::{GasModel, R_N2};
+use super::model::{GasModel, R_N2};
 
 /// Ideal gas.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -4,7 +4,7 @@
 //! hA is fixed from the time constant at the precharge state, so the real-gas c_v enters the
 //! rate as it changes. τ → ∞ is the adiabatic (isentropic) limit, τ → 0 the isothermal one.
 
-use super::GasModel;
+use super::model::GasModel;
 
 /// A fixed mass of gas exchanging heat with ambient.
 #[derive(Clone, Copy)]

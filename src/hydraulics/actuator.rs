@@ -51,21 +51,22 @@ pub struct ActuatorMotion {
     pub end_stop: EndStop,
 }
 
-/// Rates of the actuator block: the chamber balances of `drive` (3.10–3.11, 3.25) and Newton's
-/// law (3.12, 3.26): J q̈ = F_oil + push − F_fric + F_stop − pull.
+/// Rates of the actuator block: the chamber balances `ch` (3.10–3.11, 3.25) and Newton's law
+/// (3.12, 3.26) with the oil's force `oil_force` (N or N·m): J q̈ = F_oil + push − F_fric +
+/// F_stop − pull.
 #[inline]
 pub fn motion<A: Actuator + ?Sized>(
     a: &A,
     s: &ActuatorState,
-    drive: &super::power::Drive,
+    ch: &ChamberRates,
+    oil_force: f64,
     loads: ActuatorLoads,
 ) -> ActuatorMotion {
     let fric = a.friction(s.q_dot) + loads.extra_friction;
     let stop = a.end_stop(s.q, s.q_dot);
-    let ch = drive.chambers;
     let rates = ActuatorState {
         q: s.q_dot,
-        q_dot: (drive.force + loads.push - fric + stop.force - loads.pull) / loads.inertia, // (3.12), (3.26)
+        q_dot: (oil_force + loads.push - fric + stop.force - loads.pull) / loads.inertia, // (3.12), (3.26)
         p1_pa: ch.dp1_pa_s,
         p2_pa: ch.dp2_pa_s,
         leakage_j: ch.leakage_power_w,

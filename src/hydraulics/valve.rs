@@ -86,6 +86,12 @@ impl Valve {
     }
 }
 
+/// Flow area per metering edge (m²) that passes `q_m3_s` at a drop of `dp_pa` over the edge:
+/// Q = C_d A_v √(2Δp/ρ) (3.7) solved for A_v (3.8).
+pub fn flow_area_for_m2(q_m3_s: f64, dp_pa: f64, discharge_coefficient: f64, rho_kg_m3: f64) -> f64 {
+    q_m3_s / (discharge_coefficient * (2.0 * dp_pa / rho_kg_m3).sqrt())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -4,6 +4,8 @@
 //! inlined).
 
 pub mod figures;
+mod legend;
+mod numbers;
 pub mod operability;
 pub mod operation;
 pub mod plot;
@@ -20,6 +22,7 @@ use crate::study::{Study, params};
 
 use base64::Engine as _;
 use figures::Figure;
+use numbers::{num, sig};
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -37,23 +40,6 @@ pub struct Parts<'a> {
     /// The `operability` task's section.
     pub operability: Option<String>,
     pub figures: Vec<Figure>,
-}
-
-fn num(v: f64) -> String {
-    if !v.is_finite() {
-        return "–".into();
-    }
-    let a = v.abs();
-    if a != 0.0 && !(1e-3..1e6).contains(&a) { format!("{v:.3e}") } else { format!("{}", (v * 1e4).round() / 1e4) }
-}
-
-pub(crate) fn sig(v: f64, digits: usize) -> String {
-    if !v.is_finite() || v == 0.0 {
-        return num(v);
-    }
-    let e = v.abs().log10().floor() as i32;
-    let d = (digits as i32 - 1 - e).max(0) as usize;
-    format!("{v:.d$}")
 }
 
 /// The number at the dotted key path `path` of `v` (`load_error_m.rms`).

@@ -1,7 +1,7 @@
 //! The report's section on lowering and hoisting: for every run with an operation, the slack
 //! and snap figures of each phase it went through (DNV-RP-H103 §4.7.2).
 
-use super::sig;
+use super::numbers::sig;
 use crate::runs::Finished;
 use std::fmt::Write;
 

@@ -4,6 +4,7 @@
 
 use crate::output::write_atomic;
 use plotters::coord::Shift;
+use super::legend::draw_legend;
 use plotters::prelude::*;
 use plotters::style::FontStyle;
 use std::path::Path;
@@ -200,31 +201,6 @@ fn tick_format(lo: f64, hi: f64) -> impl Fn(&f64) -> String {
             s
         }
     }
-}
-
-/// Draws the legend of `entries` (name, colour, filled box or line) into its column.
-pub(super) fn draw_legend<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    entries: &[(String, RGBColor, bool)],
-) -> Result<(), String>
-where
-    DB::ErrorType: 'static,
-{
-    let e = |x: DrawingAreaErrorKind<DB::ErrorType>| format!("plot: {x}");
-    let style = ("sans-serif", 13).into_font().color(&BLACK);
-    for (i, (name, c, filled)) in entries.iter().enumerate() {
-        let y = 44 + 22 * i as i32;
-        if *filled {
-            area.draw(&Rectangle::new([(6, y - 6), (22, y + 6)], c.filled())).map_err(e)?;
-        } else {
-            area.draw(&PathElement::new(vec![(4, y), (24, y)], c.stroke_width(3))).map_err(e)?;
-        }
-        // long names are cut to the column
-        let shown: String =
-            if name.chars().count() > 24 { name.chars().take(23).chain(['…']).collect() } else { name.clone() };
-        area.draw(&Text::new(shown, (30, y - 8), style.clone())).map_err(e)?;
-    }
-    Ok(())
 }
 
 /// Grouped bars: one group of `groups.len()` bars of width `w` per category.

@@ -1,7 +1,7 @@
 //! A scatter-table heatmap: cells on H_s × period bins coloured by a utilisation (≤ 1 passes),
 //! failing cells marked, empty cells left white.
 
-use super::plot::draw_legend;
+use super::legend::draw_legend;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};

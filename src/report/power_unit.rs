@@ -1,7 +1,7 @@
 //! The report's power-unit section: for every run on a pumped supply, what the pumps did and
 //! what the ship pays for it.
 
-use super::sig;
+use super::numbers::sig;
 use crate::runs::Finished;
 use std::fmt::Write;
 

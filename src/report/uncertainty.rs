@@ -1,7 +1,7 @@
 //! The report's section on the as-built samples of `[uncertainty]`, and the ranking `compare`
 //! gives over them.
 
-use super::sig;
+use super::numbers::sig;
 use crate::runs::Finished;
 use crate::study::schema::Statistic;
 use std::fmt::Write;

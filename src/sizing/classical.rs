@@ -233,7 +233,7 @@ pub fn size(
     if dp_edge <= 0.0 {
         return Err("the load pressure leaves no pressure drop over the valve".into());
     }
-    let a_v = super::valve_area_m2(flow, dp_edge, spec.discharge_coefficient, rho); // (3.8)
+    let a_v = crate::hydraulics::valve::flow_area_for_m2(flow, dp_edge, spec.discharge_coefficient, rho); // (3.8)
     let b = a_v / (spec.spool_stroke_mm * 1e-3); // (3.9)
     let rated = flow * (spec.valve_rating_pressure_drop_bar * 1e5 / dp_edge).sqrt();
     let eta_p = design.supply.pump_efficiency;

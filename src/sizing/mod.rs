@@ -99,13 +99,8 @@ fn size_design(
     })
 }
 
-/// Flow area per edge (m²) that passes `q_m3_s` at a drop of `dp_pa` per edge (3.7–3.8).
-pub fn valve_area_m2(q_m3_s: f64, dp_pa: f64, discharge_coefficient: f64, rho_kg_m3: f64) -> f64 {
-    q_m3_s / (discharge_coefficient * (2.0 * dp_pa / rho_kg_m3).sqrt())
-}
-
 fn valve_area(q: f64, dp: f64, spec: &SizingSpec, rho: f64) -> f64 {
-    valve_area_m2(q, dp, spec.discharge_coefficient, rho)
+    crate::hydraulics::valve::flow_area_for_m2(q, dp, spec.discharge_coefficient, rho)
 }
 
 /// The convex problem of a design, from its classical requirements.

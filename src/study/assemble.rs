@@ -12,7 +12,7 @@ use crate::gas::GasModel;
 use crate::hydraulics::accumulator::PassiveUnit;
 use crate::hydraulics::{Actuator, Cylinder, Motor};
 use crate::system::heave::Passive;
-use crate::system::sampled::SampledLoop;
+use crate::control::sampled::SampledLoop;
 use crate::system::{HeaveSystem, SystemKind};
 use std::f64::consts::PI;
 use std::sync::Arc;

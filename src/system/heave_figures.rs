@@ -1,9 +1,9 @@
 //! What a heave-compensation run observes at every step, and the figures it reports from that.
 
-use super::heave::{HeaveProbe, HeaveState, HeaveSystem, N, SystemKind};
-use super::stats::{Extremes, MeanStd, MinMaxRms};
+use super::heave::{HeaveProbe, HeaveState, HeaveSystem, N};
+use super::stats::{Extremes, MeanStd, MinMax, MinMaxRms};
 use super::summary::{
-    BankFigures, Compensation, EndStopFigures, HeaveFigures, MinMax, PlantFigures, PowerUnitFigures, Travel,
+    BankFigures, Compensation, EndStopFigures, HeaveFigures, PlantFigures, PowerUnitFigures, SystemKind, Travel,
 };
 use crate::gas::GasModel;
 use crate::hydraulics::Actuator;
@@ -36,7 +36,7 @@ pub struct HeaveStats {
     gas_out_of_range_s: f64,
     gas_range_message: Option<String>,
     supply: SupplyStats,
-    pub(super) operation: super::heave_operation::OperationStats,
+    pub(super) operation: super::operation::OperationStats,
 }
 
 /// Step statistics of a power unit.
@@ -150,7 +150,7 @@ impl<A: Actuator> HeaveSystem<A> {
         if let Some(msg) = &st.gas_range_message {
             warnings.push(format!("gas model outside its range for {:.2} s: {msg}", st.gas_out_of_range_s));
         }
-        let operation = self.operation.as_ref().map(|op| self.operation_figures(op, &st.operation, &mut warnings));
+        let operation = self.operation.as_ref().map(|op| st.operation.figures(op, &mut warnings));
         let power_unit = self.pumped().map(|pu| self.power_unit_figures(pu, &st.supply, st.duration_s, &mut warnings));
         let (gas_pressure_bar, gas_temperature_k) = if self.passive.is_some() {
             let (gp, gt) = (st.gas_pressure.finish(), st.gas_temperature.finish());

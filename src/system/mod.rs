@@ -2,7 +2,8 @@
 
 pub mod heave;
 mod heave_figures;
-pub mod heave_operation;
+mod heave_plant;
+pub mod operation;
 pub mod rig;
 pub mod rows;
 pub mod run;
@@ -10,10 +11,10 @@ pub mod sampled;
 pub mod stats;
 pub mod summary;
 
-pub use heave::{HeaveSystem, SystemKind};
+pub use heave::HeaveSystem;
 pub use rows::Rows;
 pub use run::{Integrator, RunResult, RunSettings, run, run_from, run_observed};
-pub use summary::{HeaveFigures, PlantFigures, RigFigures, RunSummary};
+pub use summary::{HeaveFigures, PlantFigures, RigFigures, RunSummary, SystemKind};
 
 use crate::energy::EnergyAccount;
 use crate::solver::OdeSystem;

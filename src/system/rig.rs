@@ -193,7 +193,7 @@ impl<A: Actuator> OdeSystem for Rig<A> {
             pull: self.load_stiffness * (a.q - self.q0()) + self.load_force,
             inertia: self.actuator.inertia() + self.load_inertia,
         };
-        let motion = actuator::motion(&self.actuator, a, &drive, loads); // (3.12), (3.26)
+        let motion = actuator::motion(&self.actuator, a, &drive.chambers, drive.force, loads); // (3.12), (3.26)
         RigState { actuator: motion.rates, power: self.power.rates(&s.power, u, &drive) }.write(dy);
         if let Some(p) = probe {
             let f = drive.flows;

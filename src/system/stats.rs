@@ -2,6 +2,13 @@
 
 use serde::Serialize;
 
+/// A minimum and a maximum.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+pub struct MinMax {
+    pub min: f64,
+    pub max: f64,
+}
+
 /// Minimum, maximum and RMS of a signal sampled at every step.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MinMaxRms {

@@ -2,16 +2,16 @@
 //! names; units in the names).
 
 use crate::energy::EnergyAccount;
-use super::heave::SystemKind;
-use super::stats::Extremes;
+use super::stats::{Extremes, MinMax};
 use serde::Serialize;
 use std::collections::BTreeMap;
 
-/// A minimum and a maximum.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
-pub struct MinMax {
-    pub min: f64,
-    pub max: f64,
+/// Which physical system this is (names the outputs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum SystemKind {
+    Translational,
+    Rotational,
 }
 
 /// End-stop contacts of a cylinder.
@@ -71,7 +71,7 @@ pub struct HeaveFigures {
     pub power_unit: Option<PowerUnitFigures>,
     /// A lowering or hoisting operation's figures per phase (absent at a fixed depth).
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub operation: Option<super::heave_operation::OperationFigures>,
+    pub operation: Option<super::operation::OperationFigures>,
     pub warnings: Vec<String>,
 }
 

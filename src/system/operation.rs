@@ -1,12 +1,10 @@
-//! The heave system during a lowering or hoisting operation ([`Lowering`]): what the pay-out
-//! changes at each instant (the drum's ratio and inertia, the cable, the masses), the stored
-//! energies with those, and the slack and snap figures of each phase.
+//! What a lowering or hoisting operation ([`Lowering`]) adds to a heave system: its state block,
+//! its rates and signals at one instant, the phases it goes through, and the slack and snap
+//! figures of each phase (DNV-RP-H103 §4.7.2).
 
-use crate::energy::Stored;
-use super::heave::{HeaveState, HeaveSystem, N};
-use super::summary::MinMax;
+use super::stats::MinMax;
 use crate::crane::tip_table::TipVertical;
-use crate::hydraulics::Actuator;
+use crate::hydraulics::actuator::ActuatorState;
 use crate::mechanics::SuspensionState;
 use crate::operations::lowering::{Instant, LoadForces, Lowering, QuasiStatic};
 use serde::Serialize;
@@ -172,137 +170,19 @@ pub struct OperationFigures {
     pub phases: Vec<PhaseFigures>,
 }
 
-impl<A: Actuator> HeaveSystem<A> {
-    /// The actuator's ratio and inertia at the instant `c` of an operation (or the fixed ones).
-    #[inline]
-    pub fn geometry(&self, c: Option<&Instant>) -> Geometry {
-        match c.and_then(|c| c.drum) {
-            Some(d) => Geometry {
-                ratio: d.ratio_m,
-                inertia: self.actuator.inertia() + d.inertia_kg_m2,
-                inertia_rate: d.inertia_rate_kg_m2_s,
-            },
-            None => Geometry { ratio: self.ratio, inertia: self.actuator_inertia(), inertia_rate: 0.0 },
-        }
-    }
-
-    /// The inertia the controller assumes with the actuator's inertia `g` (it scales with the
-    /// drum's wound cable as the real one does).
-    #[inline]
-    pub fn model_inertia_at(&self, g: &Geometry) -> f64 {
-        // the same inertia gives the very bits (x·a/a need not be x)
-        if g.inertia != self.actuator_inertia() {
-            self.model_inertia * g.inertia / self.actuator_inertia()
-        } else {
-            self.model_inertia
-        }
-    }
-
-    /// The operation's instant, the geometry and the cable and load forces at (t, y).
-    #[inline]
-    pub(super) fn operation_at(
-        &self,
-        op: &Lowering,
-        t: f64,
-        tip: &TipVertical,
-        y: &[f64; N],
-    ) -> (Instant, Geometry, LoadForces) {
-        let s = HeaveState::read(y);
-        let c = op.instant(t);
-        let g = self.geometry(Some(&c));
-        let f = op.forces(
-            &c,
-            t,
-            tip.z_m,
-            tip.v_m_s,
-            s.operation.hauled_m,
-            g.ratio * s.actuator.q_dot,
-            s.suspension.z_m,
-            s.suspension.v_m_s,
-        );
-        (c, g, f)
-    }
-
-    /// The suspended load's and the operation's rates, and the probe, at the instant `c` with
-    /// the geometry `g`, the forces `f` and the quasi-static load `q`, in state `s` under the tip
-    /// `tip`.
-    #[inline]
-    pub(super) fn operation_rates(
-        op: &Lowering,
-        c: &Instant,
-        g: &Geometry,
-        f: &LoadForces,
-        q: &QuasiStatic,
-        s: &HeaveState,
-        tip: &TipVertical,
-    ) -> (SuspensionState, OperationState, OperationProbe) {
-        let (l, a) = (&s.suspension, &s.actuator);
-        let suspension = SuspensionState {
-            z_m: l.v_m_s,
-            v_m_s: f.acceleration_m_s2,
-            // (F_c − k_c δ) δ̇: b_c δ̇², or −k_c δ δ̇ while the damping would push
-            cable_damping_j: if f.stretch_m > 0.0 {
-                (f.tension_n - c.stiffness_n_per_m * f.stretch_m) * f.stretch_rate_m_s
-            } else {
-                0.0
-            },
-            drag_j: f.drag_power_w,
-            work_on_load_j: f.tension_n * l.v_m_s,
-            // the tip carries the tension and the upper half's weight and inertia
-            vessel_work_j: tip.v_m_s * (f.tension_n + c.top_weight_n + c.top_mass_kg * tip.a_m_s2),
-        };
-        let operation = OperationState {
-            hauled_m: g.ratio * a.q_dot,
-            winch_work_j: -f.tension_n * c.payout.speed_m_s,
-            water_work_j: f.water_power_w,
-            parametric_j: op.parametric_power_w(c, f, l.z_m, l.v_m_s, tip.z_m, tip.v_m_s)
-                + 0.5 * g.inertia_rate * a.q_dot * a.q_dot,
-        };
-        let probe = OperationProbe {
-            paid_out_m: c.payout.length_m,
-            payout_speed_m_s: c.payout.speed_m_s,
-            load_top_z_m: f.top_z_m,
-            surface_m: f.surface_m,
-            submerged_fraction: f.water.submerged_fraction,
-            slamming_n: f.water.slamming_n,
-            quasi_static_tension_n: q.tension_n,
-            static_weight_n: q.static_weight_n,
-            drum_layer: c.drum.map_or(0, |d| d.layer),
-            ratio: g.ratio,
-        };
-        (suspension, operation, probe)
-    }
-
-    /// Stored energies at (t, y) during an operation.
-    pub(super) fn stored_in_operation(&self, op: &Lowering, t: f64, y: &[f64; N]) -> Stored {
-        let s = HeaveState::read(y);
-        let tip = self.tip.at(t);
-        let (c, g, f) = self.operation_at(op, t, &tip, y);
-        let (a, l) = (&s.actuator, &s.suspension);
-        let elastic = if f.stretch_m > 0.0 { 0.5 * c.stiffness_n_per_m * f.stretch_m * f.stretch_m } else { 0.0 };
-        Stored {
-            kinetic_j: 0.5 * g.inertia * a.q_dot * a.q_dot
-                + 0.5 * c.top_mass_kg * tip.v_m_s * tip.v_m_s
-                + 0.5 * c.end_mass_kg * l.v_m_s * l.v_m_s,
-            elastic_j: elastic + self.actuator.end_stop(a.q, 0.0).energy_j,
-            potential_j: c.top_weight_n * tip.z_m + c.end_weight_n * l.z_m,
-            ..Default::default()
-        }
-    }
-
+impl OperationStats {
     /// Adds a probe point to the operation's statistics.
     #[inline]
-    pub(super) fn observe_operation(
-        &self,
+    pub fn observe(
+        &mut self,
         op: &Lowering,
-        st: &mut OperationStats,
         t: f64,
         dt: f64,
         p: &OperationProbe,
         tension_n: f64,
     ) {
         let k = PHASES.iter().position(|ph| *ph == Phase::of(p)).unwrap_or(0);
-        let ph = &mut st.phases[k];
+        let ph = &mut self.phases[k];
         if ph.first_s.is_nan() {
             ph.first_s = t;
         }
@@ -318,25 +198,20 @@ impl<A: Actuator> HeaveSystem<A> {
         ph.slamming_impulse_n_s += p.slamming_n * dt;
         ph.peak_slamming_n = ph.peak_slamming_n.max(p.slamming_n);
         let layer = p.drum_layer as f64;
-        if !st.started {
-            st.layers = MinMax { min: layer, max: layer };
-            st.paid_out = MinMax { min: p.paid_out_m, max: p.paid_out_m };
-            st.started = true;
+        if !self.started {
+            self.layers = MinMax { min: layer, max: layer };
+            self.paid_out = MinMax { min: p.paid_out_m, max: p.paid_out_m };
+            self.started = true;
         }
-        st.layers = MinMax { min: st.layers.min.min(layer), max: st.layers.max.max(layer) };
-        st.paid_out = MinMax { min: st.paid_out.min.min(p.paid_out_m), max: st.paid_out.max.max(p.paid_out_m) };
+        self.layers = MinMax { min: self.layers.min.min(layer), max: self.layers.max.max(layer) };
+        self.paid_out = MinMax { min: self.paid_out.min.min(p.paid_out_m), max: self.paid_out.max.max(p.paid_out_m) };
     }
 
     /// The operation's figures from its statistics.
-    pub(super) fn operation_figures(
-        &self,
-        op: &Lowering,
-        st: &OperationStats,
-        warnings: &mut Vec<String>,
-    ) -> OperationFigures {
+    pub fn figures(&self, op: &Lowering, warnings: &mut Vec<String>) -> OperationFigures {
         let phases: Vec<PhaseFigures> = PHASES
             .iter()
-            .zip(&st.phases)
+            .zip(&self.phases)
             .filter(|(_, s)| s.duration_s > 0.0)
             .map(|(&phase, s)| PhaseFigures {
                 phase,
@@ -362,17 +237,69 @@ impl<A: Actuator> HeaveSystem<A> {
             ));
         }
         OperationFigures {
-            paid_out_m: st.paid_out,
+            paid_out_m: self.paid_out,
             target_reached_s: op.profile.end_s,
-            drum_layers: op.drum.map(|_| st.layers),
+            drum_layers: op.drum.map(|_| self.layers),
             slack_limit: op.slack_limit,
             phases,
         }
     }
 }
 
+/// The suspended load's and the operation's rates, and the probe, at the instant `c` with
+/// the geometry `g`, the forces `f` and the quasi-static load `q`, with the load `l` and the
+/// actuator `a` under the tip
+/// `tip`.
+#[inline]
+#[allow(clippy::too_many_arguments)]
+pub fn rates(
+    op: &Lowering,
+    c: &Instant,
+    g: &Geometry,
+    f: &LoadForces,
+    q: &QuasiStatic,
+    l: &SuspensionState,
+    a: &ActuatorState,
+    tip: &TipVertical,
+) -> (SuspensionState, OperationState, OperationProbe) {
+    let suspension = SuspensionState {
+        z_m: l.v_m_s,
+        v_m_s: f.acceleration_m_s2,
+        // (F_c − k_c δ) δ̇: b_c δ̇², or −k_c δ δ̇ while the damping would push
+        cable_damping_j: if f.stretch_m > 0.0 {
+            (f.tension_n - c.stiffness_n_per_m * f.stretch_m) * f.stretch_rate_m_s
+        } else {
+            0.0
+        },
+        drag_j: f.drag_power_w,
+        work_on_load_j: f.tension_n * l.v_m_s,
+        // the tip carries the tension and the upper half's weight and inertia
+        vessel_work_j: tip.v_m_s * (f.tension_n + c.top_weight_n + c.top_mass_kg * tip.a_m_s2),
+    };
+    let operation = OperationState {
+        hauled_m: g.ratio * a.q_dot,
+        winch_work_j: -f.tension_n * c.payout.speed_m_s,
+        water_work_j: f.water_power_w,
+        parametric_j: op.parametric_power_w(c, f, l.z_m, l.v_m_s, tip.z_m, tip.v_m_s)
+            + 0.5 * g.inertia_rate * a.q_dot * a.q_dot,
+    };
+    let probe = OperationProbe {
+        paid_out_m: c.payout.length_m,
+        payout_speed_m_s: c.payout.speed_m_s,
+        load_top_z_m: f.top_z_m,
+        surface_m: f.surface_m,
+        submerged_fraction: f.water.submerged_fraction,
+        slamming_n: f.water.slamming_n,
+        quasi_static_tension_n: q.tension_n,
+        static_weight_n: q.static_weight_n,
+        drum_layer: c.drum.map_or(0, |d| d.layer),
+        ratio: g.ratio,
+    };
+    (suspension, operation, probe)
+}
+
 /// The output columns an operation adds.
-pub(super) fn columns(op: &Lowering, c: &mut Vec<&'static str>) {
+pub fn columns(op: &Lowering, c: &mut Vec<&'static str>) {
     c.extend_from_slice(&[
         "paid_out_m",
         "payout_speed_m_s",
@@ -389,7 +316,7 @@ pub(super) fn columns(op: &Lowering, c: &mut Vec<&'static str>) {
 }
 
 /// The values of [`columns`] at the probe `o`.
-pub(super) fn row(op: &Lowering, o: &OperationProbe, out: &mut Vec<f64>) {
+pub fn row(op: &Lowering, o: &OperationProbe, out: &mut Vec<f64>) {
     out.extend_from_slice(&[
         o.paid_out_m,
         o.payout_speed_m_s,
