@@ -3,7 +3,7 @@
 //! parsing and binning, and bad records refused with file and line.
 
 mod common;
-use heavecomp::operability::{Bins, PeriodKind, ScatterTable, SeaStateRecord};
+use heavecomp::sea::scatter::{Bins, PeriodKind, ScatterTable, SeaStateRecord};
 use std::collections::HashMap;
 
 fn record_path() -> std::path::PathBuf {
@@ -80,7 +80,7 @@ fn bad_records_are_refused_with_file_and_line() {
 fn weather_windows_of_the_real_record() {
     let path = record_path();
     let rec = SeaStateRecord::read(&path).unwrap();
-    let hours = heavecomp::operability::hours(&rec, &path).unwrap();
+    let hours = heavecomp::sea::scatter::hours(&rec, &path).unwrap();
     // 1996-01-01T00:00Z is hour 227 904 since 1970; the record has gaps
     assert_eq!(hours[0], 227_904);
     let span = (hours[hours.len() - 1] - hours[0] + 1) as usize;
@@ -110,7 +110,7 @@ fn bad_times_are_refused_with_file_and_line() {
         let file = dir.path().join(format!("{name}.csv"));
         std::fs::write(&file, text).unwrap();
         let rec = SeaStateRecord::read(&file).unwrap();
-        let e = heavecomp::operability::hours(&rec, &file).unwrap_err().to_string();
+        let e = heavecomp::sea::scatter::hours(&rec, &file).unwrap_err().to_string();
         assert!(e.contains(&format!("{name}.csv{expect}")), "{name}: {e}");
     }
 }

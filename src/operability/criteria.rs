@@ -29,7 +29,7 @@ pub fn figure(c: &CriterionSpec, run: &RunResult, static_tension_n: f64) -> Opti
         CriterionKind::SupplyPressure => h.power_unit?.supply_pressure_bar.min,
         CriterionKind::Summary => {
             let v = serde_json::to_value(summary).ok()?;
-            crate::report::json_path(&v, c.metric.as_deref()?)?
+            crate::system::summary::json_path(&v, c.metric.as_deref()?)?
         }
     };
     v.is_finite().then_some(v)

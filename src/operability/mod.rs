@@ -1,12 +1,9 @@
-//! Operability: for what fraction of a site's time a design can do the job. This part holds the
-//! site's sea states (an hourly record and its scatter table) and the weather windows of a
-//! criterion in the record; `criteria` and `assess` run the designs
-//! on its cells and judge them.
+//! Operability: for what fraction of a site's time (its sea states, [`crate::sea::scatter`]) a
+//! design can do the job: `criteria` judge a run, `assess` runs the designs on the occupied cells
+//! of the site's scatter table and judges them, `windows` finds the workable spells in the record.
 
 pub mod assess;
 pub mod criteria;
-pub mod scatter;
 pub mod windows;
 
-pub use scatter::{Bins, PeriodKind, RecordError, ScatterTable, SeaStateRecord};
-pub use windows::{Windows, hours, windows};
+pub use windows::{Windows, windows};

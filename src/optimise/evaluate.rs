@@ -138,7 +138,7 @@ impl Evaluator {
     pub fn document(&self, x: &[f64]) -> Result<toml::Table, String> {
         let mut doc = self.doc.clone();
         for (v, &val) in self.variables.iter().zip(x) {
-            v.set(&mut doc, &self.design, val)?;
+            v.set(&mut doc, &self.design, val).map_err(|e| e.to_string())?;
         }
         Ok(doc)
     }

@@ -514,7 +514,7 @@ pub fn bode_figures(out: &Path, sweeps: &[(String, Vec<BodePoint>)]) -> Result<V
 }
 
 /// One figure per sweep: the scaled metric against the swept value.
-pub fn sweep_figures(out: &Path, sweeps: &[crate::tasks::sweep::Sweep]) -> Result<Vec<Figure>, String> {
+pub fn sweep_figures(out: &Path, sweeps: &[crate::runs::sweep::Sweep]) -> Result<Vec<Figure>, String> {
     let mut figs = Vec::new();
     for sw in sweeps {
         let pts: Vec<(f64, f64)> =

@@ -36,19 +36,10 @@ pub struct Parts<'a> {
     /// The `inspect` figures, with the closed-loop modes.
     pub inspected: Option<&'a [crate::analysis::InspectFigures]>,
     /// The `sweep` task's sweeps.
-    pub sweeps: Option<&'a [crate::tasks::sweep::Sweep]>,
+    pub sweeps: Option<&'a [crate::runs::sweep::Sweep]>,
     /// The `operability` task's section.
     pub operability: Option<String>,
     pub figures: Vec<Figure>,
-}
-
-/// The number at the dotted key path `path` of `v` (`load_error_m.rms`).
-pub(crate) fn json_path(v: &serde_json::Value, path: &str) -> Option<f64> {
-    let mut x = v;
-    for k in path.split('.') {
-        x = x.get(k)?;
-    }
-    x.as_f64()
 }
 
 /// The figures of the specification beside heavecomp's.
@@ -65,12 +56,12 @@ fn references(study: &Study, p: &Parts) -> String {
             ReferenceSource::Run => p.runs.and_then(|runs| {
                 runs.iter()
                     .find(|f| f.design == r.design && f.case == r.case)
-                    .and_then(|f| json_path(&f.summary_json(), &r.metric))
+                    .and_then(|f| crate::system::summary::json_path(&f.summary_json(), &r.metric))
             }),
             ReferenceSource::Sizing => p.sized.and_then(|sz| {
                 let d = sz.iter().find(|d| d.design == r.design)?;
                 let v = serde_json::to_value(crate::sizing::summary::SizingRecord::of(d)).ok()?;
-                json_path(&v, &r.metric)
+                crate::system::summary::json_path(&v, &r.metric)
             }),
         };
         let ours = ours.map_or("not run".to_string(), |v| format!("{} {}", sig(v * r.scale, 4), r.unit));
@@ -89,7 +80,7 @@ fn references(study: &Study, p: &Parts) -> String {
     s
 }
 
-fn sweeps_section(sweeps: &[crate::tasks::sweep::Sweep]) -> String {
+fn sweeps_section(sweeps: &[crate::runs::sweep::Sweep]) -> String {
     let mut s = String::from(
         "## Sweeps\n\nOne key set to each value in turn, everything else as the study says (`sweeps.csv`).\n\n",
     );

@@ -12,8 +12,8 @@ use std::path::Path;
 
 fn period_name(def: &OperabilityDef) -> &'static str {
     match def.table.period {
-        crate::operability::PeriodKind::Tz => "T_z",
-        crate::operability::PeriodKind::Tp => "T_p",
+        crate::sea::scatter::PeriodKind::Tz => "T_z",
+        crate::sea::scatter::PeriodKind::Tp => "T_p",
     }
 }
 

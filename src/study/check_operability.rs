@@ -7,7 +7,7 @@ use super::checks::unique;
 use super::model::{Case, Design};
 use super::params::KeyError;
 use super::schema::*;
-use crate::operability::{Bins, PeriodKind, ScatterTable, SeaStateRecord};
+use crate::sea::scatter::{Bins, PeriodKind, ScatterTable, SeaStateRecord};
 use std::path::Path;
 
 /// The sea one occupied cell runs.
@@ -317,7 +317,7 @@ fn from_record(
             None
         }
         (None, false) => None,
-        (Some(_), _) => match crate::operability::hours(&record, &full) {
+        (Some(_), _) => match crate::sea::scatter::hours(&record, &full) {
             Ok(hours) => {
                 let cells = record.hs_m.iter().zip(&record.period_s).map(|(&h, &p)| bins.cell(h, p)).collect();
                 Some(Hourly { hours, cells })

@@ -530,9 +530,8 @@ pub fn check_sweep(p: &str, sw: &SweepSpec, designs: &[Design], cases: &[Case], 
             ),
         ));
     }
-    let spec = VariableSpec { key: sw.key.clone(), min: 0.0, max: 1.0, step: None, values: None };
-    if let Err(e) = crate::optimise::variables::Variable::new(&spec) {
-        errs.push(KeyError::value(format!("{p}.key"), e));
+    if let Err(e) = super::keypath::KeyPath::parse(&sw.key) {
+        errs.push(KeyError::value(format!("{p}.key"), e.to_string()));
     }
     if sw.values.is_empty() {
         errs.push(KeyError::value(format!("{p}.values"), "is empty: give the values to run"));

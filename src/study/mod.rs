@@ -2,6 +2,7 @@
 
 mod assemble;
 pub mod budget;
+pub mod keypath;
 pub mod build;
 pub mod build_operation;
 pub mod build_power;
@@ -13,13 +14,6 @@ mod merge;
 pub mod model;
 pub mod params;
 pub mod schema;
-pub mod schema_control;
-pub mod schema_operability;
-pub mod schema_operation;
-pub mod schema_optimise;
-pub mod schema_power;
-pub mod schema_sizing;
-pub mod schema_uncertainty;
 pub mod uncertainty;
 
 pub use load::{StudyError, from_document, load, parse};

@@ -434,3 +434,13 @@ pub fn number_paths(v: &serde_json::Value) -> Vec<String> {
     walk(v, "", &mut out);
     out
 }
+
+/// The number at the dotted key path `path` (`load_error_m.rms`) of a summary serialised to JSON
+/// (`summary.json`, a run's record): how a sweep, a criterion or a reference names a figure.
+pub fn json_path(v: &serde_json::Value, path: &str) -> Option<f64> {
+    let mut x = v;
+    for k in path.split('.') {
+        x = x.get(k)?;
+    }
+    x.as_f64()
+}

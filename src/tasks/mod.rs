@@ -5,7 +5,6 @@ pub mod operability;
 pub mod optimise;
 pub mod simulate;
 pub mod size;
-pub mod sweep;
 
 use crate::Error;
 use crate::output::{json_bytes, write_atomic};
@@ -62,8 +61,8 @@ pub fn run_all(study: &Study, out: &Path, opts: &crate::optimise::RunOptions) ->
                 sized = Some(s);
             }
             Task::Sweep => {
-                let sw = sweep::sweep(study)?;
-                write_atomic(&out.join("sweeps.csv"), &sweep::csv(&sw))?;
+                let sw = crate::runs::sweep::sweep(study).map_err(|e| Error::Invalid(e.to_string()))?;
+                write_atomic(&out.join("sweeps.csv"), &crate::runs::sweep::csv(&sw))?;
                 let v = serde_json::to_value(&sw).expect("plain values");
                 write_atomic(&out.join("sweeps.json"), &json_bytes(&v))?;
                 lines.push(format!("sweeps: {}", out.join("sweeps.csv").display()));

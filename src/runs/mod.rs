@@ -1,6 +1,8 @@
 //! Every design × load case of a study (and every rig), run in parallel: the batch behind
 //! `simulate`, `compare` and `run`.
 
+pub mod sweep;
+
 use crate::crane::tip_table::TipTable;
 use crate::study::Study;
 use crate::study::build::{self, AnyRig, AnySystem};

@@ -1,6 +1,6 @@
 //! Study-file table of a lowering or hoisting operation (`[case.operation]`).
 
-use super::params::Check::*;
+use crate::study::params::Check::*;
 use crate::params;
 
 params! {

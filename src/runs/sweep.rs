@@ -1,11 +1,11 @@
 //! `sweep`: one key of a study set to each of a list of values, one run of a design on a case
 //! per value, and the figure a sweep is for (`sweeps.csv`, `sweeps.json`, a plot per sweep).
 
-use crate::optimise::variables::Variable;
-use crate::report::json_path;
-use crate::runs::{Selection, simulate};
+use super::{Selection, simulate};
 use crate::study::Study;
-use crate::study::schema::{SweepSpec, VariableSpec};
+use crate::study::keypath::{KeyPath, KeyPathError};
+use crate::study::schema::SweepSpec;
+use crate::system::summary::json_path;
 use rayon::prelude::*;
 use serde::Serialize;
 
@@ -38,11 +38,11 @@ pub struct Sweep {
 
 /// The point of `value`: the study with the key set, run; a refused value or a diverged run
 /// is recorded, not raised.
-fn point(study: &Study, sw: &SweepSpec, var: &Variable, value: f64) -> SweepPoint {
+fn point(study: &Study, sw: &SweepSpec, key: &KeyPath, value: f64) -> SweepPoint {
     let failed = |reason: String| SweepPoint { value, metric: None, stable: false, reason: Some(reason) };
     let mut doc = study.document.clone();
-    if let Err(e) = var.set(&mut doc, &sw.design, value) {
-        return failed(e);
+    if let Err(e) = key.set(&mut doc, &sw.design, value) {
+        return failed(e.to_string());
     }
     let edited = match crate::study::from_document(&study.path, doc) {
         Ok(s) => s,
@@ -64,14 +64,13 @@ fn point(study: &Study, sw: &SweepSpec, var: &Variable, value: f64) -> SweepPoin
 }
 
 /// Runs every `[[sweep]]` of the study, its points in parallel.
-pub fn sweep(study: &Study) -> crate::Result<Vec<Sweep>> {
+pub fn sweep(study: &Study) -> Result<Vec<Sweep>, KeyPathError> {
     study
         .sweeps
         .iter()
         .map(|sw| {
-            let spec = VariableSpec { key: sw.key.clone(), min: f64::MIN, max: f64::MAX, step: None, values: None };
-            let var = Variable::new(&spec).map_err(crate::Error::Invalid)?;
-            let points = sw.values.par_iter().map(|&v| point(study, sw, &var, v)).collect();
+            let key = KeyPath::parse(&sw.key)?;
+            let points = sw.values.par_iter().map(|&v| point(study, sw, &key, v)).collect();
             Ok(Sweep {
                 name: sw.name.clone(),
                 design: sw.design.clone(),

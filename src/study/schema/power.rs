@@ -1,8 +1,8 @@
 //! Study-file tables of the hydraulic power unit: the kind of supply (`[design.supply] kind`),
 //! its pumps (`[design.pump]`) and the accumulator bank on its pressure line
 //! (`[design.hpu_accumulator]`).
-use super::params::Check::*;
-use super::schema::Thermal;
+use crate::study::params::Check::*;
+use super::kinds::Thermal;
 use crate::gas::GasModelKind;
 use crate::params;
 use serde::{Deserialize, Serialize};

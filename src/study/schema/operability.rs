@@ -1,7 +1,7 @@
 //! Study-file tables of the `operability` task: `[operability]` (the site's scatter table, the
 //! seeds and length of the runs per cell) and its `[[operability.criterion]]` list.
 
-use super::params::Check::*;
+use crate::study::params::Check::*;
 use crate::params;
 use serde::{Deserialize, Serialize};
 
@@ -16,7 +16,7 @@ pub enum PeriodColumn {
     Tp,
 }
 
-impl From<PeriodColumn> for crate::operability::PeriodKind {
+impl From<PeriodColumn> for crate::sea::scatter::PeriodKind {
     fn from(p: PeriodColumn) -> Self {
         match p {
             PeriodColumn::Tz => Self::Tz,

@@ -1,6 +1,6 @@
 //! Study-file tables of the design optimiser: `[optimise]` and `[[variable]]`.
 
-use super::params::Check::*;
+use crate::study::params::Check::*;
 use crate::params;
 use serde::{Deserialize, Serialize};
 
@@ -183,8 +183,8 @@ params! {
 
 impl OptimiseSpec {
     /// The optimiser's seas as a study's `[scatter]`.
-    pub fn scatter(&self) -> super::schema::Scatter {
-        super::schema::Scatter {
+    pub fn scatter(&self) -> super::tables::Scatter {
+        super::tables::Scatter {
             seeds: self.seeds.clone(),
             hs_factors: self.hs_factors.clone(),
             tp_factors: self.tp_factors.clone(),

@@ -114,6 +114,29 @@ impl SeaStateRecord {
     }
 }
 
+/// The hour of each row of `record` since the Unix epoch, from its `time_utc` (ISO 8601, e.g.
+/// `1996-01-01T00:00Z`); rows must be in time order. Err names the file and the line.
+pub fn hours(record: &SeaStateRecord, file: &Path) -> Result<Vec<i64>, RecordError> {
+    let err = |line: Option<u64>, message: String| RecordError { file: file.to_path_buf(), line, message };
+    let times =
+        record.time_utc.as_ref().ok_or_else(|| err(Some(1), "weather windows need a `time_utc` column".into()))?;
+    let mut out = Vec::with_capacity(times.len());
+    for (i, t) in times.iter().enumerate() {
+        let line = Some(i as u64 + 2);
+        let ts: jiff::Timestamp = t.parse().map_err(|e| err(line, format!("`time_utc` = `{t}`: {e}")))?;
+        let s = ts.as_second();
+        if s % 3600 != 0 {
+            return Err(err(line, format!("`time_utc` = `{t}` is not on the hour")));
+        }
+        let h = s / 3600;
+        if out.last().is_some_and(|&p| h <= p) {
+            return Err(err(line, format!("`time_utc` = `{t}` is not after the row before")));
+        }
+        out.push(h);
+    }
+    Ok(out)
+}
+
 /// Bin edges of a scatter table: cell (i, j) holds lo_i ≤ Hs < hi_i and lo_j ≤ T < hi_j.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Bins {

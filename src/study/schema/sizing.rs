@@ -1,6 +1,6 @@
 //! Study-file tables of the static sizing (sections 3.1 and 3.4, tables 6 and 7).
 
-use super::params::Check::*;
+use crate::study::params::Check::*;
 use crate::params;
 
 params! {

@@ -1,6 +1,6 @@
 //! Study-file table of the as-built plant's tolerances (`[uncertainty]`).
 
-use super::params::Check::*;
+use crate::study::params::Check::*;
 use crate::params;
 use serde::{Deserialize, Serialize};
 
