@@ -4,7 +4,8 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use heavecomp::gas::{GasModel, GasModelKind};
 use heavecomp::solver::OdeSystem;
-use heavecomp::study::build::{self, AnySystem};
+use heavecomp::study::build;
+use heavecomp::study::assemble::{self, AnySystem};
 use heavecomp::system::{Integrator, Plant, RunSettings, run};
 use std::hint::black_box;
 use std::path::Path;
@@ -16,7 +17,7 @@ fn tms(duration: f64) -> (heavecomp::study::Study, AnySystem) {
     let s = heavecomp::study::parse(&path, &text).unwrap();
     let tip = build::tip_table(&s, duration);
     let d = s.designs.iter().find(|d| d.head.name == "pd-ff-tension").unwrap();
-    let sys = build::system(&s, d, &s.cases[0], tip).unwrap();
+    let sys = assemble::system(&s, d, &s.cases[0], tip).unwrap();
     (s, sys)
 }
 
@@ -62,7 +63,7 @@ fn accumulator(c: &mut Criterion) {
     g.sample_size(10);
     for name in ["cylinder", "improved-cylinder"] {
         let d = s.designs.iter().find(|d| d.head.name == name).unwrap();
-        let AnySystem::Translational(p) = build::system(&s, d, &s.cases[0], tip.clone()).unwrap() else { panic!() };
+        let AnySystem::Translational(p) = assemble::system(&s, d, &s.cases[0], tip.clone()).unwrap() else { panic!() };
         g.bench_function(name, |b| b.iter(|| black_box(run(&p, &settings).steps)));
     }
     g.finish();
@@ -87,7 +88,7 @@ fn sensors(c: &mut Criterion) {
         let d = s.designs.iter().find(|d| d.head.name == "pd-ff-tension").unwrap();
         let tip = build::tip_table(s, 600.0);
         let settings = build::run_settings(s, 600.0);
-        let AnySystem::Rotational(p) = build::system(s, d, &s.cases[0], tip).unwrap() else { panic!() };
+        let AnySystem::Rotational(p) = assemble::system(s, d, &s.cases[0], tip).unwrap() else { panic!() };
         g.bench_function(name, |b| b.iter(|| black_box(run(&p, &settings).steps)));
     }
     g.finish();
@@ -106,7 +107,7 @@ fn power_unit(c: &mut Criterion) {
         let d = s.designs.iter().find(|d| d.head.name == name).unwrap();
         let tip = build::tip_table(&s, 600.0);
         let settings = build::run_settings(&s, 600.0);
-        let AnySystem::Rotational(p) = build::system(&s, d, &s.cases[0], tip).unwrap() else { panic!() };
+        let AnySystem::Rotational(p) = assemble::system(&s, d, &s.cases[0], tip).unwrap() else { panic!() };
         g.bench_function(name, |b| b.iter(|| black_box(run(&p, &settings).steps)));
     }
     g.finish();
@@ -145,7 +146,7 @@ fn lowering(c: &mut Criterion) {
     for (name, case) in [("descent", &s.cases[0]), ("held-at-3000m", &fixed_case)] {
         let tip = build::tip_table(&s, s.simulation.duration_s);
         let settings = build::run_settings(&s, s.simulation.duration_s);
-        let AnySystem::Rotational(p) = build::system(&s, d, case, tip).unwrap() else { panic!() };
+        let AnySystem::Rotational(p) = assemble::system(&s, d, case, tip).unwrap() else { panic!() };
         g.bench_function(name, |b| b.iter(|| black_box(run(&p, &settings).steps)));
     }
     g.finish();

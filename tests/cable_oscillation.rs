@@ -2,7 +2,8 @@
 
 mod common;
 use heavecomp::analysis::inspect;
-use heavecomp::study::build::{self, AnySystem};
+use heavecomp::study::build;
+use heavecomp::study::assemble::{self, AnySystem};
 use heavecomp::system::heave::HeaveState;
 use heavecomp::system::{Plant, run_from};
 
@@ -78,7 +79,7 @@ fn load_oscillates_at_the_cable_natural_frequency() {
             let k = 51e6 / c.spec.depth_m;
             let m = 30e3 + 0.5 * 4.0 * c.spec.depth_m;
             assert!((expect - (k / m).sqrt() / std::f64::consts::TAU).abs() < 1e-12);
-            let r = match build::system(&s, &s.designs[0], c, tip.clone()).unwrap() {
+            let r = match assemble::system(&s, &s.designs[0], c, tip.clone()).unwrap() {
                 AnySystem::Translational(p) => run_from(&p, &settings, displaced(p.initial_state())),
                 AnySystem::Rotational(p) => run_from(&p, &settings, displaced(p.initial_state())),
             };

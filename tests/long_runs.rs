@@ -5,14 +5,15 @@ mod common;
 
 use heavecomp::crane::tip_table::{FULL_TABLE_LIMIT_BYTES, TipTable, WINDOW_POINTS};
 use heavecomp::output::write_csv;
-use heavecomp::study::build::{self, AnySystem};
+use heavecomp::study::build;
+use heavecomp::study::assemble::{self, AnySystem};
 use heavecomp::system::{RunResult, RunSettings, run};
 use std::sync::Arc;
 
 fn run_with(study: &heavecomp::study::Study, tip: TipTable, settings: &RunSettings) -> RunResult {
     let d = study.design("pd-ff-tension").expect("design");
     let c = &study.cases[0];
-    match build::system(study, d, c, tip).unwrap() {
+    match assemble::system(study, d, c, tip).unwrap() {
         AnySystem::Rotational(p) => run(&p, settings),
         AnySystem::Translational(p) => run(&p, settings),
     }

@@ -7,7 +7,8 @@ mod common;
 
 use heavecomp::sensors::{Mru, MruSpec};
 use heavecomp::study::Study;
-use heavecomp::study::build::{self, AnySystem};
+use heavecomp::study::build;
+use heavecomp::study::assemble::{self, AnySystem};
 use heavecomp::system::RunResult;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -59,7 +60,7 @@ fn load_rms(s: &Study, design: &str) -> f64 {
 /// instant before its latency (the unit's own accuracy), and the RMS of the true tip heave, m;
 /// noise drawn from `seed`.
 fn mru_heave_error(s: &Study, seed: u64) -> (f64, f64) {
-    let spec: MruSpec = build::sampled_loop(s, &s.designs[0], &s.cases[0]).unwrap().sensors.mru.unwrap();
+    let spec: MruSpec = assemble::sampled_loop(s, &s.designs[0], &s.cases[0]).unwrap().sensors.mru.unwrap();
     let tip = build::tip_table(s, s.simulation.duration_s);
     let mut mru = Mru::new(spec, build::crane(&s.crane).tip_in_base_m());
     mru.settle_on(tip.mru_harmonics().expect("a spectral sea"));
@@ -192,7 +193,7 @@ fn noisy_runs_are_the_same_bits_with_one_or_two_threads_and_run_to_run() {
     }
     // the designs meet the same noise: the same seed for every design on a case
     let seeds: Vec<u64> =
-        s.designs.iter().map(|d| build::sampled_loop(&s, d, &s.cases[0]).unwrap().noise_seed).collect();
+        s.designs.iter().map(|d| assemble::sampled_loop(&s, d, &s.cases[0]).unwrap().noise_seed).collect();
     assert!(seeds.windows(2).all(|w| w[0] == w[1]));
 }
 
@@ -203,13 +204,13 @@ fn ideal_sensors_with_a_continuous_controller_are_todays_model() {
     let plain = common::shipped("tms_rotational.toml");
     let ideal = tms(&[("preset", "ideal".into())], &[], &[]);
     for d in &ideal.designs {
-        assert!(build::sampled_loop(&ideal, d, &ideal.cases[0]).is_none());
+        assert!(assemble::sampled_loop(&ideal, d, &ideal.cases[0]).is_none());
     }
     let (a, b) = (
         common::run_design(&plain, "pd-ff-tension", "3000m-30t"),
         common::run_design(&ideal, "pd-ff-tension", "3000m-30t"),
     );
     assert_eq!(bits(&a), bits(&b));
-    let sys = build::system(&ideal, &ideal.designs[2], &ideal.cases[0], build::tip_table(&ideal, 1.0)).unwrap();
+    let sys = assemble::system(&ideal, &ideal.designs[2], &ideal.cases[0], build::tip_table(&ideal, 1.0)).unwrap();
     assert!(matches!(sys, AnySystem::Rotational(ref p) if p.sampled.is_none()));
 }

@@ -64,10 +64,10 @@ fn every_design_meets_the_same_as_built_plants() {
     let (d, c) = (&s.designs[2], &s.cases[0]);
     let (db, cb, sb) = u.as_built(&draws[0], d, c, &s.sensors);
     let tip = heavecomp::study::build::tip_table(&s, 1.0);
-    let nominal = heavecomp::study::build::system(&s, d, c, tip.clone()).unwrap();
-    let built = heavecomp::study::build::system_as_built(&s, (&db, &cb, &sb), (d, c), tip).unwrap();
+    let nominal = heavecomp::study::assemble::system(&s, d, c, tip.clone()).unwrap();
+    let built = heavecomp::study::assemble::system_as_built(&s, (&db, &cb, &sb), (d, c), tip).unwrap();
     match (nominal, built) {
-        (heavecomp::study::build::AnySystem::Rotational(n), heavecomp::study::build::AnySystem::Rotational(b)) => {
+        (heavecomp::study::assemble::AnySystem::Rotational(n), heavecomp::study::assemble::AnySystem::Rotational(b)) => {
             assert_eq!(n.inverse, b.inverse);
             assert_ne!(n.power.valve.flow_coefficient, b.power.valve.flow_coefficient);
         }

@@ -4,7 +4,10 @@
 use super::hydraulic::hydraulic_mode;
 use super::modes::{LoopModes, heave_modes};
 use crate::hydraulics::Actuator;
-use crate::study::build::{self, AnySystem, OperatingPoint};
+use crate::study::{assemble, statics};
+use crate::study::build;
+use crate::study::assemble::{AnySystem};
+use crate::study::statics::{OperatingPoint};
 use crate::study::schema::DesignKind;
 use crate::study::{Case, Design, Study};
 use crate::system::HeaveSystem;
@@ -145,8 +148,8 @@ pub fn inspect(study: &Study) -> Result<Vec<InspectFigures>, String> {
     let mut out = Vec::new();
     for d in &study.designs {
         for c in &study.cases {
-            let op = build::operating_point(d, c)?;
-            out.push(match build::system(study, d, c, tip.clone())? {
+            let op = statics::operating_point(d, c)?;
+            out.push(match assemble::system(study, d, c, tip.clone())? {
                 AnySystem::Translational(s) => figures(d, c, &op, &s)?,
                 AnySystem::Rotational(s) => figures(d, c, &op, &s)?,
             });

@@ -4,7 +4,9 @@
 
 use super::criteria::{figure, utilisation, worse};
 use super::windows::{Windows, windows};
-use crate::study::check_operability::OperabilityDef;
+use crate::study::model::OperabilityDef;
+use crate::study::statics;
+use crate::study::assemble;
 use crate::study::{Study, build};
 use serde::{Deserialize, Serialize};
 
@@ -90,7 +92,7 @@ pub fn run_unit(base: &Study, def: &OperabilityDef, u: &Unit) -> UnitResult {
         return result;
     };
     let tip = build::tip_table(&s, def.spec.duration_s);
-    let sys = match build::system(&s, d, c, tip) {
+    let sys = match assemble::system(&s, d, c, tip) {
         Ok(sys) => sys,
         Err(e) => {
             result.reason = Some(format!("cannot be built: {e}"));
@@ -99,15 +101,15 @@ pub fn run_unit(base: &Study, def: &OperabilityDef, u: &Unit) -> UnitResult {
     };
     let settings = build::run_settings(&s, def.spec.duration_s);
     let r = match &sys {
-        build::AnySystem::Translational(p) => crate::system::run(p, &settings),
-        build::AnySystem::Rotational(p) => crate::system::run(p, &settings),
+        assemble::AnySystem::Translational(p) => crate::system::run(p, &settings),
+        assemble::AnySystem::Rotational(p) => crate::system::run(p, &settings),
     };
     result.stable = r.stable;
     if !r.stable {
         result.reason = Some(r.reason.clone().unwrap_or_else(|| "unstable".into()));
         return result;
     }
-    let static_n = build::case_statics(c).static_tension_n;
+    let static_n = statics::case_statics(c).static_tension_n;
     result.figures = def.criteria.iter().map(|k| figure(k, &r, static_n)).collect();
     result
 }

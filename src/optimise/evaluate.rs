@@ -5,6 +5,7 @@ use super::variables::Variable;
 use crate::analysis::spread::Stat;
 use crate::crane::tip_table::TipTable;
 use crate::study::schema::{CaseAggregate, DesignKind, ErrorMeasure, OptimiseSpec, Statistic};
+use crate::study::assemble;
 use crate::study::uncertainty::Draw;
 use crate::study::{Study, StudyError, build};
 use crate::system::run;
@@ -231,13 +232,13 @@ impl Evaluator {
             _ => None,
         };
         let sys = match &sample {
-            Some((_, (db, cb, sb))) => build::system_as_built(&on_sea, (db, cb, sb), (d, c), tip)?,
-            None => build::system(&on_sea, d, c, tip)?,
+            Some((_, (db, cb, sb))) => assemble::system_as_built(&on_sea, (db, cb, sb), (d, c), tip)?,
+            None => assemble::system(&on_sea, d, c, tip)?,
         };
         let settings = build::run_settings(st, self.duration_s);
         let r = match &sys {
-            build::AnySystem::Translational(p) => run(p, &settings),
-            build::AnySystem::Rotational(p) => run(p, &settings),
+            assemble::AnySystem::Translational(p) => run(p, &settings),
+            assemble::AnySystem::Rotational(p) => run(p, &settings),
         };
         let label = match &sample {
             Some((k, _)) => format!("case `{}`, seed {}, as-built sample {k}", self.cases[ci], sc.seed),
@@ -249,8 +250,8 @@ impl Evaluator {
         // the as-built plant's own closed-loop modes (the nominal design's come from `inspect`)
         let damping = match (&sample, &sys) {
             (None, _) => f64::NAN,
-            (Some(_), build::AnySystem::Translational(p)) => loop_damping(p),
-            (Some(_), build::AnySystem::Rotational(p)) => loop_damping(p),
+            (Some(_), assemble::AnySystem::Translational(p)) => loop_damping(p),
+            (Some(_), assemble::AnySystem::Rotational(p)) => loop_damping(p),
         };
         let h = r.summary.heave().ok_or("not a heave-compensation run")?;
         let stroke = match d.head.kind {

@@ -6,7 +6,7 @@ use super::figures::Figure;
 use super::plot::{Mark, Panel, Series, save};
 use super::plot_heatmap::{HeatCell, Heatmap};
 use crate::operability::assess::{Assessment, Outcome};
-use crate::study::check_operability::OperabilityDef;
+use crate::study::model::OperabilityDef;
 use std::fmt::Write;
 use std::path::Path;
 

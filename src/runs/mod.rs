@@ -5,7 +5,9 @@ pub mod sweep;
 
 use crate::crane::tip_table::TipTable;
 use crate::study::Study;
-use crate::study::build::{self, AnyRig, AnySystem};
+use crate::study::assemble;
+use crate::study::build::{self, AnyRig};
+use crate::study::assemble::{AnySystem};
 use crate::system::{Plant, RunResult, run_observed};
 use rayon::prelude::*;
 use serde::Serialize;
@@ -151,14 +153,14 @@ pub fn simulate(study: &Study, sel: &Selection, progress: bool) -> crate::Result
                 continue;
             }
             for (sea, on_sea, tip) in &seas {
-                let sys = build::system(on_sea, d, c, tip.clone()).map_err(crate::Error::Failed)?;
+                let sys = assemble::system(on_sea, d, c, tip.clone()).map_err(crate::Error::Failed)?;
                 let of = jobs.len();
                 jobs.push(Job::Heave { design: &d.head.name, case: &c.spec.name, sea: sea.clone(), sys });
                 if let Some(u) = &study.uncertainty {
                     for draw in u.draws() {
                         let (db, cb, sb) = u.as_built(&draw, d, c, &study.sensors);
                         // a sample that cannot be built is a sample that failed, not an error
-                        match build::system_as_built(on_sea, (&db, &cb, &sb), (d, c), tip.clone()) {
+                        match assemble::system_as_built(on_sea, (&db, &cb, &sb), (d, c), tip.clone()) {
                             Ok(sys) => jobs.push(Job::Sample { of, sample: draw.index, sys }),
                             Err(e) => failed_samples.push((of, draw.index, e)),
                         }

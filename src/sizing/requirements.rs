@@ -2,7 +2,9 @@
 //! case.
 
 use crate::crane::tip_table::TipTable;
-use crate::study::build::{self, CaseStatics};
+use crate::study::statics;
+use crate::study::build;
+use crate::study::statics::{CaseStatics};
 use crate::study::schema::{SeaKind, TopHalfMass};
 use crate::study::{Case, Study};
 use std::f64::consts::PI;
@@ -134,7 +136,7 @@ impl CaseTension {
 
 /// Tension of `case` under the design heave, with `residual` of the tip motion left on the load.
 pub fn case_tension(case: &Case, heave: &DesignHeave, residual: f64) -> CaseTension {
-    let st = build::case_statics(case);
+    let st = statics::case_statics(case);
     let m = st.load.mass_kg + st.load.added_mass_kg + st.half_cable_kg; // M_tot + m_a (2.7)
     let dynamic = m * residual * heave.acceleration_m_s2 + st.load.drag_n(residual * heave.velocity_m_s).abs();
     let moves = case.cable.top_half_mass == TopHalfMass::MovesWithCable;

@@ -3,6 +3,7 @@
 //! controller believes about that plant (`[design.controller_model]`), and its sensors.
 
 use super::build::*;
+use super::statics::{OperatingPoint, operating_point};
 use super::model::{Case, Design, Study};
 use super::schema::*;
 use crate::control::sampled::Timing;
@@ -194,13 +195,6 @@ pub fn sampled_loop_with(study: &Study, sensors: &SensorSpec, d: &Design, c: &Ca
         noise_seed: study.simulation.seed ^ salt,
         tip_in_base_m: crane(&study.crane).tip_in_base_m(),
     })
-}
-
-/// Where the study's MRU sits in the crane-base frame, when it is modelled (the crane-tip table
-/// then also holds what it sees).
-pub fn mru_location(study: &Study) -> Option<nalgebra::Vector3<f64>> {
-    let v = study.sensors.values();
-    v.sensors(1.0, false).mru.map(|m| nalgebra::Vector3::from(m.lever_arm_m))
 }
 
 /// The system of design `d` on case `c` of `study` (on the sea of `tip`), its controller

@@ -4,51 +4,11 @@
 //! line) before any run starts.
 
 use super::checks::unique;
-use super::model::{Case, Design};
+use super::model::{Case, CellSea, Design, Hourly, OperabilityDef};
 use super::params::KeyError;
 use super::schema::*;
 use crate::sea::scatter::{Bins, PeriodKind, ScatterTable, SeaStateRecord};
 use std::path::Path;
-
-/// The sea one occupied cell runs.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct CellSea {
-    /// (H_s bin, period bin).
-    pub cell: (usize, usize),
-    /// Hours (occurrences) of the cell.
-    pub hours: u64,
-    /// Significant wave height the cell runs at, m.
-    pub hs_m: f64,
-    /// The table's period at the cell's centre (T_z or T_p), s.
-    pub period_s: f64,
-    /// Peak period of the spectrum run, s.
-    pub tp_s: f64,
-}
-
-/// The hourly record as the weather windows need it: the hour of each row since the epoch and
-/// its cell (`None`: outside the table).
-#[derive(Debug, Clone, PartialEq)]
-pub struct Hourly {
-    pub hours: Vec<i64>,
-    pub cells: Vec<Option<(usize, usize)>>,
-}
-
-/// A checked `[operability]`.
-#[derive(Debug, Clone, PartialEq)]
-pub struct OperabilityDef {
-    pub spec: OperabilitySpec,
-    pub criteria: Vec<CriterionSpec>,
-    pub table: ScatterTable,
-    /// The occupied cells in row order, with their seas.
-    pub cells: Vec<CellSea>,
-    /// The record's hours, for the weather windows (a record with `time_utc`).
-    pub hourly: Option<Hourly>,
-    /// Designs and cases assessed, in study order.
-    pub designs: Vec<String>,
-    pub cases: Vec<String>,
-    /// T_z/T_p of the study's spectrum (1 for a T_p table).
-    pub tz_over_tp: f64,
-}
 
 /// Resolves and checks `[operability]`; errors go to `errs`.
 pub fn resolve(

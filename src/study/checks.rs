@@ -159,7 +159,7 @@ pub fn check_sea(path: &Path, sea: &Sea, sim: &Simulation, errs: &mut Vec<KeyErr
 
 pub fn check_design_case(di: usize, d: &Design, c: &Case, errs: &mut Vec<KeyError>) {
     let p = format!("design[{di}]({})", d.head.name);
-    let derived = match super::build::operating_point(d, c) {
+    let derived = match super::statics::operating_point(d, c) {
         Ok(op) => op,
         Err(e) => {
             errs.push(KeyError::new(&p, format!("with case `{}`: {e}", c.spec.name)));
@@ -167,7 +167,7 @@ pub fn check_design_case(di: usize, d: &Design, c: &Case, errs: &mut Vec<KeyErro
         }
     };
     if let Some(a) = &d.accumulator
-        && let Err(e) = super::build::passive_unit(d, a, &derived)
+        && let Err(e) = super::assemble::passive_unit(d, a, &derived)
     {
         let key = if a.precharge_bar.is_some() { "accumulator.precharge_bar" } else { "accumulator" };
         errs.push(KeyError::new(format!("{p}.{key}"), format!("with case `{}`: {e}", c.spec.name)));
@@ -539,7 +539,14 @@ pub fn check_sweep(p: &str, sw: &SweepSpec, designs: &[Design], cases: &[Case], 
     if sw.values.iter().any(|v| !v.is_finite()) {
         errs.push(KeyError::value(format!("{p}.values"), "every value must be a finite number"));
     }
-    super::load::check_name(&format!("{p}.name"), &sw.name, errs);
+    check_name(&format!("{p}.name"), &sw.name, errs);
+}
+
+/// A name that becomes an output folder: no slashes, no leading dot.
+pub fn check_name(key: &str, name: &str, errs: &mut Vec<KeyError>) {
+    if name.is_empty() || name.contains(['/', '\\']) || name == "." || name == ".." || name.starts_with('.') {
+        errs.push(KeyError::new(key, format!("`{name}` cannot name an output folder (no slashes, no leading dot)")));
+    }
 }
 
 /// An accumulator is given by its mid-stroke gas volume or by its precharge and size, not both.

@@ -164,12 +164,6 @@ fn label(array: &str, i: usize, name: &Option<String>) -> String {
     }
 }
 
-pub(super) fn check_name(key: &str, name: &str, errs: &mut Vec<KeyError>) {
-    if name.is_empty() || name.contains(['/', '\\']) || name == "." || name == ".." || name.starts_with('.') {
-        errs.push(KeyError::new(key, format!("`{name}` cannot name an output folder (no slashes, no leading dot)")));
-    }
-}
-
 /// The hydraulic tables designs and rigs share, resolved and checked.
 struct Hydraulics {
     supply: Option<SupplySpec>,

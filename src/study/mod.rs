@@ -1,6 +1,6 @@
 //! Study files: schema, loading and checking, and assembly into systems.
 
-mod assemble;
+pub mod assemble;
 pub mod budget;
 pub mod keypath;
 pub mod build;
@@ -14,6 +14,7 @@ mod merge;
 pub mod model;
 pub mod params;
 pub mod schema;
+pub mod statics;
 pub mod uncertainty;
 
 pub use load::{StudyError, from_document, load, parse};

@@ -5,6 +5,7 @@
 //! (`Study::edited`, in [`super::load`]) is what every task uses.
 
 use super::schema::*;
+use crate::sea::scatter::ScatterTable;
 use std::path::{Path, PathBuf};
 
 /// A resolved design.
@@ -100,7 +101,7 @@ pub struct Study {
     /// The one-key sweeps of the `sweep` task.
     pub sweeps: Vec<SweepSpec>,
     /// The site and criteria of the `operability` task (its record read during checking).
-    pub operability: Option<crate::study::check_operability::OperabilityDef>,
+    pub operability: Option<OperabilityDef>,
     pub designs: Vec<Design>,
     pub cases: Vec<Case>,
     pub rigs: Vec<RigDef>,
@@ -147,4 +148,44 @@ impl Study {
     pub fn relative(&self, file: &str) -> PathBuf {
         self.path.parent().unwrap_or(Path::new(".")).join(file)
     }
+}
+
+/// The sea one occupied cell runs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CellSea {
+    /// (H_s bin, period bin).
+    pub cell: (usize, usize),
+    /// Hours (occurrences) of the cell.
+    pub hours: u64,
+    /// Significant wave height the cell runs at, m.
+    pub hs_m: f64,
+    /// The table's period at the cell's centre (T_z or T_p), s.
+    pub period_s: f64,
+    /// Peak period of the spectrum run, s.
+    pub tp_s: f64,
+}
+
+/// The hourly record as the weather windows need it: the hour of each row since the epoch and
+/// its cell (`None`: outside the table).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Hourly {
+    pub hours: Vec<i64>,
+    pub cells: Vec<Option<(usize, usize)>>,
+}
+
+/// A checked `[operability]`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OperabilityDef {
+    pub spec: OperabilitySpec,
+    pub criteria: Vec<CriterionSpec>,
+    pub table: ScatterTable,
+    /// The occupied cells in row order, with their seas.
+    pub cells: Vec<CellSea>,
+    /// The record's hours, for the weather windows (a record with `time_utc`).
+    pub hourly: Option<Hourly>,
+    /// Designs and cases assessed, in study order.
+    pub designs: Vec<String>,
+    pub cases: Vec<String>,
+    /// T_z/T_p of the study's spectrum (1 for a T_p table).
+    pub tz_over_tp: f64,
 }

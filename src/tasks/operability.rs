@@ -8,7 +8,7 @@ pub use crate::operability::assess::Outcome;
 use crate::operability::assess::{Assessment, UnitResult, assess, base_study, run_unit, units};
 use crate::output::{format_number, json_bytes, write_atomic};
 use crate::study::Study;
-use crate::study::check_operability::OperabilityDef;
+use crate::study::model::OperabilityDef;
 use crate::study::schema::Task;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};

@@ -1,7 +1,8 @@
 #![allow(dead_code)]
 //! Helpers shared by the integration tests.
 
-use heavecomp::study::build::{self, AnyRig, AnySystem};
+use heavecomp::study::build::{self, AnyRig};
+use heavecomp::study::assemble::{self, AnySystem};
 use heavecomp::study::{Study, parse};
 use heavecomp::system::{RunResult, run};
 use std::path::{Path, PathBuf};
@@ -27,7 +28,7 @@ pub fn run_design(s: &Study, design: &str, case: &str) -> RunResult {
     let c = s.cases.iter().find(|c| c.spec.name == case).expect("case");
     let tip = build::tip_table(s, s.simulation.duration_s);
     let settings = build::run_settings(s, s.simulation.duration_s);
-    match build::system(s, d, c, tip).unwrap() {
+    match assemble::system(s, d, c, tip).unwrap() {
         AnySystem::Translational(p) => run(&p, &settings),
         AnySystem::Rotational(p) => run(&p, &settings),
     }
