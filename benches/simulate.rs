@@ -4,8 +4,8 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use heavecomp::gas::{GasModel, GasModelKind};
 use heavecomp::solver::OdeSystem;
-use heavecomp::study::build;
 use heavecomp::study::assemble::{self, AnySystem};
+use heavecomp::study::build;
 use heavecomp::system::{Integrator, Plant, RunSettings, run};
 use std::hint::black_box;
 use std::path::Path;

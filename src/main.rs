@@ -226,7 +226,7 @@ fn within_limits(s: &Study, allow_large: bool) -> heavecomp::Result<()> {
     if allow_large {
         return Ok(());
     }
-    heavecomp::study::budget::check_study(s, &Default::default()).map_err(Error::Invalid)
+    Ok(heavecomp::study::budget::check_study(s, &Default::default())?)
 }
 
 /// Ctrl-C sets the returned flag (the optimiser and `run` stop at the next safe point and keep
@@ -249,7 +249,13 @@ fn unstable(runs: &[Finished]) -> heavecomp::Result<()> {
     let bad: Vec<String> = runs
         .iter()
         .filter(|f| !f.result.stable)
-        .map(|f| format!("{}: {}", f.folder().display(), f.result.reason.clone().unwrap_or_default()))
+        .map(|f| {
+            format!(
+                "{}: {}",
+                f.folder().display(),
+                f.result.reason.as_ref().map(ToString::to_string).unwrap_or_default()
+            )
+        })
         .collect();
     if bad.is_empty() {
         Ok(())
@@ -334,7 +340,7 @@ fn real_main() -> heavecomp::Result<()> {
         }
         Command::Inspect { study, json } => {
             let s = load(&study)?;
-            let v = heavecomp::analysis::inspect(&s).map_err(Error::Failed)?;
+            let v = heavecomp::analysis::inspect(&s)?;
             if json {
                 print(&format!("{}\n", serde_json::to_string_pretty(&v).expect("plain values")))?;
             } else {
@@ -394,7 +400,7 @@ fn real_main() -> heavecomp::Result<()> {
             let text = heavecomp::report::compare_text(&runs);
             heavecomp::output::write_atomic(&out.join("compare.md"), text.as_bytes())?;
             heavecomp::output::write_atomic(&out.join("compare.csv"), &heavecomp::report::compare_csv(&runs))?;
-            heavecomp::report::figures::compare_figure(&out, &runs).map_err(Error::Failed)?;
+            heavecomp::report::figures::compare_figure(&out, &runs)?;
             print(&text)?;
             eprintln!("comparison: {} and {}", out.join("compare.md").display(), out.join("compare.csv").display());
             unstable(&runs)?;
@@ -435,13 +441,13 @@ fn real_main() -> heavecomp::Result<()> {
                     if !(p.is_finite() && p > 0.0) {
                         return Err(Error::Invalid(format!("--pressure-bar {p} must be positive")));
                     }
-                    g.density(t, p * 1e5).map_err(Error::Invalid)?
+                    g.density(t, p * 1e5).map_err(|e| Error::Invalid(e.to_string()))?
                 }
                 (None, Some(r)) if r.is_finite() && r > 0.0 => r,
                 (None, Some(r)) => return Err(Error::Invalid(format!("--density-kg-m3 {r} must be positive"))),
                 _ => return Err(Error::Invalid("give one of --pressure-bar and --density-kg-m3".into())),
             };
-            g.check_range(t, rho).map_err(Error::Invalid)?;
+            g.check_range(t, rho).map_err(|e| Error::Invalid(e.to_string()))?;
             let (p, dpdt, cv) = (g.pressure_pa(t, rho), g.dpdt_v(t, rho), g.cv(t, rho));
             if json {
                 let v = serde_json::json!({

@@ -68,7 +68,8 @@ fn tokens(text: &str) -> Vec<(Tok, usize)> {
             count_lines(start, i.min(n), &mut line);
         } else if ch == '"' || ((ch == 'r' || ch == 'b') && raw_or_byte_string_start(&c, i).is_some()) {
             let start = i;
-            let (raw, hashes, body) = if ch == '"' { (false, 0, i + 1) } else { raw_or_byte_string_start(&c, i).unwrap() };
+            let (raw, hashes, body) =
+                if ch == '"' { (false, 0, i + 1) } else { raw_or_byte_string_start(&c, i).unwrap() };
             i = body;
             while i < n {
                 if !raw && c[i] == '\\' {
@@ -213,7 +214,12 @@ fn is_ident(t: &Tok) -> Option<&str> {
 }
 
 /// A parsed use tree: (path, binding name or None for glob).
-fn parse_use_tree(toks: &[(Tok, usize)], i: &mut usize, prefix: Vec<String>, out: &mut Vec<(Vec<String>, Option<String>)>) {
+fn parse_use_tree(
+    toks: &[(Tok, usize)],
+    i: &mut usize,
+    prefix: Vec<String>,
+    out: &mut Vec<(Vec<String>, Option<String>)>,
+) {
     let mut path = prefix;
     if toks.get(*i).map(|t| &t.0) == Some(&Tok::Path) {
         *i += 1;
@@ -701,9 +707,7 @@ fn violations(sources: &[(String, String)], layers: &[(&str, &[&str])]) -> Vec<S
                 .filter_map(|l| l.trim_start().strip_prefix("//!"))
                 .filter(|l| l.trim_start().starts_with("Circle:"))
                 .collect();
-            circle_lines.iter().any(|l| {
-                comp.iter().all(|f| l.contains(f.rsplit('/').next().unwrap_or(f)))
-            })
+            circle_lines.iter().any(|l| comp.iter().all(|f| l.contains(f.rsplit('/').next().unwrap_or(f))))
         });
         if !explained {
             out.push(format!(
@@ -713,8 +717,7 @@ fn violations(sources: &[(String, String)], layers: &[(&str, &[&str])]) -> Vec<S
         }
     }
     // circles of top-level modules
-    let tops: BTreeSet<String> =
-        tree.files.keys().map(|r| top_module(r)).filter(|m| m != "lib").collect();
+    let tops: BTreeSet<String> = tree.files.keys().map(|r| top_module(r)).filter(|m| m != "lib").collect();
     let top_pairs: BTreeSet<(String, String)> = edges
         .iter()
         .map(|e| (top_module(&e.from), top_module(&e.to)))
@@ -724,7 +727,11 @@ fn violations(sources: &[(String, String)], layers: &[(&str, &[&str])]) -> Vec<S
         let mut why = Vec::new();
         for e in &edges {
             let (a, b) = (top_module(&e.from), top_module(&e.to));
-            if a != b && comp.contains(&a) && comp.contains(&b) && !why.iter().any(|w: &String| w.starts_with(&format!("{a} → {b}"))) {
+            if a != b
+                && comp.contains(&a)
+                && comp.contains(&b)
+                && !why.iter().any(|w: &String| w.starts_with(&format!("{a} → {b}")))
+            {
                 why.push(format!("{a} → {b} (src/{}:{})", e.from, e.line));
             }
         }
@@ -793,10 +800,7 @@ fn small_tree(extra: &[(&str, &str)]) -> Vec<(String, String)> {
         ("hydraulics/mod.rs", "//! Valves.\npub mod valve;\npub use valve::Valve;"),
         ("hydraulics/valve.rs", "use crate::solver::Account;\npub struct Valve { a: Account }"),
         ("mechanics/mod.rs", "pub fn cable() -> f64 { crate::solver::step(); 1.0 }"),
-        (
-            "system/mod.rs",
-            "use crate::hydraulics::Valve;\nuse crate::mechanics;\npub fn run() { mechanics::cable(); }",
-        ),
+        ("system/mod.rs", "use crate::hydraulics::Valve;\nuse crate::mechanics;\npub fn run() { mechanics::cable(); }"),
     ];
     for (path, text) in extra {
         if let Some(slot) = base.iter_mut().find(|(p, _)| p == path) {
@@ -822,7 +826,8 @@ fn an_upward_import_is_named_with_file_line_and_layers() {
     let v = violations(&t, SMALL_LAYERS);
     assert_eq!(v.len(), 3, "{v:?}"); // the upward import, and the circles of files and of modules
     assert!(
-        v[0].contains("src/hydraulics/valve.rs:4") && v[0].contains("`hydraulics` (components) imports `system` (assembly)"),
+        v[0].contains("src/hydraulics/valve.rs:4")
+            && v[0].contains("`hydraulics` (components) imports `system` (assembly)"),
         "{v:?}"
     );
     assert!(v[1].contains("a circle of files across folders: hydraulics/valve.rs ↔ system/mod.rs"), "{v:?}");
@@ -836,7 +841,10 @@ fn an_upward_import_through_a_use_binding_or_a_string_is_told_apart() {
     let v = violations(&t, SMALL_LAYERS);
     assert!(v.iter().any(|l| l.contains("src/mechanics/mod.rs:2") && l.contains("imports `system`")), "{v:?}");
     // a path inside a string literal or a raw string is not an import
-    let t = small_tree(&[("mechanics/mod.rs", "pub fn cable() -> &'static str { \"crate::system::run\"; r#\"crate::system\"# }")]);
+    let t = small_tree(&[(
+        "mechanics/mod.rs",
+        "pub fn cable() -> &'static str { \"crate::system::run\"; r#\"crate::system\"# }",
+    )]);
     assert_eq!(violations(&t, SMALL_LAYERS), Vec::<String>::new());
 }
 
@@ -850,7 +858,8 @@ fn a_circle_across_folders_fails_even_within_one_layer() {
     assert_eq!(v.len(), 3, "{v:?}");
     assert!(
         v[0].contains("src/hydraulics/valve.rs:1")
-            && v[0].contains("`hydraulics` (components) imports `mechanics` (components), listed after it in its layer"),
+            && v[0]
+                .contains("`hydraulics` (components) imports `mechanics` (components), listed after it in its layer"),
         "{v:?}"
     );
     assert!(v[1].contains("across folders") && v[1].contains("hydraulics/valve.rs ↔ mechanics/mod.rs"), "{v:?}");
@@ -872,7 +881,10 @@ fn inside_a_layer_a_module_uses_only_those_listed_before_it() {
 fn a_circle_inside_a_folder_needs_its_reason_in_the_module_doc() {
     let a = ("hydraulics/a.rs", "pub fn a() { super::b::b() }");
     let b = ("hydraulics/b.rs", "pub fn b() { super::a::a() }");
-    let v = violations(&small_tree(&[a, b, ("hydraulics/mod.rs", "//! Valves.\npub mod a; pub mod b; pub struct Valve;")]), SMALL_LAYERS);
+    let v = violations(
+        &small_tree(&[a, b, ("hydraulics/mod.rs", "//! Valves.\npub mod a; pub mod b; pub struct Valve;")]),
+        SMALL_LAYERS,
+    );
     assert_eq!(v.len(), 1, "{v:?}");
     assert!(v[0].contains("src/hydraulics/") && v[0].contains("hydraulics/a.rs ↔ hydraulics/b.rs"), "{v:?}");
     let doc = "//! Valves.\n//! Circle: a.rs and b.rs call each other because the spool and the sleeve are one.\npub mod a; pub mod b; pub struct Valve;";
@@ -896,7 +908,10 @@ fn exported_macros_and_super_paths_resolve() {
     let t = small_tree(&[
         ("solver/mod.rs", "pub mod block;\npub struct Account; pub fn step() {}"),
         ("solver/block.rs", "#[macro_export]\nmacro_rules! state_block { () => {} }"),
-        ("hydraulics/valve.rs", "crate::state_block! {}\npub struct Valve;\nmod tests { use super::*; fn t() { super::super::Valve; } }"),
+        (
+            "hydraulics/valve.rs",
+            "crate::state_block! {}\npub struct Valve;\nmod tests { use super::*; fn t() { super::super::Valve; } }",
+        ),
     ]);
     let tr = Tree::new(&t);
     let e = tr.edges();

@@ -2,8 +2,8 @@
 
 mod common;
 use heavecomp::analysis::inspect;
-use heavecomp::study::build;
 use heavecomp::study::assemble::{self, AnySystem};
+use heavecomp::study::build;
 use heavecomp::system::heave::HeaveState;
 use heavecomp::system::{Plant, run_from};
 

@@ -161,9 +161,13 @@ fn ideal_gas_is_4_2() {
 fn models_refuse_outside_their_range() {
     let g = Bender::refit();
     assert!(g.check_range(293.15, 150.0).is_ok());
-    assert!(g.check_range(200.0, 150.0).unwrap_err().contains("outside"));
+    let e = g.check_range(200.0, 150.0).unwrap_err();
+    assert!(matches!(e, heavecomp::gas::GasError::TemperatureOutOfRange { .. }), "{e}");
+    assert!(e.to_string().contains("outside"), "{e}");
     let rho = g.density(300.0, 600e5).unwrap();
-    assert!(g.check_range(300.0, rho).unwrap_err().contains("bar"));
+    let e = g.check_range(300.0, rho).unwrap_err();
+    assert!(matches!(e, heavecomp::gas::GasError::PressureOutOfRange { .. }), "{e}");
+    assert!(e.to_string().contains("bar"), "{e}");
 }
 
 /// Compresses a closed charge from 100 bar, 293.15 K to 1.25 × its density in `t_c` seconds at

@@ -5,8 +5,8 @@ mod common;
 
 use heavecomp::crane::tip_table::{FULL_TABLE_LIMIT_BYTES, TipTable, WINDOW_POINTS};
 use heavecomp::output::write_csv;
-use heavecomp::study::build;
 use heavecomp::study::assemble::{self, AnySystem};
+use heavecomp::study::build;
 use heavecomp::system::{RunResult, RunSettings, run};
 use std::sync::Arc;
 

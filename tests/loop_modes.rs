@@ -4,8 +4,8 @@
 mod common;
 use heavecomp::analysis::modes::{LoopModes, heave_modes, modes_of};
 use heavecomp::constants::GRAVITY_M_S2;
-use heavecomp::study::build;
 use heavecomp::study::assemble::{self, AnySystem};
+use heavecomp::study::build;
 use heavecomp::system::Plant;
 use heavecomp::system::heave::HeaveState;
 use nalgebra::DMatrix;
@@ -141,7 +141,9 @@ fn the_linearised_loop_has_the_modes_of_the_hand_derived_model() {
 fn kicked(leakage: f64) -> (f64, f64, f64, f64) {
     let s = study_leaking(8.0, 1.0, 1000.0, leakage);
     let tip = build::tip_table(&s, 2.0);
-    let AnySystem::Translational(sys) = assemble::system(&s, &s.designs[0], &s.cases[0], tip).unwrap() else { panic!() };
+    let AnySystem::Translational(sys) = assemble::system(&s, &s.designs[0], &s.cases[0], tip).unwrap() else {
+        panic!()
+    };
     let mode = heave_modes(&sys).unwrap().least_damped().unwrap().clone();
     assert_eq!(mode.dominant_states[0].state, "actuator.q_dot");
     let mut settings = build::run_settings(&s, 1.5);

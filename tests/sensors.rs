@@ -7,8 +7,8 @@ mod common;
 
 use heavecomp::sensors::{Mru, MruSpec};
 use heavecomp::study::Study;
-use heavecomp::study::build;
 use heavecomp::study::assemble::{self, AnySystem};
+use heavecomp::study::build;
 use heavecomp::system::RunResult;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;

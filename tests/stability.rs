@@ -15,12 +15,16 @@ fn a_diverging_integration_is_reported_as_unstable() {
     let r = common::run_design(&s, "pd-ff-tension", "3000m-30t");
     assert!(!r.stable);
     let reason = r.reason.clone().unwrap();
+    use heavecomp::system::Divergence as D;
     assert!(
-        ["non-finite", "runaway", "negative absolute pressure", "excursion"].iter().any(|k| reason.contains(k)),
+        matches!(
+            reason,
+            D::NonFinite { .. } | D::RunawayPressure { .. } | D::NegativePressure { .. } | D::LoadExcursion { .. }
+        ),
         "{reason}"
     );
     assert!(!r.summary.stable);
-    assert_eq!(r.summary.reason.as_deref(), Some(reason.as_str()));
+    assert_eq!(r.summary.reason.as_deref(), Some(reason.to_string().as_str()));
     assert!(r.summary.simulated_s < 300.0);
     assert!(r.rows.to_vec().unwrap().iter().all(|v| v.is_finite()), "no NaN reaches the outputs");
 }

@@ -67,7 +67,10 @@ fn every_design_meets_the_same_as_built_plants() {
     let nominal = heavecomp::study::assemble::system(&s, d, c, tip.clone()).unwrap();
     let built = heavecomp::study::assemble::system_as_built(&s, (&db, &cb, &sb), (d, c), tip).unwrap();
     match (nominal, built) {
-        (heavecomp::study::assemble::AnySystem::Rotational(n), heavecomp::study::assemble::AnySystem::Rotational(b)) => {
+        (
+            heavecomp::study::assemble::AnySystem::Rotational(n),
+            heavecomp::study::assemble::AnySystem::Rotational(b),
+        ) => {
             assert_eq!(n.inverse, b.inverse);
             assert_ne!(n.power.valve.flow_coefficient, b.power.valve.flow_coefficient);
         }

@@ -3,6 +3,7 @@
 //! a sine on the spool at each frequency, the actuator position and the spool position fitted
 //! over the last periods, and x_p/x_v compared with (K_q/A_p)/(s(1 + 2ζ_h s/ω_h + s²/ω_h²)).
 
+use super::error::AnalysisError;
 use super::hydraulic::mode;
 use crate::hydraulics::Actuator;
 use crate::study::build::{self, AnyRig};
@@ -73,7 +74,7 @@ fn run_rig<A: Actuator>(p: &Rig<A>, settings: &RunSettings) -> (crate::system::R
 
 /// The response of rig `def` to a spool sine of `amplitude` (normalised opening) at `omega`,
 /// after `settle_s`, fitted over `periods` periods; RK4 at `step_s` with the checks of `base`.
-pub fn response(def: &RigDef, base: &RunSettings, omega: f64, b: &BodeSpec) -> Result<BodePoint, String> {
+pub fn response(def: &RigDef, base: &RunSettings, omega: f64, b: &BodeSpec) -> Result<BodePoint, AnalysisError> {
     let (amplitude, settle_s, periods, step_s) = (b.amplitude, b.settle_s, b.periods, b.step_s);
     let mut d = def.clone();
     let f = omega / std::f64::consts::TAU;
@@ -98,13 +99,17 @@ pub fn response(def: &RigDef, base: &RunSettings, omega: f64, b: &BodeSpec) -> R
         AnyRig::Motor(p) => run_rig(&p, &settings),
     };
     if !r.stable {
-        return Err(format!("rig `{}` at {omega} rad/s: {}", def.head.name, r.reason.unwrap_or_default()));
+        return Err(AnalysisError::RigDiverged {
+            rig: def.head.name.clone(),
+            omega_rad_s: omega,
+            reason: r.reason.map(|r| r.to_string()).unwrap_or_default(),
+        });
     }
     let t = r.column("time_s");
     let x = r.column(r.columns[2]);
     let xv = r.column("spool_position");
     let start = t.iter().position(|&ti| ti >= settle_s).unwrap_or(0);
-    let fit = |v: &[f64]| harmonic(&t[start..], &v[start..], omega).ok_or("singular fit: too few samples");
+    let fit = |v: &[f64]| harmonic(&t[start..], &v[start..], omega).ok_or(AnalysisError::SingularFit);
     let (a, b) = fit(&x)?;
     let (c, dd) = fit(&xv)?;
     let den = c * c + dd * dd;
@@ -120,14 +125,14 @@ pub fn response(def: &RigDef, base: &RunSettings, omega: f64, b: &BodeSpec) -> R
 }
 
 /// A sweep of every rig of the study over `[bode]`'s frequencies.
-pub fn sweep(study: &Study) -> Result<Vec<(String, Vec<BodePoint>)>, String> {
-    let b = study.bode.as_ref().ok_or("the study has no [bode] table")?;
+pub fn sweep(study: &Study) -> Result<Vec<(String, Vec<BodePoint>)>, AnalysisError> {
+    let b = study.bode.as_ref().ok_or(AnalysisError::NoBode)?;
     use rayon::prelude::*;
     study
         .rigs
         .iter()
         .map(|r| {
-            let pts: Result<Vec<BodePoint>, String> =
+            let pts: Result<Vec<BodePoint>, AnalysisError> =
                 b.omega_rad_s.par_iter().map(|&w| response(r, &build::run_settings(study, 1.0), w, b)).collect();
             pts.map(|p| (r.head.name.clone(), p))
         })

@@ -1,15 +1,16 @@
 //! `inspect`: the static and linear figures of every design × load case, before any
 //! simulation.
 
+use super::error::AnalysisError;
 use super::hydraulic::hydraulic_mode;
 use super::modes::{LoopModes, heave_modes};
 use crate::hydraulics::Actuator;
-use crate::study::{assemble, statics};
+use crate::study::assemble::AnySystem;
 use crate::study::build;
-use crate::study::assemble::{AnySystem};
-use crate::study::statics::{OperatingPoint};
 use crate::study::schema::DesignKind;
+use crate::study::statics::OperatingPoint;
 use crate::study::{Case, Design, Study};
+use crate::study::{assemble, statics};
 use crate::system::HeaveSystem;
 use serde::Serialize;
 
@@ -94,7 +95,7 @@ fn figures<A: Actuator + Clone>(
     c: &Case,
     op: &OperatingPoint,
     sys: &HeaveSystem<A>,
-) -> Result<InspectFigures, String> {
+) -> Result<InspectFigures, AnalysisError> {
     let m = hydraulic_mode(sys);
     let sp = &op.suspension;
     let mass_tot = sp.load_end_mass_kg;
@@ -103,8 +104,11 @@ fn figures<A: Actuator + Clone>(
     let vpo = sys.inverse.velocity_per_opening();
     let rot = d.head.kind == DesignKind::Rotational;
     let drum = if rot { op.drum } else { None };
-    let loop_modes =
-        heave_modes(sys).map_err(|e| format!("design `{}` on case `{}`: {e}", d.head.name, c.spec.name))?;
+    let loop_modes = heave_modes(sys).map_err(|e| AnalysisError::At {
+        design: d.head.name.clone(),
+        case: c.spec.name.clone(),
+        source: Box::new(e),
+    })?;
     Ok(InspectFigures {
         design: d.head.name.clone(),
         case: c.spec.name.clone(),
@@ -143,7 +147,7 @@ fn figures<A: Actuator + Clone>(
 }
 
 /// The figures of every design × case.
-pub fn inspect(study: &Study) -> Result<Vec<InspectFigures>, String> {
+pub fn inspect(study: &Study) -> Result<Vec<InspectFigures>, AnalysisError> {
     let tip = build::tip_table(study, 1.0);
     let mut out = Vec::new();
     for d in &study.designs {

@@ -4,6 +4,7 @@
 //! (3.18)/(3.28) ([`frequency`]), the modes of the whole closed loop ([`modes`]), what a run shows of them
 //! ([`oscillation`]), and figures over as-built samples ([`spread`]).
 
+pub mod error;
 pub mod frequency;
 pub mod hydraulic;
 pub mod inspect;
@@ -11,4 +12,5 @@ pub mod modes;
 pub mod oscillation;
 pub mod spread;
 
+pub use error::AnalysisError;
 pub use inspect::{InspectFigures, inspect};

@@ -15,6 +15,7 @@
 //! where it says 2.8 1/s). Pure quadratures (energy integrals) and the states of absent
 //! components (infinite tolerance) are left out: they do not feed back.
 
+use super::error::AnalysisError;
 use crate::hydraulics::Actuator;
 use crate::solver::OdeSystem;
 use crate::system::{HeaveSystem, Plant};
@@ -108,7 +109,7 @@ pub fn dynamic_states<S: OdeSystem>(sys: &S, y: &S::State) -> (Vec<usize>, Vec<f
 /// The equilibrium of `sys` near `y0` at time `t`: Newton's method on the states that feed
 /// back, with the pseudo-inverse of the Jacobian (in units of each state's natural size) so that
 /// free integrators (a neutral mode) stay where they are. Err when it does not converge.
-pub fn equilibrium<S: OdeSystem>(sys: &S, t: f64, y0: &S::State) -> Result<S::State, String> {
+pub fn equilibrium<S: OdeSystem>(sys: &S, t: f64, y0: &S::State) -> Result<S::State, AnalysisError> {
     let (keep, scale) = dynamic_states(sys, y0);
     let mut y = *y0;
     let mut f = *y0;
@@ -117,7 +118,7 @@ pub fn equilibrium<S: OdeSystem>(sys: &S, t: f64, y0: &S::State) -> Result<S::St
         sys.derivatives(t, &y, &mut f, None);
         let r = residual(&f);
         if !r.is_finite() {
-            return Err("the state derivative is not finite at the operating point".into());
+            return Err(AnalysisError::NotFinite);
         }
         // settled when no state moves by a billionth of its natural size per second
         if r < 1e-9 {
@@ -132,12 +133,12 @@ pub fn equilibrium<S: OdeSystem>(sys: &S, t: f64, y0: &S::State) -> Result<S::St
         let rhs = DVector::from_iterator(keep.len(), keep.iter().map(|&i| -f.as_ref()[i] / scale[i]));
         let svd = a.svd(true, true);
         let eps = 1e-10 * svd.singular_values.max();
-        let step = svd.solve(&rhs, eps)?;
+        let step = svd.solve(&rhs, eps).map_err(AnalysisError::Linear)?;
         for (k, &i) in keep.iter().enumerate() {
             y.as_mut()[i] += step[k] * scale[i];
         }
     }
-    Err("no equilibrium found near the initial state (30 Newton steps): the design does not hold the load still at rest (a position loop without proportional gain, or a valve or supply that cannot carry the leakage)".into())
+    Err(AnalysisError::NoEquilibrium)
 }
 
 /// The modes of `sys` linearised at (t, y); `names` names every state of the full vector.
@@ -202,7 +203,7 @@ fn balance(a: &mut DMatrix<f64>) {
 
 /// The closed-loop modes of a heave system at its static operating point: the equilibrium with
 /// the crane tip held still (with leakage the valve stands slightly open to feed it).
-pub fn heave_modes<A: Actuator + Clone>(sys: &HeaveSystem<A>) -> Result<LoopModes, String> {
+pub fn heave_modes<A: Actuator + Clone>(sys: &HeaveSystem<A>) -> Result<LoopModes, AnalysisError> {
     let still = sys.with_still_tip().continuous();
     let y = equilibrium(&still, 0.0, &still.initial_state())?;
     Ok(loop_modes(&still, 0.0, &y, &still.state_names()))

@@ -8,8 +8,8 @@
 //! frequencies below 4 rad/s, the error is below 1e-9 m.
 
 use super::Crane;
-use crate::vessel::VesselMotion;
 use crate::numerics::interpolation::{hermite, quintic_hermite};
+use crate::vessel::VesselMotion;
 use crate::vessel::kinematics::MruTruth;
 use nalgebra::Vector3;
 use std::sync::{Arc, Mutex};
@@ -218,8 +218,7 @@ impl TipTable {
         mru_at_m: Option<Vector3<f64>>,
     ) -> Self {
         let per_point = BYTES_PER_POINT + if mru_at_m.is_some() { MRU_BYTES_PER_POINT } else { 0 };
-        let mru_harmonics =
-            mru_at_m.and_then(|r| motion.vertical_harmonics_at([r.x, r.y, r.z]).map(Arc::new));
+        let mru_harmonics = mru_at_m.and_then(|r| motion.vertical_harmonics_at([r.x, r.y, r.z]).map(Arc::new));
         let mut t = if Self::points_for(duration_s, dt_s) * per_point <= FULL_TABLE_LIMIT_BYTES {
             let points = Self::points_for(duration_s, dt_s);
             let z0_m = crane.tip_state(&motion.samples_from(dt_s, 0, 1)[0]).position_m.z;

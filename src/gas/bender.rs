@@ -6,7 +6,7 @@
 //! ∫ ω^{n−1} e^{αω²} dω): u = u⁰(T) + RT Σ mᵢ Bᵢ τ^mᵢ Iᵢ and c_v = c_v⁰(T) − R Σ mᵢ(mᵢ − 1) Bᵢ τ^mᵢ Iᵢ,
 //! with the ideal part from the NIST Shomate equation ([`super::cp0_n2`]).
 
-use super::model::{GasModel, R_N2, cp0_n2, u0_n2};
+use super::model::{GasError, GasModel, R_N2, cp0_n2, u0_n2};
 
 /// Exponents (n, m) of ω and τ in Yᵢ and whether Yᵢ carries e^{αω²} (table 4).
 const TERMS: [(i32, i32, bool); 19] = [
@@ -227,20 +227,15 @@ impl GasModel for Bender {
         u0_n2(t) + R_N2 * t * self.helmholtz_sum(t, rho, |m| m as f64)
     }
 
-    fn check_range(&self, t: f64, rho: f64) -> Result<(), String> {
+    fn check_range(&self, t: f64, rho: f64) -> Result<(), GasError> {
         let p = self.pressure_pa(t, rho);
         let (tl, th) = self.t_range;
         let (pl, ph) = self.p_range;
         if !(t >= tl && t <= th) {
-            return Err(format!("{}: T = {t:.2} K is outside its range {tl} … {th} K", self.name));
+            return Err(GasError::TemperatureOutOfRange { model: self.name, t_k: t, low_k: tl, high_k: th });
         }
         if !(p >= pl && p <= ph && rho > 0.0) {
-            return Err(format!(
-                "{}: p = {:.1} bar at {t:.2} K is outside its range up to {:.0} bar",
-                self.name,
-                p * 1e-5,
-                ph * 1e-5
-            ));
+            return Err(GasError::PressureOutOfRange { model: self.name, p_pa: p, t_k: t, high_pa: ph });
         }
         Ok(())
     }

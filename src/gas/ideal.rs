@@ -1,6 +1,6 @@
 //! Ideal gas pv = RT (4.2–4.4) with a constant heat capacity c_v = R/(κ − 1).
 
-use super::model::{GasModel, R_N2};
+use super::model::{GasError, GasModel, R_N2};
 
 /// Ideal gas.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -37,7 +37,7 @@ impl GasModel for Ideal {
     fn internal_energy(&self, t: f64, _rho: f64) -> f64 {
         self.cv(t, 0.0) * t
     }
-    fn check_range(&self, t: f64, rho: f64) -> Result<(), String> {
-        if t > 0.0 && rho > 0.0 { Ok(()) } else { Err(format!("T = {t} K, ρ = {rho} kg/m³ must be positive")) }
+    fn check_range(&self, t: f64, rho: f64) -> Result<(), GasError> {
+        if t > 0.0 && rho > 0.0 { Ok(()) } else { Err(GasError::NotPositive { t_k: t, rho_kg_m3: rho }) }
     }
 }

@@ -15,7 +15,7 @@ pub mod thermal;
 
 pub use bender::Bender;
 pub use ideal::Ideal;
-pub use model::{GasModel, MOLAR_MASS_N2, R_N2, R_UNIVERSAL, cp0_n2, u0_n2};
+pub use model::{GasError, GasModel, MOLAR_MASS_N2, R_N2, R_UNIVERSAL, cp0_n2, u0_n2};
 
 /// One of the gas models, dispatched without a virtual call in the simulator's inner loop.
 /// Held by value (no box): it is read at every step.
@@ -82,7 +82,7 @@ impl GasModel for AnyGas {
     fn internal_energy(&self, t: f64, rho: f64) -> f64 {
         dispatch!(self, g => g.internal_energy(t, rho))
     }
-    fn check_range(&self, t: f64, rho: f64) -> Result<(), String> {
+    fn check_range(&self, t: f64, rho: f64) -> Result<(), GasError> {
         dispatch!(self, g => g.check_range(t, rho))
     }
     #[inline]

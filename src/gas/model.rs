@@ -8,6 +8,26 @@ pub const MOLAR_MASS_N2: f64 = 0.028013;
 /// Specific gas constant of nitrogen R = R_u/M in J/(kg·K) (4.3).
 pub const R_N2: f64 = R_UNIVERSAL / MOLAR_MASS_N2;
 
+/// Why a gas model has no answer.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum GasError {
+    /// Temperature or density not positive.
+    #[error("T = {t_k} K, ρ = {rho_kg_m3} kg/m³ must be positive")]
+    NotPositive { t_k: f64, rho_kg_m3: f64 },
+    /// A temperature outside the model's fitted range.
+    #[error("{model}: T = {t_k:.2} K is outside its range {low_k} … {high_k} K")]
+    TemperatureOutOfRange { model: &'static str, t_k: f64, low_k: f64, high_k: f64 },
+    /// A pressure outside the model's fitted range.
+    #[error("{model}: p = {:.1} bar at {t_k:.2} K is outside its range up to {:.0} bar", p_pa * 1e-5, high_pa * 1e-5)]
+    PressureOutOfRange { model: &'static str, p_pa: f64, t_k: f64, high_pa: f64 },
+    /// Density asked at a non-positive temperature or pressure.
+    #[error("temperature {t_k} K and pressure {p_pa} Pa must be positive")]
+    StateNotPositive { t_k: f64, p_pa: f64 },
+    /// Newton and bisection did not converge.
+    #[error("no density found for {t_k} K, {p_pa} Pa")]
+    NoDensity { t_k: f64, p_pa: f64 },
+}
+
 /// A thermodynamic model of a pure gas, in temperature T (K) and density ρ (kg/m³).
 pub trait GasModel: Send + Sync {
     /// Name used in study files and `heavecomp gas --model`.
@@ -23,7 +43,7 @@ pub trait GasModel: Send + Sync {
     /// Specific internal energy u in J/kg, on the model's own reference (use differences only).
     fn internal_energy(&self, t_k: f64, rho: f64) -> f64;
     /// Err when (T, ρ) is outside the range the model is valid for.
-    fn check_range(&self, t_k: f64, rho: f64) -> Result<(), String>;
+    fn check_range(&self, t_k: f64, rho: f64) -> Result<(), GasError>;
 
     /// (p, (∂p/∂T)_v, c_v) together; models override this to share the work.
     #[inline]
@@ -33,9 +53,9 @@ pub trait GasModel: Send + Sync {
 
     /// Density in kg/m³ at temperature `t_k` and pressure `p_pa` (Newton on p(T, ρ) from the
     /// ideal-gas guess, with bisection safeguards).
-    fn density(&self, t_k: f64, p_pa: f64) -> Result<f64, String> {
+    fn density(&self, t_k: f64, p_pa: f64) -> Result<f64, GasError> {
         if !(t_k > 0.0 && p_pa > 0.0 && t_k.is_finite() && p_pa.is_finite()) {
-            return Err(format!("temperature {t_k} K and pressure {p_pa} Pa must be positive"));
+            return Err(GasError::StateNotPositive { t_k, p_pa });
         }
         let (mut lo, mut hi) = (0.0, 5.0 * p_pa / (R_N2 * t_k) + 1000.0);
         let mut rho = p_pa / (R_N2 * t_k);
@@ -53,7 +73,7 @@ pub trait GasModel: Send + Sync {
             let next = rho - f / d;
             rho = if d > 0.0 && next > lo && next < hi { next } else { 0.5 * (lo + hi) };
         }
-        Err(format!("no density found for {t_k} K, {p_pa} Pa"))
+        Err(GasError::NoDensity { t_k, p_pa })
     }
 }
 

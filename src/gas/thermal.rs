@@ -4,7 +4,7 @@
 //! hA is fixed from the time constant at the precharge state, so the real-gas c_v enters the
 //! rate as it changes. τ → ∞ is the adiabatic (isentropic) limit, τ → 0 the isothermal one.
 
-use super::model::GasModel;
+use super::model::{GasError, GasModel};
 
 /// A fixed mass of gas exchanging heat with ambient.
 #[derive(Clone, Copy)]
@@ -38,7 +38,7 @@ impl<'a> GasCharge<'a> {
         temperature_k: f64,
         ambient_k: f64,
         heat: HeatExchange,
-    ) -> Result<Self, String> {
+    ) -> Result<Self, GasError> {
         let rho = model.density(temperature_k, pressure_pa)?;
         let mass = rho * volume_m3;
         let conductance = match heat {

@@ -177,6 +177,17 @@ pub fn isentropic_temperature(gas: &AnyGas, mass: f64, v0: f64, t0: f64, v1: f64
     t
 }
 
+/// Why no gas volume gives a pressure ratio.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum AccumulatorSizingError {
+    #[error("a pressure ratio {ratio} > 1 and a swept volume {swept_m3} m³ > 0 are needed")]
+    Inputs { ratio: f64, swept_m3: f64 },
+    #[error("pressure ratio {ratio} needs more than {largest_m3} m³ of gas")]
+    TooLarge { ratio: f64, largest_m3: f64 },
+    #[error(transparent)]
+    Gas(#[from] crate::gas::GasError),
+}
+
 /// Sizing: the gas volume at mid-stroke for which the gas pressure varies by the factor
 /// `ratio` = p_max/p_min over the swept volume `swept_m3`, starting from (p_mid, T) at mid
 /// stroke, isothermal or isentropic. Bisection on the real-gas model.
@@ -187,9 +198,9 @@ pub fn gas_volume_for_pressure_ratio(
     p_mid_pa: f64,
     t_k: f64,
     isothermal: bool,
-) -> Result<f64, String> {
+) -> Result<f64, AccumulatorSizingError> {
     if !(ratio > 1.0 && swept_m3 > 0.0) {
-        return Err(format!("a pressure ratio {ratio} > 1 and a swept volume {swept_m3} m³ > 0 are needed"));
+        return Err(AccumulatorSizingError::Inputs { ratio, swept_m3 });
     }
     let rho_mid = gas.density(t_k, p_mid_pa)?;
     let ratio_at = |v_mid: f64| {
@@ -204,7 +215,7 @@ pub fn gas_volume_for_pressure_ratio(
     };
     let (mut lo, mut hi) = (0.5 * swept_m3 * 1.0001, 1e4 * swept_m3);
     if ratio_at(hi) > ratio {
-        return Err(format!("pressure ratio {ratio} needs more than {hi} m³ of gas"));
+        return Err(AccumulatorSizingError::TooLarge { ratio, largest_m3: hi });
     }
     while hi - lo > 1e-12 * hi {
         let mid = 0.5 * (lo + hi);

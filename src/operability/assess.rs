@@ -4,9 +4,9 @@
 
 use super::criteria::{figure, utilisation, worse};
 use super::windows::{Windows, windows};
+use crate::study::assemble;
 use crate::study::model::OperabilityDef;
 use crate::study::statics;
-use crate::study::assemble;
 use crate::study::{Study, build};
 use serde::{Deserialize, Serialize};
 
@@ -106,7 +106,7 @@ pub fn run_unit(base: &Study, def: &OperabilityDef, u: &Unit) -> UnitResult {
     };
     result.stable = r.stable;
     if !r.stable {
-        result.reason = Some(r.reason.clone().unwrap_or_else(|| "unstable".into()));
+        result.reason = Some(r.reason.as_ref().map_or_else(|| "unstable".into(), ToString::to_string));
         return result;
     }
     let static_n = statics::case_statics(c).static_tension_n;

@@ -52,19 +52,34 @@ pub struct PayoutSpec {
     pub holds: Vec<(f64, f64)>,
 }
 
+/// Why a pay-out profile cannot be.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PayoutError {
+    #[error("the largest speed {0} m/s must be > 0")]
+    Speed(f64),
+    #[error("the largest acceleration {0} m/s² must be > 0")]
+    Acceleration(f64),
+    #[error("the start time {0} s must be ≥ 0")]
+    Start(f64),
+    #[error("hold {k} at {at_m} m is not between the length before it ({before_m} m) and the target ({target_m} m)")]
+    HoldOutside { k: usize, at_m: f64, before_m: f64, target_m: f64 },
+    #[error("hold {k} lasts {hold_s} s: a hold time must be ≥ 0")]
+    HoldTime { k: usize, hold_s: f64 },
+}
+
 impl PayoutProfile {
     /// The profile of `spec`; Err names what cannot be (limits not positive, a hold not between
     /// the start and the target or out of order, a negative hold time).
-    pub fn new(spec: &PayoutSpec) -> Result<Self, String> {
+    pub fn new(spec: &PayoutSpec) -> Result<Self, PayoutError> {
         let (v, a) = (spec.max_speed_m_s, spec.max_acceleration_m_s2);
         if !(v.is_finite() && v > 0.0) {
-            return Err(format!("the largest speed {v} m/s must be > 0"));
+            return Err(PayoutError::Speed(v));
         }
         if !(a.is_finite() && a > 0.0) {
-            return Err(format!("the largest acceleration {a} m/s² must be > 0"));
+            return Err(PayoutError::Acceleration(a));
         }
         if !(spec.start_s.is_finite() && spec.start_s >= 0.0) {
-            return Err(format!("the start time {} s must be ≥ 0", spec.start_s));
+            return Err(PayoutError::Start(spec.start_s));
         }
         let dir = (spec.target_length_m - spec.start_length_m).signum();
         let mut stops = Vec::new();
@@ -72,13 +87,10 @@ impl PayoutProfile {
         for (k, &(at, hold)) in spec.holds.iter().enumerate() {
             let between = (at - last) * dir > 0.0 && (spec.target_length_m - at) * dir >= 0.0;
             if !between {
-                return Err(format!(
-                    "hold {k} at {at} m is not between the length before it ({last} m) and the target ({} m)",
-                    spec.target_length_m
-                ));
+                return Err(PayoutError::HoldOutside { k, at_m: at, before_m: last, target_m: spec.target_length_m });
             }
             if !(hold.is_finite() && hold >= 0.0) {
-                return Err(format!("hold {k} lasts {hold} s: a hold time must be ≥ 0"));
+                return Err(PayoutError::HoldTime { k, hold_s: hold });
             }
             stops.push((at, hold));
             last = at;
@@ -196,14 +208,17 @@ mod tests {
     fn impossible_profiles_are_refused() {
         let mut s = lower(10.0, 300.0, vec![]);
         s.max_speed_m_s = 0.0;
-        assert!(PayoutProfile::new(&s).unwrap_err().contains("speed"));
+        assert_eq!(PayoutProfile::new(&s).unwrap_err(), PayoutError::Speed(0.0));
         let mut s = lower(10.0, 300.0, vec![]);
         s.max_acceleration_m_s2 = -1.0;
-        assert!(PayoutProfile::new(&s).unwrap_err().contains("acceleration"));
-        assert!(PayoutProfile::new(&lower(10.0, 300.0, vec![(400.0, 5.0)])).unwrap_err().contains("hold 0"));
-        assert!(
-            PayoutProfile::new(&lower(10.0, 300.0, vec![(100.0, 5.0), (50.0, 5.0)])).unwrap_err().contains("hold 1")
-        );
-        assert!(PayoutProfile::new(&lower(10.0, 300.0, vec![(100.0, -1.0)])).unwrap_err().contains("≥ 0"));
+        assert_eq!(PayoutProfile::new(&s).unwrap_err(), PayoutError::Acceleration(-1.0));
+        let e = PayoutProfile::new(&lower(10.0, 300.0, vec![(400.0, 5.0)])).unwrap_err();
+        assert!(matches!(e, PayoutError::HoldOutside { k: 0, .. }), "{e}");
+        assert!(e.to_string().contains("hold 0 at 400 m is not between"), "{e}");
+        let e = PayoutProfile::new(&lower(10.0, 300.0, vec![(100.0, 5.0), (50.0, 5.0)])).unwrap_err();
+        assert!(matches!(e, PayoutError::HoldOutside { k: 1, .. }), "{e}");
+        let e = PayoutProfile::new(&lower(10.0, 300.0, vec![(100.0, -1.0)])).unwrap_err();
+        assert_eq!(e, PayoutError::HoldTime { k: 0, hold_s: -1.0 });
+        assert!(e.to_string().contains("≥ 0"));
     }
 }

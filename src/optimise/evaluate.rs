@@ -4,14 +4,33 @@
 use super::variables::Variable;
 use crate::analysis::spread::Stat;
 use crate::crane::tip_table::TipTable;
-use crate::study::schema::{CaseAggregate, DesignKind, ErrorMeasure, OptimiseSpec, Statistic};
 use crate::study::assemble;
+use crate::study::build::BuildError;
+use crate::study::keypath::KeyPathError;
+use crate::study::schema::{CaseAggregate, DesignKind, ErrorMeasure, OptimiseSpec, Statistic};
 use crate::study::uncertainty::Draw;
 use crate::study::{Study, StudyError, build};
 use crate::system::run;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
+
+/// Why one run of a candidate has no figures (the candidate is then recorded as failed).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum RunFailure {
+    /// The candidate's design cannot be built on the case.
+    #[error(transparent)]
+    Build(#[from] BuildError),
+    /// The run diverged or ended unstable: the case, sea and sample, and the reason.
+    #[error("{label}: {reason}")]
+    Unstable { label: String, reason: String },
+    /// The candidate study lacks the optimised design or a case (cannot happen for a study
+    /// that `prepare` accepted).
+    #[error("{0} missing")]
+    Missing(&'static str),
+    #[error("not a heave-compensation run")]
+    NotHeave,
+}
 
 /// One sea of the scatter (the same as a study's `[scatter]`).
 pub type Scenario = crate::study::schema::SeaScenario;
@@ -136,10 +155,10 @@ impl Evaluator {
     }
 
     /// The study document of candidate `x` (values already snapped).
-    pub fn document(&self, x: &[f64]) -> Result<toml::Table, String> {
+    pub fn document(&self, x: &[f64]) -> Result<toml::Table, KeyPathError> {
         let mut doc = self.doc.clone();
         for (v, &val) in self.variables.iter().zip(x) {
-            v.set(&mut doc, &self.design, val).map_err(|e| e.to_string())?;
+            v.set(&mut doc, &self.design, val)?;
         }
         Ok(doc)
     }
@@ -148,7 +167,7 @@ impl Evaluator {
     pub fn study(&self, x: &[f64]) -> Result<Study, StudyError> {
         let doc = self.document(x).map_err(|m| StudyError {
             file: self.path.clone(),
-            errors: vec![crate::study::params::KeyError::value("variable", m)],
+            errors: vec![crate::study::params::KeyError::value("variable", m.to_string())],
         })?;
         crate::study::from_document(&self.path, doc)
     }
@@ -175,9 +194,9 @@ impl Evaluator {
             .filter(|&i| studies[i].is_ok())
             .flat_map(|i| (0..nc).flat_map(move |c| (0..ns).flat_map(move |s| (0..nu).map(move |u| (i, c, s, u)))))
             .collect();
-        let results: Vec<(Job, Result<Run, String>)> =
+        let results: Vec<(Job, Result<Run, RunFailure>)> =
             jobs.into_par_iter().map(|j| (j, self.run_one(studies[j.0].as_ref().unwrap(), j.1, j.2, j.3))).collect();
-        let mut per: Vec<Vec<Option<Result<Run, String>>>> = (0..xs.len()).map(|_| vec![None; runs_per]).collect();
+        let mut per: Vec<Vec<Option<Result<Run, RunFailure>>>> = (0..xs.len()).map(|_| vec![None; runs_per]).collect();
         for ((i, c, s, u), r) in results {
             per[i][(c * ns + s) * nu + u] = Some(r);
         }
@@ -218,10 +237,10 @@ impl Evaluator {
         self.draws.len().max(1)
     }
 
-    fn run_one(&self, st: &Study, ci: usize, si: usize, ui: usize) -> Result<Run, String> {
+    fn run_one(&self, st: &Study, ci: usize, si: usize, ui: usize) -> Result<Run, RunFailure> {
         let sc = &self.scenarios[si];
-        let d = st.designs.iter().find(|d| d.head.name == self.design).ok_or("design missing")?;
-        let c = st.cases.iter().find(|c| c.spec.name == self.cases[ci]).ok_or("case missing")?;
+        let d = st.designs.iter().find(|d| d.head.name == self.design).ok_or(RunFailure::Missing("design"))?;
+        let c = st.cases.iter().find(|c| c.spec.name == self.cases[ci]).ok_or(RunFailure::Missing("case"))?;
         let on_sea = self.scenario_study(st, sc);
         let tip = match &self.tips {
             Some(t) => t[si].clone(),
@@ -245,7 +264,10 @@ impl Evaluator {
             None => format!("case `{}`, seed {}", self.cases[ci], sc.seed),
         };
         if !r.stable {
-            return Err(format!("{label}: {}", r.reason.clone().unwrap_or_else(|| "unstable".into())));
+            return Err(RunFailure::Unstable {
+                label,
+                reason: r.reason.as_ref().map_or_else(|| "unstable".into(), ToString::to_string),
+            });
         }
         // the as-built plant's own closed-loop modes (the nominal design's come from `inspect`)
         let damping = match (&sample, &sys) {
@@ -253,7 +275,7 @@ impl Evaluator {
             (Some(_), assemble::AnySystem::Translational(p)) => loop_damping(p),
             (Some(_), assemble::AnySystem::Rotational(p)) => loop_damping(p),
         };
-        let h = r.summary.heave().ok_or("not a heave-compensation run")?;
+        let h = r.summary.heave().ok_or(RunFailure::NotHeave)?;
         let stroke = match d.head.kind {
             DesignKind::Translational => {
                 h.stroke_used_m().unwrap_or(0.0) / d.cylinder.as_ref().map_or(1.0, |c| c.stroke_m)
@@ -275,7 +297,7 @@ impl Evaluator {
         })
     }
 
-    fn combine(&self, x: &[f64], st: &Study, runs: Vec<Result<Run, String>>) -> Evaluation {
+    fn combine(&self, x: &[f64], st: &Study, runs: Vec<Result<Run, RunFailure>>) -> Evaluation {
         if let Some(Err(e)) = runs.iter().find(|r| r.is_err()) {
             return Evaluation {
                 x: x.to_vec(),

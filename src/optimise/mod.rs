@@ -6,12 +6,14 @@
 //!   evaluation book and its checkpoint journal;
 //! - this module: preparing a study, the levels (ε-constraint sweep), the Pareto front.
 
+pub mod error;
 pub mod evaluate;
 pub mod search;
 pub mod variables;
 
 use crate::study::Study;
 use crate::study::schema::OptimiseObjective;
+pub use error::OptimiseError;
 use evaluate::{Evaluation, Evaluator, Status};
 use search::{Book, Level, Progress, Row, Stopped};
 use std::path::Path;
@@ -114,13 +116,10 @@ pub struct ValidatedDesign {
 }
 
 /// The optimiser's evaluator for `study`, checked before any work.
-pub fn prepare(study: &Study) -> crate::Result<Evaluator> {
-    use crate::Error::Invalid;
-    let spec = study
-        .optimise
-        .clone()
-        .ok_or_else(|| Invalid(format!("{}: the study has no [optimise] table", study.path.display())))?;
-    let here = |k: &str, m: String| Invalid(format!("{}: `optimise.{k}`: {m}", study.path.display()));
+pub fn prepare(study: &Study) -> Result<Evaluator, OptimiseError> {
+    let spec = study.optimise.clone().ok_or_else(|| OptimiseError::NoTable { file: study.path.clone() })?;
+    let at = |key: String, message: String| OptimiseError::Setting { file: study.path.clone(), key, message };
+    let here = |k: &str, m: String| at(format!("optimise.{k}"), m);
     if !study.designs.iter().any(|d| d.head.name == spec.design) {
         return Err(here("design", format!("no design named `{}`", spec.design)));
     }
@@ -136,7 +135,7 @@ pub fn prepare(study: &Study) -> crate::Result<Evaluator> {
         return Err(here("case_weights", format!("{} weights for {} cases", weights.len(), cases.len())));
     }
     if study.variables.is_empty() {
-        return Err(Invalid(format!("{}: `variable`: no [[variable]] to optimise", study.path.display())));
+        return Err(at("variable".into(), "no [[variable]] to optimise".into()));
     }
     if spec.robust && study.uncertainty.is_none() {
         return Err(here(
@@ -155,9 +154,7 @@ pub fn prepare(study: &Study) -> crate::Result<Evaluator> {
     }
     let mut vars = Vec::new();
     for (i, v) in study.variables.iter().enumerate() {
-        vars.push(
-            Variable::new(v).map_err(|e| Invalid(format!("{}: `variable[{i}].key`: {e}", study.path.display())))?,
-        );
+        vars.push(Variable::new(v).map_err(|e| at(format!("variable[{i}].key"), e.to_string()))?);
     }
     let mut doc = study.document.clone();
     if spec.start_from_sizing {
@@ -165,7 +162,7 @@ pub fn prepare(study: &Study) -> crate::Result<Evaluator> {
         if d.sizing.is_none() {
             return Err(here("start_from_sizing", format!("design `{}` has no [design.sizing] table", spec.design)));
         }
-        let sized = crate::sizing::size_study(study).map_err(crate::Error::Failed)?;
+        let sized = crate::sizing::size_study(study)?;
         let sd = sized.iter().find(|s| s.design == spec.design).unwrap();
         let entry = doc
             .get_mut("design")
@@ -196,18 +193,17 @@ pub fn prepare(study: &Study) -> crate::Result<Evaluator> {
     // every key must be set, and both corners of the box must be valid studies
     for (i, v) in ev.variables.iter().enumerate() {
         if v.get(&ev.doc, &ev.design).is_none() {
-            return Err(Invalid(format!(
-                "{}: `variable[{i}].key`: `{}` is not set in design `{}`; give it a starting value",
-                study.path.display(),
-                v.spec.key,
-                ev.design
-            )));
+            return Err(OptimiseError::Setting {
+                file: study.path.clone(),
+                key: format!("variable[{i}].key"),
+                message: format!("`{}` is not set in design `{}`; give it a starting value", v.spec.key, ev.design),
+            });
         }
     }
     // the start must be a valid design; each bound must be a value its key admits (a design
     // that cannot work there is only a failed candidate)
     let x0 = start_point(&ev);
-    ev.study(&x0).map_err(|e| Invalid(format!("{}: the start design: {}", study.path.display(), e.brief())))?;
+    ev.study(&x0).map_err(|e| OptimiseError::StartDesign { file: study.path.clone(), brief: e.brief() })?;
     for (i, v) in ev.variables.iter().enumerate() {
         for (bound, val) in [("min", v.spec.min), ("max", v.spec.max)] {
             let mut x = x0.clone();
@@ -215,12 +211,11 @@ pub fn prepare(study: &Study) -> crate::Result<Evaluator> {
             if let Err(e) = ev.study(&x)
                 && e.has_value_error()
             {
-                return Err(Invalid(format!(
-                    "{}: `variable[{i}].{bound}` = {val} for `{}`: {}",
-                    study.path.display(),
-                    v.spec.key,
-                    e.brief()
-                )));
+                return Err(OptimiseError::Setting {
+                    file: study.path.clone(),
+                    key: format!("variable[{i}].{bound}"),
+                    message: format!("{val} for `{}`: {}", v.spec.key, e.brief()),
+                });
             }
         }
     }
@@ -263,8 +258,8 @@ pub fn start_point(ev: &Evaluator) -> Vec<f64> {
 }
 
 /// Runs the optimisation of a prepared study.
-pub fn run(ev: &Evaluator, opts: &RunOptions) -> crate::Result<Outcome> {
-    let io = |p: &Path, e: std::io::Error| crate::Error::Failed(format!("{}: {e}", p.display()));
+pub fn run(ev: &Evaluator, opts: &RunOptions) -> Result<Outcome, OptimiseError> {
+    let io = |p: &Path, e: std::io::Error| OptimiseError::Io { file: p.to_path_buf(), source: e };
     let spec = &ev.spec;
     let mut preload: Vec<Evaluation> = Vec::new();
     let mut fresh_journal = true;
@@ -280,11 +275,7 @@ pub fn run(ev: &Evaluator, opts: &RunOptions) -> crate::Result<Outcome> {
                     Ok(e) if e.x.len() == ev.variables.len() => preload.push(e),
                     _ if n + 2 == n_lines => {}
                     _ => {
-                        return Err(crate::Error::Failed(format!(
-                            "{}: line {}: not an evaluation of this study",
-                            cp.display(),
-                            n + 2
-                        )));
+                        return Err(OptimiseError::CorruptCheckpoint { file: cp.to_path_buf(), line: n + 2 });
                     }
                 }
             }
@@ -498,14 +489,11 @@ pub fn checkpoint_path(out: &Path) -> std::path::PathBuf {
 
 /// Refuses a checkpoint whose first line is not the fingerprint `want` of this optimisation,
 /// naming what differs.
-fn check_fingerprint(cp: &Path, head: Option<&str>, want: &serde_json::Value) -> crate::Result<()> {
+fn check_fingerprint(cp: &Path, head: Option<&str>, want: &serde_json::Value) -> Result<(), OptimiseError> {
     let got =
         head.and_then(|h| serde_json::from_str::<serde_json::Value>(h).ok()).and_then(|v| v.get("checkpoint").cloned());
     let Some(got) = got else {
-        return Err(crate::Error::Invalid(format!(
-            "{}: not a checkpoint of this version of heavecomp (no fingerprint on its first line); run without --resume to start afresh",
-            cp.display()
-        )));
+        return Err(OptimiseError::NotACheckpoint { file: cp.to_path_buf() });
     };
     if &got == want {
         return Ok(());
@@ -513,12 +501,14 @@ fn check_fingerprint(cp: &Path, head: Option<&str>, want: &serde_json::Value) ->
     let mut diffs = Vec::new();
     differences(&got, want, "", &mut diffs);
     let shown: Vec<String> = diffs.iter().take(8).map(|d| format!("`{d}`")).collect();
-    Err(crate::Error::Invalid(format!(
-        "{}: the checkpoint was written for a different optimisation ({}{} changed); its evaluations do not hold for this one: run without --resume to start afresh",
-        cp.display(),
-        shown.join(", "),
-        if diffs.len() > 8 { format!(" and {} more", diffs.len() - 8) } else { String::new() }
-    )))
+    Err(OptimiseError::OtherOptimisation {
+        file: cp.to_path_buf(),
+        changed: format!(
+            "{}{}",
+            shown.join(", "),
+            if diffs.len() > 8 { format!(" and {} more", diffs.len() - 8) } else { String::new() }
+        ),
+    })
 }
 
 /// Key paths where `a` and `b` differ.

@@ -3,6 +3,7 @@
 //! the realisation's components, an optimisation's Pareto front and convergence, and the
 //! comparison bars.
 
+use super::error::FigureError;
 use super::plot::{Mark, Panel, Series, save};
 use crate::analysis::frequency::{BodePoint, db, phase_deg, transfer_function};
 use crate::crane::tip_table::TipTable;
@@ -32,8 +33,8 @@ fn operation_panels(
     place: &str,
     name: &str,
     slack: f64,
-    series: &dyn Fn(&str, &str, f64) -> Result<Series, String>,
-) -> Result<Vec<Panel>, String> {
+    series: &dyn Fn(&str, &str, f64) -> Result<Series, FigureError>,
+) -> Result<Vec<Panel>, FigureError> {
     Ok(vec![
         Panel::new(
             &format!("Load and water surface{place}, {name}"),
@@ -70,17 +71,17 @@ fn operation_panels(
 }
 
 /// The figures of one run, written next to its CSV.
-pub fn run_figures(out: &Path, f: &Finished, tip: Option<&TipTable>) -> Result<Vec<Figure>, String> {
+pub fn run_figures(out: &Path, f: &Finished, tip: Option<&TipTable>) -> Result<Vec<Figure>, FigureError> {
     let dir = f.folder();
     // a long run's series come as the extremes of 50 000 stretches of rows (the plot keeps
     // the extremes of each pixel column of those); up to 100 000 rows, every row
     const BUCKETS: usize = 50_000;
     let r = &f.result;
-    let read = |e: std::io::Error| format!("cannot read back the rows of {dir:?}: {e}", dir = f.folder());
-    let index = |c: &str| r.column_index(c).ok_or_else(|| format!("the run has no column {c}"));
+    let read = |e: std::io::Error| FigureError::Rows { dir: f.folder(), source: e };
+    let index = |c: &str| r.column_index(c).ok_or_else(|| FigureError::NoColumn(c.into()));
     let kt = index("time_s")?;
     // column `c` against column `kx`
-    let against = |kx: usize, label: &str, c: &str| -> Result<Series, String> {
+    let against = |kx: usize, label: &str, c: &str| -> Result<Series, FigureError> {
         let k = index(c)?;
         let (x, y) = r.rows.envelope(BUCKETS, |row| (row[kx], row[k])).map_err(read)?;
         Ok(Series::line(label, x, y))
@@ -92,7 +93,7 @@ pub fn run_figures(out: &Path, f: &Finished, tip: Option<&TipTable>) -> Result<V
         _ => f.design.clone(),
     };
     let mut figs = Vec::new();
-    let mut put = |stem: &str, caption: String, panels: Vec<Panel>| -> Result<(), String> {
+    let mut put = |stem: &str, caption: String, panels: Vec<Panel>| -> Result<(), FigureError> {
         let rel = dir.join(stem);
         save(&out.join(&rel), &panels)?;
         figs.push(Figure { stem: rel, caption });
@@ -190,7 +191,7 @@ pub fn run_figures(out: &Path, f: &Finished, tip: Option<&TipTable>) -> Result<V
     }
     if has(f, "gas_pressure_bar") && has(f, "piston_position_m") {
         let kx = index("piston_position_m")?;
-        let against_x = |label: &str, c: &str| Ok::<_, String>(against(kx, label, c)?.with(Mark::Points));
+        let against_x = |label: &str, c: &str| Ok::<_, FigureError>(against(kx, label, c)?.with(Mark::Points));
         put(
             "accumulator",
             format!("Accumulator gas pressure and temperature against the piston position ({name}); figure 17"),
@@ -213,7 +214,7 @@ pub fn run_figures(out: &Path, f: &Finished, tip: Option<&TipTable>) -> Result<V
     if has(f, "paid_out_m") {
         let slack = r.summary.heave().and_then(|h| h.operation.as_ref()).map_or(0.1, |o| o.slack_limit);
         // column `c` times `scale` over the whole run
-        let whole = |label: &str, c: &str, scale: f64| -> Result<Series, String> {
+        let whole = |label: &str, c: &str, scale: f64| -> Result<Series, FigureError> {
             let k = index(c)?;
             let (x, y) = r.rows.envelope(BUCKETS, |row| (row[kt], scale * row[k])).map_err(read)?;
             Ok(Series::line(label, x, y))
@@ -227,15 +228,15 @@ pub fn run_figures(out: &Path, f: &Finished, tip: Option<&TipTable>) -> Result<V
         )?;
         // the splash zone close up: from 10 s before the first wetting to 20 s after the last
         // partial submergence (lowering, hoisting or a load the waves reach)
-        let col = |c: &str| -> Result<Vec<f64>, String> {
-            r.read_column(c, 0).ok_or_else(|| format!("the run has no column {c}"))?.map_err(read)
+        let col = |c: &str| -> Result<Vec<f64>, FigureError> {
+            r.read_column(c, 0).ok_or_else(|| FigureError::NoColumn(c.into()))?.map_err(read)
         };
         let (t, frac) = (col("time_s")?, col("submerged_fraction")?);
         let partly: Vec<usize> = (0..t.len()).filter(|&i| frac[i] > 0.0 && frac[i] < 1.0).collect();
         if let (Some(&a), Some(&b)) = (partly.first(), partly.last()) {
             let (t0, t1) = (t[a] - 10.0, t[b] + 20.0);
             let keep: Vec<usize> = (0..t.len()).filter(|&i| t[i] >= t0 && t[i] <= t1).collect();
-            let window = |label: &str, c: &str, scale: f64| -> Result<Series, String> {
+            let window = |label: &str, c: &str, scale: f64| -> Result<Series, FigureError> {
                 let y = col(c)?;
                 Ok(Series::line(
                     label,
@@ -303,7 +304,7 @@ pub fn run_figures(out: &Path, f: &Finished, tip: Option<&TipTable>) -> Result<V
 
 /// The study's wave spectrum with the components of its realisation, as the density each
 /// component stands for, a²/(2Δω) (1.31).
-pub fn spectrum_figure(out: &Path, study: &Study) -> Result<Option<Figure>, String> {
+pub fn spectrum_figure(out: &Path, study: &Study) -> Result<Option<Figure>, FigureError> {
     let Some(sea) = &study.sea else { return Ok(None) };
     let Some((s, lo, hi)) = crate::study::build::sea_spectrum(sea) else { return Ok(None) };
     let (hs, tp) = (sea.hs_m.unwrap_or(1.0), sea.tp_s.unwrap_or(8.0));
@@ -333,7 +334,7 @@ pub fn spectrum_figure(out: &Path, study: &Study) -> Result<Option<Figure>, Stri
 }
 
 /// Pareto front and convergence of an optimisation.
-pub fn optimise_figures(out: &Path, o: &Outcome) -> Result<Vec<Figure>, String> {
+pub fn optimise_figures(out: &Path, o: &Outcome) -> Result<Vec<Figure>, FigureError> {
     let front: Vec<_> = o.pareto.iter().filter_map(|&i| o.rows[i].eval.metrics).collect();
     let start = o.rows.first().and_then(|r| r.eval.metrics);
     // the window: twice the largest load error and 1.5 × the largest energy of the front and the
@@ -427,7 +428,7 @@ pub fn optimise_figures(out: &Path, o: &Outcome) -> Result<Vec<Figure>, String> 
 }
 
 /// Grouped bars of the comparison: one group per case, one bar per design.
-pub fn compare_figure(out: &Path, runs: &[Finished]) -> Result<Option<Figure>, String> {
+pub fn compare_figure(out: &Path, runs: &[Finished]) -> Result<Option<Figure>, FigureError> {
     let means = crate::runs::case_means(runs);
     let mut designs: Vec<String> = Vec::new();
     let mut cases: Vec<String> = Vec::new();
@@ -463,7 +464,7 @@ pub fn compare_figure(out: &Path, runs: &[Finished]) -> Result<Option<Figure>, S
 }
 
 /// Bode magnitude and phase of each rig's measured response beside (3.18)/(3.28).
-pub fn bode_figures(out: &Path, sweeps: &[(String, Vec<BodePoint>)]) -> Result<Vec<Figure>, String> {
+pub fn bode_figures(out: &Path, sweeps: &[(String, Vec<BodePoint>)]) -> Result<Vec<Figure>, FigureError> {
     // x_p/x_v lags by 90–270°: phases in (−360°, 0°]
     let ph = |z: (f64, f64)| {
         let p = phase_deg(z);
@@ -514,7 +515,7 @@ pub fn bode_figures(out: &Path, sweeps: &[(String, Vec<BodePoint>)]) -> Result<V
 }
 
 /// One figure per sweep: the scaled metric against the swept value.
-pub fn sweep_figures(out: &Path, sweeps: &[crate::runs::sweep::Sweep]) -> Result<Vec<Figure>, String> {
+pub fn sweep_figures(out: &Path, sweeps: &[crate::runs::sweep::Sweep]) -> Result<Vec<Figure>, FigureError> {
     let mut figs = Vec::new();
     for sw in sweeps {
         let pts: Vec<(f64, f64)> =

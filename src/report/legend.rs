@@ -1,5 +1,6 @@
 //! A figure's legend column, shared by the line and bar plots and the heatmaps.
 
+use super::error::FigureError;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -7,11 +8,11 @@ use plotters::prelude::*;
 pub fn draw_legend<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     entries: &[(String, RGBColor, bool)],
-) -> Result<(), String>
+) -> Result<(), FigureError>
 where
     DB::ErrorType: 'static,
 {
-    let e = |x: DrawingAreaErrorKind<DB::ErrorType>| format!("plot: {x}");
+    let e = |x: DrawingAreaErrorKind<DB::ErrorType>| FigureError::draw(x);
     let style = ("sans-serif", 13).into_font().color(&BLACK);
     for (i, (name, c, filled)) in entries.iter().enumerate() {
         let y = 44 + 22 * i as i32;

@@ -3,6 +3,7 @@
 //! study file, the version and the seed) and a self-contained `report.html` (the SVG figures
 //! inlined).
 
+pub mod error;
 pub mod figures;
 mod legend;
 mod numbers;
@@ -21,6 +22,7 @@ use crate::study::schema::ReferenceSource;
 use crate::study::{Study, params};
 
 use base64::Engine as _;
+use error::ReportError;
 use figures::Figure;
 use numbers::{num, sig};
 use std::fmt::Write as _;
@@ -126,7 +128,11 @@ fn runs_table(runs: &[Finished]) -> String {
                 (Some(c), Some(sea)) => format!("{c} ({sea})"),
                 (c, _) => c.clone().unwrap_or_default(),
             },
-            if r.stable { "yes".to_string() } else { format!("**no**: {}", r.reason.clone().unwrap_or_default()) },
+            if r.stable {
+                "yes".to_string()
+            } else {
+                format!("**no**: {}", r.reason.as_ref().map(ToString::to_string).unwrap_or_default())
+            },
             three(h.map(|h| h.load_error_m)),
             three(h.map(|h| h.tip_error_m)),
             comp,
@@ -258,7 +264,7 @@ fn parameters(study: &Study) -> String {
 }
 
 /// Writes `report.md` and `report.html` into `out`.
-pub fn write(out: &Path, study: &Study, p: &Parts) -> crate::Result<Vec<String>> {
+pub fn write(out: &Path, study: &Study, p: &Parts) -> Result<Vec<String>, ReportError> {
     let file = study.file_name();
     let mut md = format!("# {}\n\n{}\n\n", study.meta.name, study.meta.description);
     let _ = writeln!(
@@ -320,13 +326,13 @@ pub fn write(out: &Path, study: &Study, p: &Parts) -> crate::Result<Vec<String>>
     };
     let _ = write!(md, "## The study file\n\n```toml\n{shown}\n```\n");
     write_atomic(&out.join("report.md"), md.as_bytes())?;
-    let html = html(out, &study.meta.name, &md).map_err(crate::Error::Failed)?;
+    let html = html(out, &study.meta.name, &md)?;
     write_atomic(&out.join("report.html"), html.as_bytes())?;
     Ok(vec![format!("report: {}", out.join("report.md").display())])
 }
 
 /// The Markdown as one HTML file with the PNG figures inlined as data URIs.
-fn html(out: &Path, title: &str, md: &str) -> Result<String, String> {
+fn html(out: &Path, title: &str, md: &str) -> Result<String, ReportError> {
     use pulldown_cmark::{Event, Options, Parser, Tag};
     let mut events = Vec::new();
     for ev in Parser::new_ext(md, Options::ENABLE_TABLES) {
@@ -334,7 +340,7 @@ fn html(out: &Path, title: &str, md: &str) -> Result<String, String> {
             Event::Start(Tag::Image { link_type, dest_url, title, id }) => {
                 // the page shows the SVG beside each PNG: sharper, and a third of the bytes
                 let path = out.join(dest_url.as_ref()).with_extension("svg");
-                let bytes = std::fs::read(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+                let bytes = std::fs::read(&path).map_err(|e| ReportError::Read { file: path.clone(), source: e })?;
                 let uri =
                     format!("data:image/svg+xml;base64,{}", base64::engine::general_purpose::STANDARD.encode(bytes));
                 events.push(Event::Start(Tag::Image { link_type, dest_url: uri.into(), title, id }));
@@ -475,7 +481,7 @@ pub fn compare_csv(runs: &[Finished]) -> Vec<u8> {
 }
 /// Checks every `[[reference]]` metric against what its source writes, before any work: the
 /// figures of a run of its design, or the design's sizing record (the sizing is cheap).
-pub fn check_references(study: &Study) -> crate::Result<()> {
+pub fn check_references(study: &Study) -> Result<(), ReportError> {
     use crate::system::SystemKind;
     use crate::system::summary::{RunSummary, number_paths};
     let mut sized: Option<Vec<crate::sizing::SizedDesign>> = None;
@@ -491,7 +497,7 @@ pub fn check_references(study: &Study) -> crate::Result<()> {
             }
             ReferenceSource::Sizing => {
                 if sized.is_none() {
-                    sized = Some(crate::sizing::size_study(study).map_err(crate::Error::Failed)?);
+                    sized = Some(crate::sizing::size_study(study)?);
                 }
                 let sd = sized.as_ref().unwrap().iter().find(|s| s.design == r.design);
                 let v = sd.map(|sd| serde_json::to_value(crate::sizing::summary::SizingRecord::of(sd)).expect("plain"));
@@ -501,16 +507,16 @@ pub fn check_references(study: &Study) -> crate::Result<()> {
         if !paths.contains(&r.metric) {
             let mut list = paths.clone();
             list.sort();
-            return Err(crate::Error::Invalid(format!(
-                "{}: `reference[{i}].metric`: `{}` is not a figure of the {}; it has {}",
-                study.path.display(),
-                r.metric,
-                match r.source {
+            return Err(ReportError::Reference {
+                file: study.path.clone(),
+                index: i,
+                metric: r.metric.clone(),
+                source_name: match r.source {
                     ReferenceSource::Run => "run's summary.json",
                     ReferenceSource::Sizing => "design's sizing.json record",
                 },
-                list.iter().map(|p| format!("`{p}`")).collect::<Vec<_>>().join(", ")
-            )));
+                known: list.iter().map(|p| format!("`{p}`")).collect::<Vec<_>>().join(", "),
+            });
         }
     }
     Ok(())

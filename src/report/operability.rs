@@ -2,6 +2,7 @@
 //! per case, coloured by the limiting utilisation, failing cells marked), the operability
 //! curves of all designs, a bar chart of the operability, and the section's tables.
 
+use super::error::FigureError;
 use super::figures::Figure;
 use super::plot::{Mark, Panel, Series, save};
 use super::plot_heatmap::{HeatCell, Heatmap};
@@ -27,7 +28,7 @@ fn heatmap(def: &OperabilityDef, a: &Assessment) -> Heatmap {
 }
 
 /// The figures: `operability_<design>`, `operability_curves`, `operability_bars`.
-pub fn figures(out: &Path, def: &OperabilityDef, o: &Outcome) -> Result<Vec<Figure>, String> {
+pub fn figures(out: &Path, def: &OperabilityDef, o: &Outcome) -> Result<Vec<Figure>, FigureError> {
     let mut figs = Vec::new();
     let p = period_name(def);
     for d in &def.designs {

@@ -2,9 +2,10 @@
 //! A figure is a stack of panels sharing nothing but the width; long series are decimated to
 //! the pixel columns (the extremes of every column kept), the CSV keeps full resolution.
 
+use super::error::FigureError;
+use super::legend::draw_legend;
 use crate::output::write_atomic;
 use plotters::coord::Shift;
-use super::legend::draw_legend;
 use plotters::prelude::*;
 use plotters::style::FontStyle;
 use std::path::Path;
@@ -223,13 +224,13 @@ impl BarChart<'_> {
         base: f64,
         y_fmt: &dyn Fn(&f64) -> String,
         keep: impl Fn(f64) -> bool,
-    ) -> Result<(), String>
+    ) -> Result<(), FigureError>
     where
         DB::ErrorType: 'static,
         Y: plotters::coord::ranged1d::AsRangedCoord<Value = f64>,
         Y::CoordDescType: plotters::coord::ranged1d::ValueFormatter<f64>,
     {
-        let e = |x: DrawingAreaErrorKind<DB::ErrorType>| format!("plot: {x}");
+        let e = |x: DrawingAreaErrorKind<DB::ErrorType>| FigureError::draw(x);
         let mut chart = ChartBuilder::on(area)
             .caption(self.caption, ("sans-serif", 20))
             .margin(12)
@@ -260,11 +261,11 @@ impl BarChart<'_> {
     }
 }
 
-fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, p: &Panel, bitmap: bool) -> Result<(), String>
+fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, p: &Panel, bitmap: bool) -> Result<(), FigureError>
 where
     DB::ErrorType: 'static,
 {
-    let e = |x: DrawingAreaErrorKind<DB::ErrorType>| format!("plot: {x}");
+    let e = |x: DrawingAreaErrorKind<DB::ErrorType>| FigureError::draw(x);
     let tx = |x: f64| if p.log_x { x.log10() } else { x };
     // the legend in a column of its own, beside the data, never over it
     let (plot, legend) = area.split_horizontally(WIDTH - LEGEND_WIDTH);
@@ -374,33 +375,33 @@ where
     draw_legend(&legend, &entries)
 }
 
-fn draw_all<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, panels: &[Panel], bitmap: bool) -> Result<(), String>
+fn draw_all<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, panels: &[Panel], bitmap: bool) -> Result<(), FigureError>
 where
     DB::ErrorType: 'static,
 {
-    root.fill(&WHITE).map_err(|x| format!("plot: {x}"))?;
+    root.fill(&WHITE).map_err(FigureError::draw)?;
     let areas = root.split_evenly((panels.len().max(1), 1));
     for (a, p) in areas.iter().zip(panels) {
         draw_panel(a, p, bitmap)?;
     }
-    root.present().map_err(|x| format!("plot: {x}"))
+    root.present().map_err(FigureError::draw)
 }
 
 /// Writes `<stem>.svg` and `<stem>.png` (each under a temporary name, then renamed).
-pub fn save(stem: &Path, panels: &[Panel]) -> Result<(), String> {
+pub fn save(stem: &Path, panels: &[Panel]) -> Result<(), FigureError> {
     register_font();
     let size = (WIDTH, PANEL_HEIGHT * panels.len().max(1) as u32);
     let mut svg = String::new();
     draw_all(SVGBackend::with_string(&mut svg, size).into_drawing_area(), panels, false)?;
     let svg_path = stem.with_extension("svg");
-    write_atomic(&svg_path, svg.as_bytes()).map_err(|e| format!("{}: {e}", svg_path.display()))?;
+    write_atomic(&svg_path, svg.as_bytes())?;
     let png_path = stem.with_extension("png");
     let dir = png_path.parent().unwrap_or(Path::new("."));
-    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    std::fs::create_dir_all(dir).map_err(|e| FigureError::Io { file: dir.to_path_buf(), source: e })?;
     let name = png_path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
     let tmp = dir.join(format!(".{name}.partial.png"));
     draw_all(BitMapBackend::new(&tmp, size).into_drawing_area(), panels, true)?;
-    std::fs::rename(&tmp, &png_path).map_err(|e| format!("{}: {e}", png_path.display()))
+    std::fs::rename(&tmp, &png_path).map_err(|e| FigureError::Io { file: png_path.clone(), source: e })
 }
 
 #[cfg(test)]

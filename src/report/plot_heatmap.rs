@@ -1,6 +1,7 @@
 //! A scatter-table heatmap: cells on H_s × period bins coloured by a utilisation (≤ 1 passes),
 //! failing cells marked, empty cells left white.
 
+use super::error::FigureError;
 use super::legend::draw_legend;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -50,11 +51,11 @@ pub fn draw<DB: DrawingBackend>(
     title: &str,
     labels: (&str, &str),
     h: &Heatmap,
-) -> Result<(), String>
+) -> Result<(), FigureError>
 where
     DB::ErrorType: 'static,
 {
-    let e = |x: DrawingAreaErrorKind<DB::ErrorType>| format!("plot: {x}");
+    let e = |x: DrawingAreaErrorKind<DB::ErrorType>| FigureError::draw(x);
     let (x0, x1) = (h.x_edges[0], *h.x_edges.last().unwrap_or(&1.0));
     let (y0, y1) = (h.y_edges[0], *h.y_edges.last().unwrap_or(&1.0));
     let mut chart = ChartBuilder::on(plot)

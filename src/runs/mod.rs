@@ -6,8 +6,9 @@ pub mod sweep;
 use crate::crane::tip_table::TipTable;
 use crate::study::Study;
 use crate::study::assemble;
+use crate::study::assemble::AnySystem;
+use crate::study::build::BuildError;
 use crate::study::build::{self, AnyRig};
-use crate::study::assemble::{AnySystem};
 use crate::system::{Plant, RunResult, run_observed};
 use rayon::prelude::*;
 use serde::Serialize;
@@ -104,8 +105,30 @@ enum Job<'a> {
     },
 }
 
+/// Why a selection of runs cannot be made.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum RunsError {
+    #[error("{}: no design or rig named `{name}`; the study has {known}", file.display())]
+    NoSuchDesign { file: PathBuf, name: String, known: String },
+    #[error("{}: no case named `{name}`; the study has {known}", file.display())]
+    NoSuchCase { file: PathBuf, name: String, known: String },
+    #[error("{}: nothing to simulate for this selection: designs and rigs {known}; a rig has no case", file.display())]
+    NothingSelected { file: PathBuf, known: String },
+    /// A design cannot be built on a case (the nominal plant; a failing as-built sample is a
+    /// failed sample, not an error).
+    #[error(transparent)]
+    Build(#[from] BuildError),
+}
+
+impl RunsError {
+    /// Whether the selection (the input) is at fault, not the work.
+    pub fn is_invalid_input(&self) -> bool {
+        !matches!(self, RunsError::Build(_))
+    }
+}
+
 /// Runs the selected design × case combinations and rigs. Errors only for a bad selection.
-pub fn simulate(study: &Study, sel: &Selection, progress: bool) -> crate::Result<Vec<Finished>> {
+pub fn simulate(study: &Study, sel: &Selection, progress: bool) -> Result<Vec<Finished>, RunsError> {
     let names = |v: Vec<&String>| v.iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", ");
     let designs =
         || names(study.designs.iter().map(|d| &d.head.name).chain(study.rigs.iter().map(|r| &r.head.name)).collect());
@@ -113,20 +136,16 @@ pub fn simulate(study: &Study, sel: &Selection, progress: bool) -> crate::Result
         && study.design(n).is_none()
         && !study.rigs.iter().any(|r| &r.head.name == n)
     {
-        return Err(crate::Error::Invalid(format!(
-            "{}: no design or rig named `{n}`; the study has {}",
-            study.path.display(),
-            designs()
-        )));
+        return Err(RunsError::NoSuchDesign { file: study.path.clone(), name: n.clone(), known: designs() });
     }
     if let Some(n) = &sel.case
         && study.case(n).is_none()
     {
-        return Err(crate::Error::Invalid(format!(
-            "{}: no case named `{n}`; the study has {}",
-            study.path.display(),
-            names(study.cases.iter().map(|c| &c.spec.name).collect())
-        )));
+        return Err(RunsError::NoSuchCase {
+            file: study.path.clone(),
+            name: n.clone(),
+            known: names(study.cases.iter().map(|c| &c.spec.name).collect()),
+        });
     }
     let duration = study.simulation.duration_s;
     let mut jobs = Vec::new();
@@ -153,7 +172,7 @@ pub fn simulate(study: &Study, sel: &Selection, progress: bool) -> crate::Result
                 continue;
             }
             for (sea, on_sea, tip) in &seas {
-                let sys = assemble::system(on_sea, d, c, tip.clone()).map_err(crate::Error::Failed)?;
+                let sys = assemble::system(on_sea, d, c, tip.clone())?;
                 let of = jobs.len();
                 jobs.push(Job::Heave { design: &d.head.name, case: &c.spec.name, sea: sea.clone(), sys });
                 if let Some(u) = &study.uncertainty {
@@ -162,7 +181,7 @@ pub fn simulate(study: &Study, sel: &Selection, progress: bool) -> crate::Result
                         // a sample that cannot be built is a sample that failed, not an error
                         match assemble::system_as_built(on_sea, (&db, &cb, &sb), (d, c), tip.clone()) {
                             Ok(sys) => jobs.push(Job::Sample { of, sample: draw.index, sys }),
-                            Err(e) => failed_samples.push((of, draw.index, e)),
+                            Err(e) => failed_samples.push((of, draw.index, e.to_string())),
                         }
                     }
                 }
@@ -180,11 +199,7 @@ pub fn simulate(study: &Study, sel: &Selection, progress: bool) -> crate::Result
         });
     }
     if jobs.is_empty() {
-        return Err(crate::Error::Invalid(format!(
-            "{}: nothing to simulate for this selection: designs and rigs {}; a rig has no case",
-            study.path.display(),
-            designs()
-        )));
+        return Err(RunsError::NothingSelected { file: study.path.clone(), known: designs() });
     }
     // progress in simulated time over all runs, milliseconds
     let total_ms: f64 = jobs

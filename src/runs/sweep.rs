@@ -54,7 +54,7 @@ fn point(study: &Study, sw: &SweepSpec, key: &KeyPath, value: f64) -> SweepPoint
         Err(e) => return failed(e.to_string()),
     };
     if let Some(bad) = runs.iter().find(|f| !f.result.stable) {
-        return failed(bad.result.reason.clone().unwrap_or_else(|| "unstable".into()));
+        return failed(bad.result.reason.as_ref().map_or_else(|| "unstable".into(), ToString::to_string));
     }
     let values: Vec<f64> = runs.iter().filter_map(|f| json_path(&f.summary_json(), &sw.metric)).collect();
     if values.len() != runs.len() || values.is_empty() {

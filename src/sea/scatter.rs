@@ -35,6 +35,44 @@ pub struct RecordError {
     pub message: String,
 }
 
+/// Which list of bin edges.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum EdgeList {
+    Hs,
+    Period,
+}
+
+/// Bin edges that do not make bins.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum BinsError {
+    #[error("{n} edge(s): a bin needs two")]
+    TooFew { edges: EdgeList, n: usize },
+    #[error("edge {k} is {value}")]
+    NotFinite { edges: EdgeList, k: usize, value: f64 },
+    #[error("edges must increase: edge {} ({above}) is not above edge {k} ({below})", k + 1)]
+    NotIncreasing { edges: EdgeList, k: usize, below: f64, above: f64 },
+}
+
+impl BinsError {
+    /// The list at fault.
+    pub fn edges(&self) -> EdgeList {
+        match self {
+            BinsError::TooFew { edges, .. }
+            | BinsError::NotFinite { edges, .. }
+            | BinsError::NotIncreasing { edges, .. } => *edges,
+        }
+    }
+}
+
+/// Occurrences whose shape is not that of the bins.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ShapeError {
+    #[error("{rows} rows for {hs_bins} H_s bins")]
+    Rows { rows: usize, hs_bins: usize },
+    #[error("row {row} has {values} values for {period_bins} period bins")]
+    Values { row: usize, values: usize, period_bins: usize },
+}
+
 /// An hourly record of sea states, in file order.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SeaStateRecord {
@@ -147,19 +185,16 @@ pub struct Bins {
 impl Bins {
     /// Checks that each list has at least two finite, strictly increasing edges; Err names the
     /// list (`hs` or `period`) and the first bad place.
-    pub fn new(hs_edges_m: Vec<f64>, period_edges_s: Vec<f64>) -> Result<Self, (&'static str, String)> {
-        for (name, e) in [("hs", &hs_edges_m), ("period", &period_edges_s)] {
+    pub fn new(hs_edges_m: Vec<f64>, period_edges_s: Vec<f64>) -> Result<Self, BinsError> {
+        for (edges, e) in [(EdgeList::Hs, &hs_edges_m), (EdgeList::Period, &period_edges_s)] {
             if e.len() < 2 {
-                return Err((name, format!("{} edge(s): a bin needs two", e.len())));
+                return Err(BinsError::TooFew { edges, n: e.len() });
             }
             if let Some(k) = e.iter().position(|v| !v.is_finite()) {
-                return Err((name, format!("edge {k} is {}", e[k])));
+                return Err(BinsError::NotFinite { edges, k, value: e[k] });
             }
             if let Some(k) = e.windows(2).position(|w| w[1] <= w[0]) {
-                return Err((
-                    name,
-                    format!("edges must increase: edge {} ({}) is not above edge {k} ({})", k + 1, e[k + 1], e[k]),
-                ));
+                return Err(BinsError::NotIncreasing { edges, k, below: e[k], above: e[k + 1] });
             }
         }
         Ok(Bins { hs_edges_m, period_edges_s })
@@ -213,13 +248,13 @@ impl ScatterTable {
 
     /// A table of given occurrences, [Hs bin][period bin]; Err when the shape is not that of
     /// `bins`.
-    pub fn from_counts(bins: Bins, period: PeriodKind, counts: Vec<Vec<u64>>) -> Result<Self, String> {
+    pub fn from_counts(bins: Bins, period: PeriodKind, counts: Vec<Vec<u64>>) -> Result<Self, ShapeError> {
         let (nh, np) = bins.shape();
         if counts.len() != nh {
-            return Err(format!("{} rows for {nh} H_s bins", counts.len()));
+            return Err(ShapeError::Rows { rows: counts.len(), hs_bins: nh });
         }
         if let Some(i) = counts.iter().position(|r| r.len() != np) {
-            return Err(format!("row {i} has {} values for {np} period bins", counts[i].len()));
+            return Err(ShapeError::Values { row: i, values: counts[i].len(), period_bins: np });
         }
         Ok(ScatterTable { bins, period, counts, outside: 0 })
     }
@@ -266,9 +301,11 @@ mod tests {
         assert_eq!(b.cell(1.999, 9.0), Some((1, 2)));
         assert_eq!(b.cell(2.0, 9.0), None);
         assert_eq!(b.cell(0.5, 3.9), None);
-        assert!(Bins::new(vec![0.0, 1.0, 1.0], vec![4.0, 6.0]).unwrap_err().1.contains("must increase"));
-        assert_eq!(Bins::new(vec![0.0], vec![4.0, 6.0]).unwrap_err().0, "hs");
-        assert_eq!(Bins::new(vec![0.0, 1.0], vec![4.0, f64::NAN]).unwrap_err().0, "period");
+        let e = Bins::new(vec![0.0, 1.0, 1.0], vec![4.0, 6.0]).unwrap_err();
+        assert!(matches!(e, BinsError::NotIncreasing { edges: EdgeList::Hs, k: 1, .. }), "{e}");
+        assert!(e.to_string().contains("must increase"), "{e}");
+        assert_eq!(Bins::new(vec![0.0], vec![4.0, 6.0]).unwrap_err().edges(), EdgeList::Hs);
+        assert_eq!(Bins::new(vec![0.0, 1.0], vec![4.0, f64::NAN]).unwrap_err().edges(), EdgeList::Period);
     }
 
     #[test]

@@ -4,8 +4,8 @@
 //! are the exact derivatives of the interpolated elevation (as the crane-tip table does).
 
 use super::realisation::Harmonics;
-use crate::numerics::interpolation::quintic_hermite;
 use crate::constants::GRAVITY_M_S2;
+use crate::numerics::interpolation::quintic_hermite;
 
 /// The wave elevation at a point, known inside a time window; still water outside it.
 #[derive(Debug, Clone, PartialEq)]

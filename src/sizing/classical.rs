@@ -3,6 +3,7 @@
 //! the design speed (3.6, 3.24), the valve from the flow (3.7–3.9), and for section 7.3 the
 //! accumulator or the variable motor.
 
+use super::error::SizingError;
 use super::requirements::{CaseTension, DesignHeave};
 use crate::gas::GasModel;
 use crate::hydraulics::accumulator::{balancing_pressure_pa, gas_volume_for_pressure_ratio, isentropic_temperature};
@@ -114,7 +115,7 @@ pub fn size(
     cases: &[crate::study::Case],
     tensions: &[CaseTension],
     heave: &DesignHeave,
-) -> Result<Classical, String> {
+) -> Result<Classical, SizingError> {
     let p_s = design.supply.supply_pressure_bar * 1e5;
     let p_t = design.supply.tank_pressure_bar * 1e5;
     let p_l = spec.load_pressure_fraction * p_s; // (3.4): |p_L| ≤ ⅔ p_s
@@ -126,7 +127,10 @@ pub fn size(
     let mut notes = Vec::new();
     let (cases_out, design_load, speed, capacity, bore, rod, stroke, flow, acc, governing) = match design.head.kind {
         DesignKind::Translational => {
-            let cyl = design.cylinder.as_ref().ok_or("a translational design needs [design.cylinder]")?;
+            let cyl = design
+                .cylinder
+                .as_ref()
+                .ok_or(SizingError::MissingTable { kind: "translational", table: "cylinder" })?;
             let i = cyl.sheave_ratio;
             let m_t = cyl.moving_mass_kg;
             let loads: Vec<CaseLoad> = tensions
@@ -176,16 +180,18 @@ pub fn size(
             (loads, load, v_p, area, Some(bore), Some(spec.rod_ratio * bore), Some(stroke), flow, acc, governing)
         }
         DesignKind::Rotational => {
-            let ds = design.drum.as_ref().ok_or("a rotational design needs [design.drum]")?;
+            let ds = design.drum.as_ref().ok_or(SizingError::MissingTable { kind: "rotational", table: "drum" })?;
             let drum: Drum = build::drum(ds);
-            let motor = design.motor.as_ref().ok_or("a rotational design needs [design.motor]")?;
+            let motor =
+                design.motor.as_ref().ok_or(SizingError::MissingTable { kind: "rotational", table: "motor" })?;
             let mut loads = Vec::new();
             for (t, c) in tensions.iter().zip(cases) {
                 if c.spec.depth_m > ds.cable_capacity_m {
-                    return Err(format!(
-                        "case `{}`: depth {} m is longer than the {} m of cable on the drum",
-                        t.case, c.spec.depth_m, ds.cable_capacity_m
-                    ));
+                    return Err(SizingError::DepthBeyondDrum {
+                        case: t.case.clone(),
+                        depth_m: c.spec.depth_m,
+                        capacity_m: ds.cable_capacity_m,
+                    });
                 }
                 let st = drum.state(&t.statics.cable, ds.cable_capacity_m - c.spec.depth_m);
                 let r = 0.5 * st.effective_diameter_m; // i = D_dr/2 (table 6)
@@ -231,7 +237,7 @@ pub fn size(
     let rho = design.fluid.density_kg_m3;
     let dp_edge = 0.5 * (p_s - p_t - p_l);
     if dp_edge <= 0.0 {
-        return Err("the load pressure leaves no pressure drop over the valve".into());
+        return Err(SizingError::NoValveDrop);
     }
     let a_v = crate::hydraulics::valve::flow_area_for_m2(flow, dp_edge, spec.discharge_coefficient, rho); // (3.8)
     let b = a_v / (spec.spool_stroke_mm * 1e-3); // (3.9)
@@ -272,7 +278,7 @@ fn accumulator(
     loads: &[CaseLoad],
     stroke_m: f64,
     p_t: f64,
-) -> Result<AccumulatorSizing, String> {
+) -> Result<AccumulatorSizing, SizingError> {
     let gas = a.gas_model.model();
     let t_a = a.ambient_temperature_k;
     let (lo, hi) =
@@ -289,7 +295,7 @@ fn accumulator(
     let p_at = |v: f64| gas.pressure_pa(isentropic_temperature(&gas, m, v_mid, t_a, v), m / v);
     let (p_max, p_min) = (p_at(v_small), p_at(v_large));
     gas.check_range(isentropic_temperature(&gas, m, v_mid, t_a, v_small), m / v_small)
-        .map_err(|e| format!("accumulator at full compression: {e}"))?;
+        .map_err(SizingError::AccumulatorRange)?;
     let f_lo = area * (p_min - p_t);
     let f_hi = area * (p_max - p_t);
     let push = loads.iter().map(|l| l.load_max - f_lo).fold(f64::NEG_INFINITY, f64::max);

@@ -235,7 +235,12 @@ fn result(inp: &ConvexInput, b: &Built, s: &Solution) -> ConvexResult {
         supply_pressure_pa: ps,
         flow_m3_s: q,
         power_w: s.x[b.p],
-        valve_area_m2: crate::hydraulics::valve::flow_area_for_m2(q, dp.max(0.0), inp.discharge_coefficient, inp.oil_density_kg_m3),
+        valve_area_m2: crate::hydraulics::valve::flow_area_for_m2(
+            q,
+            dp.max(0.0),
+            inp.discharge_coefficient,
+            inp.oil_density_kg_m3,
+        ),
         active,
         sensitivities: g.param_names.iter().cloned().zip(s.sensitivity.iter().copied()).collect(),
         iterations: s.iterations,

@@ -16,6 +16,7 @@
 //! directly instead.
 
 use super::classical::Classical;
+use super::error::SizingError;
 use super::requirements::DesignHeave;
 use crate::crane::tip_table::TipTable;
 use crate::gas::{AnyGas, GasModel};
@@ -66,7 +67,7 @@ pub struct HpuSizing {
 
 /// Oil a bank of unit empty volume delivers going isentropically from `p_max` (charged at
 /// ambient `t_k`) to `p_min`, with precharge `p0` at `t_k`: (V₂ − V₁)/V₀.
-pub fn deliverable_fraction(gas: &AnyGas, p0: f64, p_max: f64, p_min: f64, t_k: f64) -> Result<f64, String> {
+pub fn deliverable_fraction(gas: &AnyGas, p0: f64, p_max: f64, p_min: f64, t_k: f64) -> Result<f64, SizingError> {
     let rho0 = gas.density(t_k, p0)?;
     let m = rho0; // gas in 1 m³ of empty bank
     let v1 = m / gas.density(t_k, p_max)?;
@@ -74,11 +75,7 @@ pub fn deliverable_fraction(gas: &AnyGas, p0: f64, p_max: f64, p_min: f64, t_k: 
     let p_at = |v: f64| gas.pressure_pa(isentropic_temperature(gas, m, v1, t_k, v), m / v);
     let (mut lo, mut hi) = (v1, 1.0);
     if p_at(hi) > p_min {
-        return Err(format!(
-            "the precharge {:.1} bar is above the lowest working pressure {:.1} bar",
-            p0 * 1e-5,
-            p_min * 1e-5
-        ));
+        return Err(SizingError::PrechargeAboveLowest { precharge_pa: p0, lowest_pa: p_min });
     }
     for _ in 0..100 {
         let mid = 0.5 * (lo + hi);
@@ -159,7 +156,7 @@ pub fn size(
     spec: &SizingSpec,
     cl: &Classical,
     heave: &DesignHeave,
-) -> Option<Result<HpuSizing, String>> {
+) -> Option<Result<HpuSizing, SizingError>> {
     let dp_allow = spec.hpu_allowed_pressure_drop_bar? * 1e5;
     Some(size_with(study, d, spec, cl, heave, dp_allow))
 }
@@ -171,7 +168,7 @@ fn size_with(
     cl: &Classical,
     heave: &DesignHeave,
     dp_allow: f64,
-) -> Result<HpuSizing, String> {
+) -> Result<HpuSizing, SizingError> {
     let p_s = cl.supply_pressure_pa;
     let mut notes = Vec::new();
     // actuator flow per metre per second of crane-tip heave: the design's own actuator (the

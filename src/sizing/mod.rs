@@ -4,6 +4,7 @@
 
 pub mod classical;
 pub mod convex;
+pub mod error;
 pub mod gp;
 pub mod hpu;
 pub mod patch;
@@ -13,7 +14,9 @@ pub mod summary;
 use crate::study::schema::{DesignKind, SizingSpec};
 use crate::study::{Design, Study};
 use classical::Classical;
+use convex::ConvexError;
 use convex::{ConvexInput, ConvexResult, SupplyPressure};
+pub use error::SizingError;
 use requirements::{CaseTension, DesignHeave};
 use std::f64::consts::PI;
 
@@ -42,24 +45,24 @@ pub struct SizedDesign {
     pub tensions: Vec<CaseTension>,
     pub classical: Classical,
     /// The convex sizing, or why it has no answer.
-    pub convex: Result<ConvexResult, String>,
+    pub convex: Result<ConvexResult, ConvexError>,
     /// Catalogue snapping, when the study gives a catalogue; Err when no combination fits.
-    pub snapped: Option<Result<Snapped, String>>,
+    pub snapped: Option<Result<Snapped, SizingError>>,
     /// Requirements that no design can meet (stroke beyond the space).
     pub violations: Vec<String>,
     /// The power unit sized both ways (`hpu_allowed_pressure_drop_bar`), or why not.
-    pub hpu: Option<Result<hpu::HpuSizing, String>>,
+    pub hpu: Option<Result<hpu::HpuSizing, SizingError>>,
 }
 
 /// Sizes every design of the study that has a `[design.sizing]` table.
-pub fn size_study(study: &Study) -> Result<Vec<SizedDesign>, String> {
+pub fn size_study(study: &Study) -> Result<Vec<SizedDesign>, SizingError> {
     let heave = requirements::design_heave(study);
     let residual = study.requirements.residual_motion_fraction;
     let tensions: Vec<CaseTension> =
         study.cases.iter().map(|c| requirements::case_tension(c, &heave, residual)).collect();
     let designs: Vec<&Design> = study.designs.iter().filter(|d| d.sizing.is_some()).collect();
     if designs.is_empty() {
-        return Err("no design has a [design.sizing] table: nothing to size".into());
+        return Err(SizingError::NothingToSize);
     }
     designs.into_iter().map(|d| size_design(d, d.sizing.as_ref().unwrap(), study, &tensions, &heave)).collect()
 }
@@ -70,9 +73,10 @@ fn size_design(
     study: &Study,
     tensions: &[CaseTension],
     heave: &DesignHeave,
-) -> Result<SizedDesign, String> {
+) -> Result<SizedDesign, SizingError> {
     let name = &d.head.name;
-    let cl = classical::size(d, spec, &study.cases, tensions, heave).map_err(|e| format!("design `{name}`: {e}"))?;
+    let cl = classical::size(d, spec, &study.cases, tensions, heave)
+        .map_err(|e| SizingError::Design { design: name.clone(), source: Box::new(e) })?;
     let mut violations = Vec::new();
     if let (Some(s), Some(max)) = (cl.stroke_m, spec.max_stroke_m)
         && s > max
@@ -83,7 +87,7 @@ fn size_design(
         ));
     }
     let input = convex_input(d, spec, &cl);
-    let convex = convex::solve(&input).map_err(|e| e.to_string());
+    let convex = convex::solve(&input);
     let snapped = catalogue_present(d.head.kind, spec).then(|| snap(d, spec, &cl, &input));
     let hpu = hpu::size(study, d, spec, &cl, heave);
     Ok(SizedDesign {
@@ -152,7 +156,7 @@ fn around(list: &[f64], x: f64) -> Vec<f64> {
 
 /// Mixed-discrete search around the continuous optimum: every combination of the catalogue
 /// sizes next to it, each re-solved with the sizes fixed; the least power wins.
-fn snap(d: &Design, spec: &SizingSpec, cl: &Classical, base: &ConvexInput) -> Result<Snapped, String> {
+fn snap(d: &Design, spec: &SizingSpec, cl: &Classical, base: &ConvexInput) -> Result<Snapped, SizingError> {
     let rotational = d.head.kind == DesignKind::Rotational;
     let rho = d.fluid.density_kg_m3;
     let cont = convex::solve(base).map(|r| r.capacity).unwrap_or(cl.capacity);
@@ -196,9 +200,7 @@ fn snap(d: &Design, spec: &SizingSpec, cl: &Classical, base: &ConvexInput) -> Re
             }
         }
     }
-    let (_, c, v, result) = best.ok_or_else(|| {
-        format!("none of the {tried} catalogue combinations around the continuous optimum meets the requirements")
-    })?;
+    let (_, c, v, result) = best.ok_or(SizingError::NoCatalogueFit { tried })?;
     let (bore, rod) = if rotational {
         (None, None)
     } else {

@@ -1,7 +1,7 @@
 //! The study with sized hardware: each sized design's entry of the study document patched
 //! with the sizing (`sized_study.toml`, and the optimiser's start from the sizing).
 
-use super::{SizedDesign, Snapped};
+use super::{SizedDesign, SizingError, Snapped};
 use crate::study::Study;
 use crate::study::schema::DesignKind;
 
@@ -15,7 +15,7 @@ fn r(v: f64, digits: i32) -> f64 {
 
 /// The study with each sized design's hardware replaced by the sizing (the catalogue choice
 /// when there is one, else the classical design); it runs with `simulate` as is.
-pub fn sized_study_toml(study: &Study, sized: &[SizedDesign]) -> Result<String, String> {
+pub fn sized_study_toml(study: &Study, sized: &[SizedDesign]) -> Result<String, SizingError> {
     let mut doc = study.document.clone();
     if let Some(toml::Value::Table(meta)) = doc.get_mut("study") {
         let name = meta.get("name").and_then(|n| n.as_str()).unwrap_or("study").to_string();
@@ -29,7 +29,7 @@ pub fn sized_study_toml(study: &Study, sized: &[SizedDesign]) -> Result<String, 
         sea.insert("file".into(), toml::Value::String(abs.to_string_lossy().into_owned()));
     }
     let Some(toml::Value::Array(designs)) = doc.get_mut("design") else {
-        return Err("the study has no [[design]]".into());
+        return Err(SizingError::NoDesigns);
     };
     for d in designs.iter_mut() {
         let Some(t) = d.as_table_mut() else { continue };
@@ -37,7 +37,7 @@ pub fn sized_study_toml(study: &Study, sized: &[SizedDesign]) -> Result<String, 
         let Some(sd) = sized.iter().find(|s| s.design == name) else { continue };
         patch_design(t, sd);
     }
-    toml::to_string(&doc).map_err(|e| e.to_string())
+    toml::to_string(&doc).map_err(|e| SizingError::Serialise(e.to_string()))
 }
 
 fn table<'a>(t: &'a mut toml::Table, key: &str) -> &'a mut toml::Table {

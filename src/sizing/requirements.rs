@@ -2,10 +2,10 @@
 //! case.
 
 use crate::crane::tip_table::TipTable;
-use crate::study::statics;
 use crate::study::build;
-use crate::study::statics::{CaseStatics};
 use crate::study::schema::{SeaKind, TopHalfMass};
+use crate::study::statics;
+use crate::study::statics::CaseStatics;
 use crate::study::{Case, Study};
 use std::f64::consts::PI;
 

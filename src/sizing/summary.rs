@@ -274,7 +274,7 @@ impl SizingRecord {
             }),
             convex: match &d.convex {
                 Ok(r) => ConvexOutcome::Solved(ConvexRecord::of(r, rot)),
-                Err(e) => ConvexOutcome::Infeasible(Infeasible { infeasible: e.clone() }),
+                Err(e) => ConvexOutcome::Infeasible(Infeasible { infeasible: e.to_string() }),
             },
             catalogue: d.snapped.as_ref().map(|sn| match sn {
                 Ok(sn) => CatalogueOutcome::Chosen(CatalogueRecord {
@@ -285,11 +285,11 @@ impl SizingRecord {
                     combinations_tried: sn.tried,
                     combinations_feasible: sn.feasible,
                 }),
-                Err(e) => CatalogueOutcome::Infeasible(Infeasible { infeasible: e.clone() }),
+                Err(e) => CatalogueOutcome::Infeasible(Infeasible { infeasible: e.to_string() }),
             }),
             power_unit: d.hpu.as_ref().map(|h| match h {
                 Ok(h) => HpuOutcome::Sized(h.clone()),
-                Err(e) => HpuOutcome::Infeasible(Infeasible { infeasible: e.clone() }),
+                Err(e) => HpuOutcome::Infeasible(Infeasible { infeasible: e.to_string() }),
             }),
         }
     }

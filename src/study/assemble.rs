@@ -3,9 +3,10 @@
 //! controller believes about that plant (`[design.controller_model]`), and its sensors.
 
 use super::build::*;
-use super::statics::{OperatingPoint, operating_point};
 use super::model::{Case, Design, Study};
 use super::schema::*;
+use super::statics::{OperatingPoint, operating_point};
+use crate::control::sampled::SampledLoop;
 use crate::control::sampled::Timing;
 use crate::control::{Controller, InverseValve, TensionFeedback};
 use crate::crane::tip_table::TipTable;
@@ -13,7 +14,6 @@ use crate::gas::GasModel;
 use crate::hydraulics::accumulator::PassiveUnit;
 use crate::hydraulics::{Actuator, Cylinder, Motor};
 use crate::system::heave::Passive;
-use crate::control::sampled::SampledLoop;
 use crate::system::{HeaveSystem, SystemKind};
 use std::f64::consts::PI;
 use std::sync::Arc;
@@ -125,7 +125,7 @@ fn assemble<A: Actuator>(
 }
 
 /// The passive cylinder and accumulator of a translational design on one case.
-pub fn passive_unit(d: &Design, a: &AccumulatorSpec, op: &OperatingPoint) -> Result<Passive, String> {
+pub fn passive_unit(d: &Design, a: &AccumulatorSpec, op: &OperatingPoint) -> Result<Passive, BuildError> {
     let gas = a.gas_model.model();
     let p_t = d.supply.tank_pressure_bar * 1e5;
     let area = PI / 4.0 * (a.passive_bore_mm * 1e-3).powi(2);
@@ -140,17 +140,17 @@ pub fn passive_unit(d: &Design, a: &AccumulatorSpec, op: &OperatingPoint) -> Res
             let mass = gas.density(t0, p0 * 1e5)? * v0 * 1e-3;
             let v_mid = mass / rho;
             if v_mid > v0 * 1e-3 {
-                return Err(format!(
-                    "the precharge of {p0} bar at {t0} K is above the working pressure of {:.1} bar at mid-stroke (at {t} K): the accumulator would hold no oil; lower the precharge (typically 0.7–0.9 × the lowest working pressure)",
-                    p_mid * 1e-5
-                ));
+                return Err(BuildError::PrechargeAboveWorking {
+                    precharge_bar: p0,
+                    precharge_k: t0,
+                    mid_pa: p_mid,
+                    ambient_k: t,
+                });
             }
             (v_mid, mass)
         }
         _ => {
-            return Err(
-                "the accumulator needs `gas_volume_l` or both `precharge_bar` and `accumulator_volume_l`".into()
-            );
+            return Err(BuildError::AccumulatorSize);
         }
     };
     let conductance = a.thermal.conductance_w_per_k(mass, gas.cv(t, rho), a.thermal_time_constant_s);
@@ -199,7 +199,7 @@ pub fn sampled_loop_with(study: &Study, sensors: &SensorSpec, d: &Design, c: &Ca
 
 /// The system of design `d` on case `c` of `study` (on the sea of `tip`), its controller
 /// believing what `[design.controller_model]` says.
-pub fn system(study: &Study, d: &Design, c: &Case, tip: TipTable) -> Result<AnySystem, String> {
+pub fn system(study: &Study, d: &Design, c: &Case, tip: TipTable) -> Result<AnySystem, BuildError> {
     system_as_built(study, (d, c, &study.sensors), (d, c), tip)
 }
 
@@ -211,7 +211,7 @@ pub fn system_as_built(
     built: (&Design, &Case, &SensorSpec),
     nominal: (&Design, &Case),
     tip: TipTable,
-) -> Result<AnySystem, String> {
+) -> Result<AnySystem, BuildError> {
     let (d, c, sensors) = built;
     let op = operating_point(d, c)?;
     let operation = super::build_operation::lowering_in_study(study, d, c).transpose()?.map(Arc::new);

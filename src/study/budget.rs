@@ -6,6 +6,7 @@ use super::model::Study;
 use super::schema::IntegratorKind;
 use crate::crane::tip_table::TipTable;
 use crate::system::rows::MEMORY_LIMIT_VALUES;
+use std::path::PathBuf;
 
 /// The largest work a run may ask for without `--allow-large`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -64,41 +65,70 @@ impl Budget {
     }
 
     /// Err with the estimate when a run would exceed `limits`.
-    pub fn check(&self, limits: &Limits, study: &Study) -> Result<(), String> {
-        let file = study.path.display();
-        let gb = |b: f64| b / 1e9;
+    pub fn check(&self, limits: &Limits, study: &Study) -> Result<(), OverBudget> {
+        let file = study.path.clone();
         if self.steps > limits.steps_per_run {
-            return Err(format!(
-                "{file}: a run of {:.3e} s takes at least {:.2e} integration steps (about {}), above the limit of {:.0e}: shorten `simulation.duration_s`, take a larger `step_s` or the `dormand-prince` integrator, or pass --allow-large",
-                self.duration_s,
-                self.steps,
-                human_seconds(self.steps * 0.4e-6),
-                limits.steps_per_run
-            ));
+            return Err(OverBudget::Steps {
+                file,
+                duration_s: self.duration_s,
+                steps: self.steps,
+                limit: limits.steps_per_run,
+            });
         }
         if self.memory_bytes > limits.memory_per_run_bytes {
-            return Err(format!(
-                "{file}: a run of {:.3e} s needs about {:.1} GB of memory ({:.2e} output rows: the part held in memory and the last 30 % the oscillation check reads), above the limit of {:.1} GB: shorten `simulation.duration_s`, lengthen `output_interval_s`, or pass --allow-large",
-                self.duration_s,
-                gb(self.memory_bytes),
-                self.rows,
-                gb(limits.memory_per_run_bytes)
-            ));
+            return Err(OverBudget::Memory {
+                file,
+                duration_s: self.duration_s,
+                bytes: self.memory_bytes,
+                rows: self.rows,
+                limit_bytes: limits.memory_per_run_bytes,
+            });
         }
         if self.output_bytes > limits.output_per_run_bytes {
-            return Err(format!(
-                "{file}: a run of {:.3e} s writes about {:.1} GB of timeseries.csv, above the limit of {:.1} GB: lengthen `simulation.output_interval_s`, or pass --allow-large",
-                self.duration_s,
-                gb(self.output_bytes),
-                gb(limits.output_per_run_bytes)
-            ));
+            return Err(OverBudget::Output {
+                file,
+                duration_s: self.duration_s,
+                bytes: self.output_bytes,
+                limit_bytes: limits.output_per_run_bytes,
+            });
         }
         Ok(())
     }
 }
 
+/// Work beyond the limits (`--allow-large` lifts them), with the estimate.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum OverBudget {
+    #[error(
+        "{}: a run of {duration_s:.3e} s takes at least {steps:.2e} integration steps (about {}), above the limit of {limit:.0e}: shorten `simulation.duration_s`, take a larger `step_s` or the `dormand-prince` integrator, or pass --allow-large",
+        file.display(),
+        human_seconds(steps * 0.4e-6)
+    )]
+    Steps { file: PathBuf, duration_s: f64, steps: f64, limit: f64 },
+    #[error(
+        "{}: a run of {duration_s:.3e} s needs about {:.1} GB of memory ({rows:.2e} output rows: the part held in memory and the last 30 % the oscillation check reads), above the limit of {:.1} GB: shorten `simulation.duration_s`, lengthen `output_interval_s`, or pass --allow-large",
+        file.display(),
+        bytes / 1e9,
+        limit_bytes / 1e9
+    )]
+    Memory { file: PathBuf, duration_s: f64, bytes: f64, rows: f64, limit_bytes: f64 },
+    #[error(
+        "{}: a run of {duration_s:.3e} s writes about {:.1} GB of timeseries.csv, above the limit of {:.1} GB: lengthen `simulation.output_interval_s`, or pass --allow-large",
+        file.display(),
+        bytes / 1e9,
+        limit_bytes / 1e9
+    )]
+    Output { file: PathBuf, duration_s: f64, bytes: f64, limit_bytes: f64 },
+    #[error(
+        "{}: the `bode` sweep takes {steps:.2e} integration steps (about {}), above the limit of {limit:.0e}: take a larger `bode.step_s`, fewer or higher `bode.omega_rad_s`, or pass --allow-large",
+        file.display(),
+        human_seconds(steps * 0.4e-6)
+    )]
+    Bode { file: PathBuf, steps: f64, limit: f64 },
+}
+
 /// Every run the study's tasks will make, checked against `limits`.
-pub fn check_study(study: &Study, limits: &Limits) -> Result<(), String> {
+pub fn check_study(study: &Study, limits: &Limits) -> Result<(), OverBudget> {
     Budget::of(study, study.simulation.duration_s).check(limits, study)?;
     if let Some(o) = &study.optimise
         && let Some(d) = o.duration_s
@@ -113,12 +143,7 @@ pub fn check_study(study: &Study, limits: &Limits) -> Result<(), String> {
         let steps: f64 =
             b.omega_rad_s.iter().map(|w| (b.settle_s + b.periods * std::f64::consts::TAU / w) / b.step_s).sum();
         if steps > limits.steps_per_run {
-            return Err(format!(
-                "{}: the `bode` sweep takes {steps:.2e} integration steps (about {}), above the limit of {:.0e}: take a larger `bode.step_s`, fewer or higher `bode.omega_rad_s`, or pass --allow-large",
-                study.path.display(),
-                human_seconds(steps * 0.4e-6),
-                limits.steps_per_run
-            ));
+            return Err(OverBudget::Bode { file: study.path.clone(), steps, limit: limits.steps_per_run });
         }
     }
     for r in &study.rigs {

@@ -3,14 +3,44 @@
 use super::model::{RigDef, Study};
 use super::schema::*;
 use crate::crane::{Crane, tip_table::TipTable};
+use crate::gas::GasError;
+use crate::hydraulics::supply::SupplyError;
 use crate::hydraulics::{Cylinder, Fluid, Motor, PowerUnit, Relief, Valve};
 use crate::mechanics::{Cable, Drum};
+use crate::operations::payout::PayoutError;
 use crate::sea::{Harmonics, Spectrum};
-use crate::vessel::{Calm, SpectralSea, VesselMotion};
 use crate::system::rig::{Rig, RigControl, Signal};
 use crate::system::{Integrator, RunSettings, StepCheck};
+use crate::vessel::{Calm, SpectralSea, VesselMotion};
 use std::f64::consts::PI;
 use std::sync::Arc;
+
+/// Why a design's components cannot be built on a case.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum BuildError {
+    /// A table the design's kind needs (checked at load, so only a hand-made study lacks it).
+    #[error("no {0}")]
+    Missing(&'static str),
+    #[error("depth {depth_m} m is longer than the {capacity_m} m of cable on the drum")]
+    DepthBeyondDrum { depth_m: f64, capacity_m: f64 },
+    #[error("{capacity_m} m of {diameter_mm} mm cable needs {layers} layers, more than max_layers = {max_layers}")]
+    TooManyLayers { capacity_m: f64, diameter_mm: f64, layers: usize, max_layers: u64 },
+    #[error("case displacement {} L/rad exceeds the motor's {} L/rad", case_m3_per_rad * 1e3, motor_m3_per_rad * 1e3)]
+    Displacement { case_m3_per_rad: f64, motor_m3_per_rad: f64 },
+    /// The accumulator's gas at mid-stroke is outside its model's range.
+    #[error("accumulator at mid-stroke: {0}")]
+    AccumulatorRange(GasError),
+    #[error("the precharge of {precharge_bar} bar at {precharge_k} K is above the working pressure of {:.1} bar at mid-stroke (at {ambient_k} K): the accumulator would hold no oil; lower the precharge (typically 0.7–0.9 × the lowest working pressure)", mid_pa * 1e-5)]
+    PrechargeAboveWorking { precharge_bar: f64, precharge_k: f64, mid_pa: f64, ambient_k: f64 },
+    #[error("the accumulator needs `gas_volume_l` or both `precharge_bar` and `accumulator_volume_l`")]
+    AccumulatorSize,
+    #[error(transparent)]
+    Gas(#[from] GasError),
+    #[error(transparent)]
+    Supply(#[from] SupplyError),
+    #[error(transparent)]
+    Payout(#[from] PayoutError),
+}
 
 const LPM_PER_BAR: f64 = 1e-3 / 60.0 / 1e5; // (L/min)/bar in m³/(s·Pa)
 

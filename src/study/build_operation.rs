@@ -4,6 +4,7 @@ use super::build::{cable, crane, drum, vessel_motion};
 use super::model::{Case, Design, Study};
 use super::schema::*;
 use crate::mechanics::SplashBody;
+use crate::operations::payout::PayoutError;
 use crate::operations::{Lowering, PayoutProfile, PayoutSpec, WinchDrum};
 use crate::sea::surface::SurfaceTable;
 
@@ -20,7 +21,7 @@ pub fn payout_spec(c: &Case, op: &OperationSpec) -> PayoutSpec {
 }
 
 /// The operation of case `c` on still water, without a drum; `None` at a fixed depth.
-pub fn lowering(c: &Case) -> Option<Result<Lowering, String>> {
+pub fn lowering(c: &Case) -> Option<Result<Lowering, PayoutError>> {
     let co = c.operation.as_ref()?;
     let op = &co.spec;
     Some(PayoutProfile::new(&payout_spec(c, op)).map(|profile| {
@@ -48,7 +49,7 @@ fn wave_depth_m(k_per_m: f64) -> f64 {
 /// The operation of design `d` on case `c` of `study`: with the design's drum when the
 /// actuator turns it, and the wave elevation at the load from the study's own realisation over
 /// the time the load is within reach of the waves.
-pub fn lowering_in_study(study: &Study, d: &Design, c: &Case) -> Option<Result<Lowering, String>> {
+pub fn lowering_in_study(study: &Study, d: &Design, c: &Case) -> Option<Result<Lowering, PayoutError>> {
     let mut lw = match lowering(c)? {
         Ok(l) => l,
         Err(e) => return Some(Err(e)),

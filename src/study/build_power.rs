@@ -3,8 +3,10 @@
 
 use super::model::Design;
 use super::schema::*;
+use crate::gas::GasError;
 use crate::gas::GasModel;
 use crate::hydraulics::Relief;
+use crate::hydraulics::supply::SupplyError;
 use crate::hydraulics::supply::{
     AccumulatorBank, Compensator, PumpControl, PumpSet, PumpedSupply, RatedPoint, Supply, SwashDynamics,
 };
@@ -26,7 +28,7 @@ pub fn pump_set(p: &PumpSpec) -> PumpSet {
 }
 
 /// The accumulator bank of `a` on oil of density `rho_oil` (kg/m³).
-pub fn bank(a: &HpuAccumulatorSpec, rho_oil: f64) -> Result<AccumulatorBank, String> {
+pub fn bank(a: &HpuAccumulatorSpec, rho_oil: f64) -> Result<AccumulatorBank, GasError> {
     let gas = a.gas_model.model();
     let n = a.count;
     let t0 = a.precharge_temperature_k.unwrap_or(a.ambient_temperature_k);
@@ -52,7 +54,7 @@ pub fn bank(a: &HpuAccumulatorSpec, rho_oil: f64) -> Result<AccumulatorBank, Str
 
 /// The supply of design `d`: the ideal source, or its power unit at rest with the valve drawing
 /// `q_valve_m3_s`. Err when the pumps cannot hold the set pressure or the bank cannot work.
-pub fn supply(d: &Design, q_valve_m3_s: f64) -> Result<Supply, String> {
+pub fn supply(d: &Design, q_valve_m3_s: f64) -> Result<Supply, SupplyError> {
     let s = &d.supply;
     let Some(p) = &d.pump else { return Ok(Supply::Ideal) };
     let set = s.supply_pressure_bar * 1e5;

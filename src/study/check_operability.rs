@@ -7,7 +7,7 @@ use super::checks::unique;
 use super::model::{Case, CellSea, Design, Hourly, OperabilityDef};
 use super::params::KeyError;
 use super::schema::*;
-use crate::sea::scatter::{Bins, PeriodKind, ScatterTable, SeaStateRecord};
+use crate::sea::scatter::{Bins, EdgeList, PeriodKind, ScatterTable, SeaStateRecord};
 use std::path::Path;
 
 /// Resolves and checks `[operability]`; errors go to `errs`.
@@ -75,9 +75,12 @@ pub fn resolve(
     unique("operability.seeds", &spec.seeds, errs);
     let bins = match Bins::new(spec.hs_edges_m.clone(), spec.period_edges_s.clone()) {
         Ok(b) => Some(b),
-        Err((which, m)) => {
-            let key = if which == "hs" { "operability.hs_edges_m" } else { "operability.period_edges_s" };
-            errs.push(KeyError::value(key, m));
+        Err(e) => {
+            let key = match e.edges() {
+                EdgeList::Hs => "operability.hs_edges_m",
+                EdgeList::Period => "operability.period_edges_s",
+            };
+            errs.push(KeyError::value(key, e.to_string()));
             None
         }
     };

@@ -5,6 +5,7 @@ use super::model::{Case, Design};
 use super::params::KeyError;
 use super::schema::*;
 use crate::operations::PayoutProfile;
+use crate::operations::payout::PayoutError;
 
 /// The operation of case `ci` (`c`): its holds, its profile within the run, its target within
 /// every drum's cable, and a sea that knows the waves where the load crosses them.
@@ -39,8 +40,13 @@ pub fn check_operation(
     let profile = match PayoutProfile::new(&super::build_operation::payout_spec(c, op)) {
         Ok(p) => p,
         Err(e) => {
-            let key = if e.contains("hold") { "hold_lengths_m" } else { "max_speed_m_s" };
-            errs.push(KeyError::new(format!("{p}.{key}"), e));
+            let key = match e {
+                PayoutError::HoldOutside { .. } | PayoutError::HoldTime { .. } => "hold_lengths_m",
+                PayoutError::Acceleration(_) => "max_acceleration_m_s2",
+                PayoutError::Start(_) => "start_s",
+                PayoutError::Speed(_) => "max_speed_m_s",
+            };
+            errs.push(KeyError::new(format!("{p}.{key}"), e.to_string()));
             return;
         }
     };

@@ -3,6 +3,7 @@
 use super::model::{Case, Design};
 use super::params::{KeyError, number};
 use super::schema::*;
+use crate::hydraulics::supply::SupplyError;
 use std::path::Path;
 
 pub fn check_supply(p: &str, s: &SupplySpec, errs: &mut Vec<KeyError>) {
@@ -81,7 +82,12 @@ pub fn check_cylinder(p: &str, c: &CylinderSpec, errs: &mut Vec<KeyError>) {
     }
 }
 
-pub fn check_sea(path: &Path, sea: &Sea, sim: &Simulation, errs: &mut Vec<KeyError>) -> Option<crate::vessel::MruRecord> {
+pub fn check_sea(
+    path: &Path,
+    sea: &Sea,
+    sim: &Simulation,
+    errs: &mut Vec<KeyError>,
+) -> Option<crate::vessel::MruRecord> {
     // keys the sea's kind does not read are mistakes, not silently ignored
     let given = [
         ("hs_m", sea.hs_m.is_some()),
@@ -135,7 +141,7 @@ pub fn check_sea(path: &Path, sea: &Sea, sim: &Simulation, errs: &mut Vec<KeyErr
             Some(f) => {
                 let p = path.parent().unwrap_or(Path::new(".")).join(f);
                 match crate::vessel::MruRecord::read(&p) {
-                    Err(e) => errs.push(KeyError::new("sea.file", e)),
+                    Err(e) => errs.push(KeyError::new("sea.file", e.to_string())),
                     Ok(r) => {
                         if r.end_time_s() < sim.duration_s {
                             errs.push(KeyError::new(
@@ -173,8 +179,11 @@ pub fn check_design_case(di: usize, d: &Design, c: &Case, errs: &mut Vec<KeyErro
         errs.push(KeyError::new(format!("{p}.{key}"), format!("with case `{}`: {e}", c.spec.name)));
     }
     if let Err(e) = super::build_power::supply(d, 0.0) {
-        let key = if e.contains("precharge") { "hpu_accumulator.precharge_bar" } else { "pump" };
-        errs.push(KeyError::new(format!("{p}.{key}"), e));
+        let key = match e {
+            SupplyError::BankHoldsNoOil { .. } | SupplyError::Gas(_) => "hpu_accumulator.precharge_bar",
+            _ => "pump",
+        };
+        errs.push(KeyError::new(format!("{p}.{key}"), e.to_string()));
     }
     let available = (d.supply.supply_pressure_bar - d.supply.tank_pressure_bar) * 1e5;
     if derived.static_load_pressure_pa.abs() >= available {

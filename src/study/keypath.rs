@@ -123,7 +123,11 @@ impl KeyPath {
     }
 }
 
-fn array_entry<'a>(doc: &'a mut toml::Table, array: &'static str, name: &str) -> Result<&'a mut toml::Table, KeyPathError> {
+fn array_entry<'a>(
+    doc: &'a mut toml::Table,
+    array: &'static str,
+    name: &str,
+) -> Result<&'a mut toml::Table, KeyPathError> {
     doc.get_mut(array)
         .and_then(|a| a.as_array_mut())
         .and_then(|a| a.iter_mut().find(|e| e.get("name").and_then(|n| n.as_str()) == Some(name)))
@@ -144,9 +148,10 @@ mod tests {
         assert!(KeyPath::parse("sea.hs_m").unwrap().moves_the_sea());
         assert_eq!(KeyPath::parse("case.x"), Err(KeyPathError::CaseWithoutName("case.x".into())));
         assert_eq!(KeyPath::parse("cylinder..bore"), Err(KeyPathError::Malformed("cylinder..bore".into())));
-        let mut doc: toml::Table =
-            toml::from_str("[[design]]\nname = \"a\"\n[design.cylinder]\nbore_mm = 150.0\nn = 2\n[[case]]\nname = \"lc2\"")
-                .unwrap();
+        let mut doc: toml::Table = toml::from_str(
+            "[[design]]\nname = \"a\"\n[design.cylinder]\nbore_mm = 150.0\nn = 2\n[[case]]\nname = \"lc2\"",
+        )
+        .unwrap();
         assert_eq!(k.get(&doc, "a"), Some(150.0));
         k.set(&mut doc, "a", 170.0).unwrap();
         assert_eq!(k.get(&doc, "a"), Some(170.0));

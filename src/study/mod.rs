@@ -2,13 +2,13 @@
 
 pub mod assemble;
 pub mod budget;
-pub mod keypath;
 pub mod build;
 pub mod build_operation;
 pub mod build_power;
 pub mod check_operability;
 mod check_operation;
 mod checks;
+pub mod keypath;
 pub mod load;
 mod merge;
 pub mod model;

@@ -48,40 +48,55 @@ impl Check {
     }
 }
 
+/// A value outside its key's allowed range.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+#[error("{} is not allowed; allowed: {allowed}", number(*value))]
+pub struct NotAllowed {
+    pub value: f64,
+    pub allowed: Check,
+}
+
+impl NotAllowed {
+    /// The same value against a typical range: the warning's text.
+    pub fn atypical(&self) -> String {
+        format!("{} is outside the typical range: {}", number(self.value), self.allowed)
+    }
+}
+
 /// Values a [`Check`] can be applied to.
 pub trait Checkable {
-    /// Err with a message when `self` is outside `c`.
-    fn check(&self, c: Check) -> Result<(), String>;
+    /// Err when `self` (or a value in it) is outside `c`.
+    fn check(&self, c: Check) -> Result<(), NotAllowed>;
 }
 
 impl Checkable for f64 {
-    fn check(&self, c: Check) -> Result<(), String> {
-        if c.admits(*self) { Ok(()) } else { Err(format!("{} is not allowed; allowed: {c}", number(*self))) }
+    fn check(&self, c: Check) -> Result<(), NotAllowed> {
+        if c.admits(*self) { Ok(()) } else { Err(NotAllowed { value: *self, allowed: c }) }
     }
 }
 impl Checkable for Option<f64> {
-    fn check(&self, c: Check) -> Result<(), String> {
+    fn check(&self, c: Check) -> Result<(), NotAllowed> {
         self.map_or(Ok(()), |v| v.check(c))
     }
 }
 impl Checkable for u64 {
-    fn check(&self, c: Check) -> Result<(), String> {
+    fn check(&self, c: Check) -> Result<(), NotAllowed> {
         (*self as f64).check(c)
     }
 }
 impl Checkable for Option<u64> {
-    fn check(&self, c: Check) -> Result<(), String> {
+    fn check(&self, c: Check) -> Result<(), NotAllowed> {
         self.map_or(Ok(()), |v| v.check(c))
     }
 }
 impl Checkable for Vec<f64> {
-    fn check(&self, c: Check) -> Result<(), String> {
+    fn check(&self, c: Check) -> Result<(), NotAllowed> {
         self.iter().try_for_each(|v| v.check(c))
     }
 }
 
 impl Checkable for Option<Vec<f64>> {
-    fn check(&self, c: Check) -> Result<(), String> {
+    fn check(&self, c: Check) -> Result<(), NotAllowed> {
         self.as_ref().map_or(Ok(()), |v| v.check(c))
     }
 }
@@ -226,9 +241,9 @@ macro_rules! params {
                     let key = if path.is_empty() { stringify!($field).to_string() } else { format!("{}.{}", path, stringify!($field)) };
                     let v: Option<$ty> = self.$field.clone().or_else(|| $crate::params!(@default $ty $(, $default)?));
                     let v = v.ok_or_else(|| $crate::study::params::KeyError::value(key.clone(), format!("missing value ({})", $unit)))?;
-                    $( v.check($check).map_err(|m| $crate::study::params::KeyError::value(key.clone(), m))?; )?
+                    $( v.check($check).map_err(|m| $crate::study::params::KeyError::value(key.clone(), m.to_string()))?; )?
                     $( if let Err(m) = v.check($typical) {
-                        $crate::study::params::warn(&key, &m.replace("not allowed; allowed", "outside the typical range"));
+                        $crate::study::params::warn(&key, &m.atypical());
                     } )?
                     v
                 }, )* })

@@ -8,9 +8,9 @@ use super::model::{Case, Design};
 use super::schema::*;
 use crate::constants::GRAVITY_M_S2;
 use crate::gas::GasModel;
-use std::f64::consts::PI;
 use crate::hydraulics::accumulator::balancing_pressure_pa;
 use crate::mechanics::{Cable, CableSpan, DrumState, Load, Suspension};
+use std::f64::consts::PI;
 
 /// Static quantities of one design on one load case.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -107,7 +107,7 @@ impl CaseStatics {
 
 /// The operating point; Err when the case does not fit the design (depth beyond the cable on
 /// the drum, too many layers, a gas outside its model's range).
-pub fn operating_point(d: &Design, c: &Case) -> Result<OperatingPoint, String> {
+pub fn operating_point(d: &Design, c: &Case) -> Result<OperatingPoint, BuildError> {
     let statics = case_statics(c);
     let suspension = statics.suspension(c.cable.top_half_mass == TopHalfMass::MovesWithCable);
     let depth = c.spec.depth_m;
@@ -117,7 +117,7 @@ pub fn operating_point(d: &Design, c: &Case) -> Result<OperatingPoint, String> {
     let p_t = d.supply.tank_pressure_bar * 1e5;
     let (ratio, drum_state, displacements, motor_displacement, passive) = match d.head.kind {
         DesignKind::Translational => {
-            let spec = d.cylinder.as_ref().ok_or("no cylinder")?;
+            let spec = d.cylinder.as_ref().ok_or(BuildError::Missing("cylinder"))?;
             let cy = cylinder(spec, 0.0);
             let passive = match &d.accumulator {
                 None => None,
@@ -127,32 +127,30 @@ pub fn operating_point(d: &Design, c: &Case) -> Result<OperatingPoint, String> {
                     let f = block_force(spec.sheave_ratio);
                     let p_mid = a.gas_pressure_mid_bar.map_or(balancing_pressure_pa(f, area, p_t), |b| b * 1e5);
                     let rho = gas.density(a.ambient_temperature_k, p_mid)?;
-                    gas.check_range(a.ambient_temperature_k, rho)
-                        .map_err(|e| format!("accumulator at mid-stroke: {e}"))?;
+                    gas.check_range(a.ambient_temperature_k, rho).map_err(BuildError::AccumulatorRange)?;
                     Some((area, p_mid))
                 }
             };
             (spec.sheave_ratio, None, (cy.area_piston_m2, cy.area_rod_side_m2), None, passive)
         }
         DesignKind::Rotational => {
-            let ds = d.drum.as_ref().ok_or("no drum")?;
+            let ds = d.drum.as_ref().ok_or(BuildError::Missing("drum"))?;
             let dr = drum(ds);
             if depth > ds.cable_capacity_m {
-                return Err(format!(
-                    "depth {depth} m is longer than the {} m of cable on the drum",
-                    ds.cable_capacity_m
-                ));
+                return Err(BuildError::DepthBeyondDrum { depth_m: depth, capacity_m: ds.cable_capacity_m });
             }
             let full = dr.state(&statics.cable, ds.cable_capacity_m);
             if full.layers as u64 > ds.max_layers {
-                return Err(format!(
-                    "{} m of {} mm cable needs {} layers, more than max_layers = {}",
-                    ds.cable_capacity_m, c.cable.diameter_mm, full.layers, ds.max_layers
-                ));
+                return Err(BuildError::TooManyLayers {
+                    capacity_m: ds.cable_capacity_m,
+                    diameter_mm: c.cable.diameter_mm,
+                    layers: full.layers as usize,
+                    max_layers: ds.max_layers,
+                });
             }
             let st = dr.state(&statics.cable, ds.cable_capacity_m - depth);
             let ratio = 0.5 * st.effective_diameter_m;
-            let m = d.motor.as_ref().ok_or("no motor")?;
+            let m = d.motor.as_ref().ok_or(BuildError::Missing("motor"))?;
             let d_max = m.displacement_l_per_rad * 1e-3;
             // variable displacement (section 7.3): the case's own value, or the static torque at
             // the target load pressure, within the motor's range
@@ -168,11 +166,7 @@ pub fn operating_point(d: &Design, c: &Case) -> Result<OperatingPoint, String> {
                 None => d_max,
             };
             if d_eff > d_max * (1.0 + 1e-12) {
-                return Err(format!(
-                    "case displacement {} L/rad exceeds the motor's {} L/rad",
-                    d_eff * 1e3,
-                    m.displacement_l_per_rad
-                ));
+                return Err(BuildError::Displacement { case_m3_per_rad: d_eff, motor_m3_per_rad: d_max });
             }
             (ratio, Some(st), (d_eff, d_eff), Some(d_eff), None)
         }

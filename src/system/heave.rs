@@ -21,13 +21,13 @@ use super::operation::{self, Geometry, OperationProbe, OperationState};
 use super::summary::SystemKind;
 use crate::control::sampled::SampledLoop;
 use crate::control::{Controller, InverseValve, Measurements, TensionLoopState};
+use crate::crane::tip_table::TipTable;
 use crate::crane::tip_table::TipVertical;
 use crate::energy::Stored;
-use crate::crane::tip_table::TipTable;
 use crate::hydraulics::accumulator::{PassiveRates, PassiveState, PassiveUnit};
 use crate::hydraulics::actuator::{self, ActuatorLoads, ActuatorState};
 use crate::hydraulics::power::PowerUnitState;
-use crate::hydraulics::supply::{PumpedSupply, Supply, SupplyFlows, SupplyState};
+use crate::hydraulics::supply::{PumpedSupply, Supply, SupplyError, SupplyFlows, SupplyState};
 use crate::hydraulics::{Actuator, PowerUnit};
 use crate::mechanics::{CableForces, Suspension, SuspensionState};
 use crate::operations::Lowering;
@@ -175,7 +175,7 @@ impl<A: Actuator> HeaveSystem<A> {
     /// Puts a power unit's starting state at rest with the valve centred: the supply pressure
     /// at which the pumps deliver what the centred valve leaks at the starting chamber pressures
     /// (a fixed point, settled in a few passes).
-    pub fn settle_supply(&mut self) -> Result<(), String> {
+    pub fn settle_supply(&mut self) -> Result<(), SupplyError> {
         let Supply::Pumped(mut p) = self.power.source else { return Ok(()) };
         let (a1, a2) = (self.actuator.displacement_1(), self.actuator.displacement_2());
         for _ in 0..4 {
@@ -292,7 +292,6 @@ impl<A: Actuator> HeaveSystem<A> {
             ..Default::default()
         }
     }
-
 }
 
 impl<A: Actuator + Clone> HeaveSystem<A> {

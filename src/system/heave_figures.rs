@@ -90,7 +90,7 @@ impl<A: Actuator> HeaveSystem<A> {
             st.gas_temperature.add(g.gas_temperature_k, dt);
             if let Err(e) = pa.unit.gas.check_range(g.gas_temperature_k, pa.unit.gas_mass_kg / g.gas_volume_m3) {
                 st.gas_out_of_range_s += dt;
-                st.gas_range_message.get_or_insert(e);
+                st.gas_range_message.get_or_insert_with(|| e.to_string());
             }
         }
         if a.p1_pa.max(a.p2_pa) > self.power.relief.set_pressure_pa {

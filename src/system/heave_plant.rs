@@ -5,7 +5,7 @@ use super::heave::{HeaveProbe, HeaveState, HeaveSystem, N};
 use super::heave_figures::HeaveStats;
 use super::operation;
 use super::summary::{PlantFigures, SystemKind};
-use super::{Plant, StepCheck};
+use super::{Divergence, Plant, StepCheck};
 use crate::control::InverseValve;
 use crate::control::sampled::LoopState;
 use crate::energy::{EnergyAccount, OperationEnergy};
@@ -153,7 +153,7 @@ impl<A: Actuator> Plant for HeaveSystem<A> {
         }
     }
 
-    fn check(&self, t: f64, y: &[f64; N], limits: &StepCheck) -> Result<(), String> {
+    fn check(&self, t: f64, y: &[f64; N], limits: &StepCheck) -> Result<(), Divergence> {
         let s = HeaveState::read(y);
         let a = &s.actuator;
         limits.finite(t, y, &HeaveState::names)?;
@@ -170,17 +170,11 @@ impl<A: Actuator> Plant for HeaveSystem<A> {
             Some(op) => op.load_error_m(&op.instant(t), s.suspension.z_m),
         };
         if z.abs() > limits.max_load_error_m {
-            return Err(format!(
-                "load excursion {z:.2} m at t = {t:.4} s exceeds {} m (growing oscillation)",
-                limits.max_load_error_m
-            ));
+            return Err(Divergence::LoadExcursion { z_m: z, t_s: t, limit_m: limits.max_load_error_m });
         }
         let v_top = self.geometry(self.operation.as_ref().map(|op| op.instant(t)).as_ref()).ratio * a.q_dot;
         if v_top.abs() > limits.max_cable_speed_m_s {
-            return Err(format!(
-                "cable speed {v_top:.1} m/s at t = {t:.4} s exceeds {} m/s (runaway actuator)",
-                limits.max_cable_speed_m_s
-            ));
+            return Err(Divergence::CableSpeed { v_m_s: v_top, t_s: t, limit_m_s: limits.max_cable_speed_m_s });
         }
         Ok(())
     }

@@ -19,6 +19,28 @@ pub use summary::{HeaveFigures, PlantFigures, RigFigures, RunSummary, SystemKind
 use crate::energy::EnergyAccount;
 use crate::solver::OdeSystem;
 
+/// Why a run stopped before its end: the state diverged, left what is physical, or the
+/// integrator could not go on.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum Divergence {
+    #[error("{state} became non-finite at t = {t_s:.4} s (numerical divergence)")]
+    NonFinite { state: String, t_s: f64 },
+    #[error("runaway pressure: {name} = {:.1} bar at t = {t_s:.4} s exceeds {:.0} bar", p_pa * 1e-5, limit_pa * 1e-5)]
+    RunawayPressure { name: &'static str, p_pa: f64, t_s: f64, limit_pa: f64 },
+    #[error("negative absolute pressure: {name} = {:.3} bar at t = {t_s:.4} s", p_pa * 1e-5)]
+    NegativePressure { name: &'static str, p_pa: f64, t_s: f64 },
+    #[error("load excursion {z_m:.2} m at t = {t_s:.4} s exceeds {limit_m} m (growing oscillation)")]
+    LoadExcursion { z_m: f64, t_s: f64, limit_m: f64 },
+    #[error("cable speed {v_m_s:.1} m/s at t = {t_s:.4} s exceeds {limit_m_s} m/s (runaway actuator)")]
+    CableSpeed { v_m_s: f64, t_s: f64, limit_m_s: f64 },
+    #[error(
+        "step size fell to {h_s:.1e} s at t = {t_s:.4} s without meeting the tolerance (stiff or discontinuous dynamics; use rk4 with a small step)"
+    )]
+    StepCollapse { h_s: f64, t_s: f64 },
+    #[error("the adaptive integrator took {steps} steps to reach t = {t_s:.4} s (mean step {:.1e} s against the largest {h_max_s:.1e} s): the dynamics are far faster than the design should have (check valve, volume and mass values), or use rk4 with a small step", t_s / *steps as f64)]
+    StepLimit { steps: u64, t_s: f64, h_max_s: f64 },
+}
+
 /// Limits beyond which a run is declared unstable.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StepCheck {
@@ -32,28 +54,24 @@ pub struct StepCheck {
 
 impl StepCheck {
     /// Err naming the first non-finite state (`names` gives the state names).
-    pub fn finite(&self, t: f64, y: &[f64], names: &dyn Fn() -> Vec<String>) -> Result<(), String> {
+    pub fn finite(&self, t: f64, y: &[f64], names: &dyn Fn() -> Vec<String>) -> Result<(), Divergence> {
         match y.iter().position(|v| !v.is_finite()) {
             None => Ok(()),
             Some(k) => {
-                let name = names().get(k).cloned().unwrap_or_else(|| format!("state {k}"));
-                Err(format!("{name} became non-finite at t = {t:.4} s (numerical divergence)"))
+                let state = names().get(k).cloned().unwrap_or_else(|| format!("state {k}"));
+                Err(Divergence::NonFinite { state, t_s: t })
             }
         }
     }
 
     /// Err when a chamber pressure is negative or beyond the limit.
-    pub fn pressures(&self, t: f64, pressures: [(&str, f64); 2]) -> Result<(), String> {
+    pub fn pressures(&self, t: f64, pressures: [(&'static str, f64); 2]) -> Result<(), Divergence> {
         for (name, p) in pressures {
             if p > self.max_pressure_pa {
-                return Err(format!(
-                    "runaway pressure: {name} = {:.1} bar at t = {t:.4} s exceeds {:.0} bar",
-                    p * 1e-5,
-                    self.max_pressure_pa * 1e-5
-                ));
+                return Err(Divergence::RunawayPressure { name, p_pa: p, t_s: t, limit_pa: self.max_pressure_pa });
             }
             if p < 0.0 {
-                return Err(format!("negative absolute pressure: {name} = {:.3} bar at t = {t:.4} s", p * 1e-5));
+                return Err(Divergence::NegativePressure { name, p_pa: p, t_s: t });
             }
         }
         Ok(())
@@ -88,7 +106,7 @@ pub trait Plant: OdeSystem + Sync {
     /// Appends one output row at (t, y) with the signals `p` evaluated there.
     fn row(&self, t: f64, y: &Self::State, p: &Self::Probe, out: &mut Vec<f64>);
     /// Err with the reason when the state is diverging or unphysical.
-    fn check(&self, t: f64, y: &Self::State, limits: &StepCheck) -> Result<(), String>;
+    fn check(&self, t: f64, y: &Self::State, limits: &StepCheck) -> Result<(), Divergence>;
     /// Energy account between two states.
     fn energy(&self, t0: f64, y0: &Self::State, t1: f64, y1: &Self::State) -> EnergyAccount;
     /// The actuator coordinate (m or rad).

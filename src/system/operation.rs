@@ -173,14 +173,7 @@ pub struct OperationFigures {
 impl OperationStats {
     /// Adds a probe point to the operation's statistics.
     #[inline]
-    pub fn observe(
-        &mut self,
-        op: &Lowering,
-        t: f64,
-        dt: f64,
-        p: &OperationProbe,
-        tension_n: f64,
-    ) {
+    pub fn observe(&mut self, op: &Lowering, t: f64, dt: f64, p: &OperationProbe, tension_n: f64) {
         let k = PHASES.iter().position(|ph| *ph == Phase::of(p)).unwrap_or(0);
         let ph = &mut self.phases[k];
         if ph.first_s.is_nan() {

@@ -3,11 +3,11 @@
 //! under an open-loop spool command or a P/PD position or speed loop. Rigs check the hydraulic
 //! components against the transfer functions of chapter 3 and against other simulators.
 
-use crate::energy::{EnergyAccount, Stored};
 use super::stats::MinMaxRms;
 use super::summary::{PlantFigures, RigFigures};
-use super::{Plant, StepCheck};
+use super::{Divergence, Plant, StepCheck};
 use crate::control::InverseValve;
+use crate::energy::{EnergyAccount, Stored};
 use crate::hydraulics::actuator::{self, ActuatorLoads, ActuatorState};
 use crate::hydraulics::power::PowerUnitState;
 use crate::hydraulics::{Actuator, PowerUnit};
@@ -280,7 +280,7 @@ impl<A: Actuator> Plant for Rig<A> {
         ]);
     }
 
-    fn check(&self, t: f64, y: &[f64; N], limits: &StepCheck) -> Result<(), String> {
+    fn check(&self, t: f64, y: &[f64; N], limits: &StepCheck) -> Result<(), Divergence> {
         let a = RigState::read(y).actuator;
         limits.finite(t, y, &RigState::names)?;
         limits.pressures(t, [("p1", a.p1_pa), ("p2", a.p2_pa)])

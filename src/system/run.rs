@@ -2,7 +2,7 @@
 
 use super::rows::Rows;
 use super::summary::{EnergyKwh, RunSummary};
-use super::{Plant, StepCheck};
+use super::{Divergence, Plant, StepCheck};
 use crate::energy::EnergyAccount;
 use crate::solver::{Advance, DormandPrince, Rk4};
 
@@ -40,7 +40,8 @@ pub struct RunResult {
     /// `summary.json` contents.
     pub summary: RunSummary,
     pub stable: bool,
-    pub reason: Option<String>,
+    /// Why the run stopped early (`None`: it reached its end).
+    pub reason: Option<Divergence>,
     pub energy: EnergyAccount,
     /// Integration steps taken.
     pub steps: u64,
@@ -180,9 +181,7 @@ pub fn run_observed<P: Plant>(plant: &P, s: &RunSettings, y0: P::State, progress
                     let h = match dp.step(plant, t, &mut y, limit, &mut probe) {
                         Advance::Accepted(h) => h,
                         Advance::Failed(h) => {
-                            reason = Some(format!(
-                                "step size fell to {h:.1e} s at t = {t:.4} s without meeting the tolerance (stiff or discontinuous dynamics; use rk4 with a small step)"
-                            ));
+                            reason = Some(Divergence::StepCollapse { h_s: h, t_s: t });
                             break;
                         }
                     };
@@ -195,10 +194,7 @@ pub fn run_observed<P: Plant>(plant: &P, s: &RunSettings, y0: P::State, progress
                         first_after_sample = false;
                     }
                     if steps >= step_limit {
-                        reason = Some(format!(
-                            "the adaptive integrator took {steps} steps to reach t = {t:.4} s (mean step {:.1e} s against the largest {h_max:.1e} s): the dynamics are far faster than the design should have (check valve, volume and mass values), or use rk4 with a small step",
-                            t / steps as f64
-                        ));
+                        reason = Some(Divergence::StepLimit { steps, t_s: t, h_max_s: h_max });
                         break;
                     }
                     if at_output {
@@ -238,7 +234,7 @@ pub fn run_observed<P: Plant>(plant: &P, s: &RunSettings, y0: P::State, progress
     let summary = RunSummary {
         figures: plant.summarize(&stats),
         stable,
-        reason: reason.clone(),
+        reason: reason.as_ref().map(ToString::to_string),
         simulated_s: t,
         step_s: s.step_s,
         steps,
@@ -300,7 +296,7 @@ mod tests {
         fn row(&self, t: f64, y: &[f64; 1], _: &(), out: &mut Vec<f64>) {
             out.extend_from_slice(&[t, y[0]]);
         }
-        fn check(&self, _: f64, _: &[f64; 1], _: &StepCheck) -> Result<(), String> {
+        fn check(&self, _: f64, _: &[f64; 1], _: &StepCheck) -> Result<(), Divergence> {
             Ok(())
         }
         fn energy(&self, _: f64, _: &[f64; 1], _: f64, _: &[f64; 1]) -> EnergyAccount {
@@ -332,7 +328,8 @@ mod tests {
         let r = run(&Stiff { lambda_per_s: 1e9 }, &settings(10.0));
         assert!(!r.stable);
         let reason = r.reason.unwrap();
-        assert!(reason.contains("the adaptive integrator took 1200000 steps"), "{reason}");
+        assert!(matches!(reason, Divergence::StepLimit { steps: 1_200_000, .. }), "{reason}");
+        assert!(reason.to_string().contains("the adaptive integrator took 1200000 steps"), "{reason}");
         assert_eq!(r.steps, 1_200_000);
         // a mildly stiff plant runs to the end
         let ok = run(&Stiff { lambda_per_s: 1e3 }, &settings(10.0));

@@ -1,8 +1,8 @@
 //! What a run reports: typed figures, serialised as `summary.json` (the keys are the field
 //! names; units in the names).
 
-use crate::energy::EnergyAccount;
 use super::stats::{Extremes, MinMax};
+use crate::energy::EnergyAccount;
 use serde::Serialize;
 use std::collections::BTreeMap;
 

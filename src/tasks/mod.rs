@@ -28,7 +28,7 @@ pub fn run_all(study: &Study, out: &Path, opts: &crate::optimise::RunOptions) ->
         }
         match task {
             Task::Inspect => {
-                let figures = crate::analysis::inspect(study).map_err(Error::Failed)?;
+                let figures = crate::analysis::inspect(study)?;
                 let v = serde_json::to_value(&figures).expect("plain values");
                 write_atomic(&out.join("inspect.json"), &json_bytes(&v))?;
                 lines.push(format!("inspect: {}", out.join("inspect.json").display()));
@@ -49,7 +49,7 @@ pub fn run_all(study: &Study, out: &Path, opts: &crate::optimise::RunOptions) ->
                         study.path.display()
                     )));
                 }
-                let s = crate::analysis::frequency::sweep(study).map_err(Error::Failed)?;
+                let s = crate::analysis::frequency::sweep(study)?;
                 write_atomic(&out.join("bode.csv"), &bode::csv(&s))?;
                 lines.push(format!("frequency response: {}", out.join("bode.csv").display()));
                 bode_sweeps = Some(s);
@@ -61,7 +61,7 @@ pub fn run_all(study: &Study, out: &Path, opts: &crate::optimise::RunOptions) ->
                 sized = Some(s);
             }
             Task::Sweep => {
-                let sw = crate::runs::sweep::sweep(study).map_err(|e| Error::Invalid(e.to_string()))?;
+                let sw = crate::runs::sweep::sweep(study)?;
                 write_atomic(&out.join("sweeps.csv"), &crate::runs::sweep::csv(&sw))?;
                 let v = serde_json::to_value(&sw).expect("plain values");
                 write_atomic(&out.join("sweeps.json"), &json_bytes(&v))?;
@@ -92,31 +92,30 @@ pub fn run_all(study: &Study, out: &Path, opts: &crate::optimise::RunOptions) ->
         }
     }
     let mut figures = Vec::new();
-    let fig = Error::Failed;
-    if let Some(f) = crate::report::figures::spectrum_figure(out, study).map_err(fig)? {
+    if let Some(f) = crate::report::figures::spectrum_figure(out, study)? {
         figures.push(f);
     }
     if let Some(r) = &runs {
-        if let Some(f) = crate::report::figures::compare_figure(out, r).map_err(fig)? {
+        if let Some(f) = crate::report::figures::compare_figure(out, r)? {
             figures.push(f);
         }
         let tip = crate::study::build::tip_table(study, study.simulation.duration_s);
         for f in r {
-            figures.extend(crate::report::figures::run_figures(out, f, Some(&tip)).map_err(fig)?);
+            figures.extend(crate::report::figures::run_figures(out, f, Some(&tip))?);
         }
     }
     if let Some(o) = &optimised {
-        figures.extend(crate::report::figures::optimise_figures(out, o).map_err(fig)?);
+        figures.extend(crate::report::figures::optimise_figures(out, o)?);
     }
     if let Some(s) = &bode_sweeps {
-        figures.extend(crate::report::figures::bode_figures(out, s).map_err(fig)?);
+        figures.extend(crate::report::figures::bode_figures(out, s)?);
     }
     if let Some(s) = &swept {
-        figures.extend(crate::report::figures::sweep_figures(out, s).map_err(fig)?);
+        figures.extend(crate::report::figures::sweep_figures(out, s)?);
     }
     let operability = match (&operated, &study.operability) {
         (Some(o), Some(def)) => {
-            figures.extend(crate::report::operability::figures(out, def, o).map_err(fig)?);
+            figures.extend(crate::report::operability::figures(out, def, o)?);
             Some(crate::report::operability::section(def, o))
         }
         _ => None,

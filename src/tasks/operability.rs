@@ -21,11 +21,16 @@ pub struct Shard {
     pub count: usize,
 }
 
+/// A `--shard` value that is not K/N with 1 ≤ K ≤ N.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("`{0}` is not a shard: give K/N with 1 ≤ K ≤ N, e.g. 3/8")]
+pub struct NotAShard(pub String);
+
 impl std::str::FromStr for Shard {
-    type Err = String;
+    type Err = NotAShard;
     /// `K/N` with 1 ≤ K ≤ N.
-    fn from_str(s: &str) -> Result<Self, String> {
-        let bad = || format!("`{s}` is not a shard: give K/N with 1 ≤ K ≤ N, e.g. 3/8");
+    fn from_str(s: &str) -> Result<Self, NotAShard> {
+        let bad = || NotAShard(s.to_string());
         let (k, n) = s.split_once('/').ok_or_else(bad)?;
         let (index, count): (usize, usize) =
             (k.trim().parse().map_err(|_| bad())?, n.trim().parse().map_err(|_| bad())?);

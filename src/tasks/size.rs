@@ -301,7 +301,7 @@ pub fn driver_sentence(s: &[(String, f64)]) -> String {
 pub fn write(out: &Path, study: &Study, sized: &[SizedDesign]) -> crate::Result<Vec<String>> {
     write_atomic(&out.join("sizing.json"), &json_bytes(&to_json(sized)))?;
     write_atomic(&out.join("sizing.txt"), report_text(sized).as_bytes())?;
-    let toml = crate::sizing::patch::sized_study_toml(study, sized).map_err(crate::Error::Failed)?;
+    let toml = crate::sizing::patch::sized_study_toml(study, sized)?;
     let head = format!(
         "# Written by `heavecomp size` from {}: the designs' hardware is the sizing's\n# (catalogue sizes where the study gives a catalogue). Run it with `heavecomp simulate`.\n",
         study.file_name()
@@ -326,5 +326,5 @@ pub fn size(study: &Study) -> crate::Result<Vec<SizedDesign>> {
             study.path.display()
         )));
     }
-    crate::sizing::size_study(study).map_err(crate::Error::Failed)
+    Ok(crate::sizing::size_study(study)?)
 }

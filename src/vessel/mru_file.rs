@@ -8,7 +8,28 @@
 
 use super::motion::{MruSample, VesselMotion};
 use crate::numerics::interpolation::hermite;
-use std::path::Path;
+use std::path::{Path, PathBuf};
+
+/// Why an MRU record cannot be read: the file, and the row and column where one is to blame.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum MruRecordError {
+    #[error("{}: cannot read MRU record: {message}", file.display())]
+    Unreadable { file: PathBuf, message: String },
+    #[error("{}: unknown column `{column}`; allowed: {allowed}", file.display())]
+    UnknownColumn { file: PathBuf, column: String, allowed: String },
+    #[error("{}: needs columns `time_s` and `heave_m`", file.display())]
+    MissingColumns { file: PathBuf },
+    #[error("{}: row {row}: {message}", file.display())]
+    Row { file: PathBuf, row: usize, message: String },
+    #[error("{}: row {row}, column `{column}`: `{text}` is not a finite number", file.display())]
+    NotANumber { file: PathBuf, row: usize, column: String, text: String },
+    #[error("{}: row {row}, column `{column}`: {value} is beyond ±{limit} for a vessel's motion", file.display())]
+    Beyond { file: PathBuf, row: usize, column: String, value: f64, limit: f64 },
+    #[error("{}: needs at least two samples", file.display())]
+    TooShort { file: PathBuf },
+    #[error("{}: time_s must increase strictly (row {row})", file.display())]
+    NotIncreasing { file: PathBuf, row: usize },
+}
 
 /// One channel on a time grid with values and slopes.
 #[derive(Debug, Clone)]
@@ -47,52 +68,56 @@ fn slopes(t: &[f64], x: &[f64]) -> Vec<f64> {
 
 impl MruRecord {
     /// Reads a record; errors name the file, the row and the column.
-    pub fn read(path: &Path) -> Result<Self, String> {
+    pub fn read(path: &Path) -> Result<Self, MruRecordError> {
+        let file = || path.to_path_buf();
         let mut rdr = csv::ReaderBuilder::new()
             .trim(csv::Trim::All)
             .from_path(path)
-            .map_err(|e| format!("{}: cannot read MRU record: {e}", path.display()))?;
-        let headers = rdr.headers().map_err(|e| format!("{}: {e}", path.display()))?.clone();
+            .map_err(|e| MruRecordError::Unreadable { file: file(), message: e.to_string() })?;
+        let headers =
+            rdr.headers().map_err(|e| MruRecordError::Unreadable { file: file(), message: e.to_string() })?.clone();
         let col = |name: &str| headers.iter().position(|h| h == name);
         let known =
             ["time_s", "heave_m", "roll_deg", "pitch_deg", "heave_rate_m_s", "roll_rate_deg_s", "pitch_rate_deg_s"];
         for h in headers.iter() {
             if !known.contains(&h) {
-                return Err(format!("{}: unknown column `{h}`; allowed: {}", path.display(), known.join(", ")));
+                return Err(MruRecordError::UnknownColumn {
+                    file: file(),
+                    column: h.into(),
+                    allowed: known.join(", "),
+                });
             }
         }
         let (Some(it), Some(iz)) = (col("time_s"), col("heave_m")) else {
-            return Err(format!("{}: needs columns `time_s` and `heave_m`", path.display()));
+            return Err(MruRecordError::MissingColumns { file: file() });
         };
         let opt =
             [col("roll_deg"), col("pitch_deg"), col("heave_rate_m_s"), col("roll_rate_deg_s"), col("pitch_rate_deg_s")];
         let mut cols: Vec<Vec<f64>> = vec![vec![]; 7];
         for (row, rec) in rdr.records().enumerate() {
-            let rec = rec.map_err(|e| format!("{}: row {}: {e}", path.display(), row + 2))?;
-            let get = |i: usize| -> Result<f64, String> {
+            let rec = rec.map_err(|e| MruRecordError::Row { file: file(), row: row + 2, message: e.to_string() })?;
+            let get = |i: usize| -> Result<f64, MruRecordError> {
                 let s = rec.get(i).unwrap_or("");
-                s.parse::<f64>().ok().filter(|v| v.is_finite()).ok_or_else(|| {
-                    format!(
-                        "{}: row {}, column `{}`: `{s}` is not a finite number",
-                        path.display(),
-                        row + 2,
-                        &headers[i]
-                    )
+                s.parse::<f64>().ok().filter(|v| v.is_finite()).ok_or_else(|| MruRecordError::NotANumber {
+                    file: file(),
+                    row: row + 2,
+                    column: headers[i].to_string(),
+                    text: s.to_string(),
                 })
             };
             // what a vessel's motion can be: heave within ±50 m, roll and pitch within ±45°,
             // their rates within 50 m/s and 90 °/s
             let limits = [f64::INFINITY, 50.0, 45.0, 45.0, 50.0, 90.0, 90.0];
-            let bounded = |k: usize, i: usize| -> Result<f64, String> {
+            let bounded = |k: usize, i: usize| -> Result<f64, MruRecordError> {
                 let v = get(i)?;
                 if v.abs() > limits[k] {
-                    return Err(format!(
-                        "{}: row {}, column `{}`: {v} is beyond ±{} for a vessel's motion",
-                        path.display(),
-                        row + 2,
-                        &headers[i],
-                        limits[k]
-                    ));
+                    return Err(MruRecordError::Beyond {
+                        file: file(),
+                        row: row + 2,
+                        column: headers[i].to_string(),
+                        value: v,
+                        limit: limits[k],
+                    });
                 }
                 Ok(v)
             };
@@ -106,10 +131,10 @@ impl MruRecord {
         }
         let t = cols[0].clone();
         if t.len() < 2 {
-            return Err(format!("{}: needs at least two samples", path.display()));
+            return Err(MruRecordError::TooShort { file: file() });
         }
         if let Some(i) = t.windows(2).position(|w| w[1] <= w[0]) {
-            return Err(format!("{}: time_s must increase strictly (row {})", path.display(), i + 3));
+            return Err(MruRecordError::NotIncreasing { file: file(), row: i + 3 });
         }
         let deg = std::f64::consts::PI / 180.0;
         let n = t.len();
@@ -176,10 +201,12 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let p = dir.path().join("bad.csv");
         std::fs::write(&p, "time_s,heave_ft\n0,1\n1,2\n").unwrap();
-        assert!(MruRecord::read(&p).unwrap_err().contains("heave_ft"));
+        assert!(
+            matches!(MruRecord::read(&p), Err(MruRecordError::UnknownColumn { column, .. }) if column == "heave_ft")
+        );
         std::fs::write(&p, "time_s,heave_m\n0,1\n1,x\n").unwrap();
-        assert!(MruRecord::read(&p).unwrap_err().contains("row 3"));
+        assert!(MruRecord::read(&p).unwrap_err().to_string().contains("row 3"));
         std::fs::write(&p, "time_s,heave_m\n0,1\n0,2\n").unwrap();
-        assert!(MruRecord::read(&p).unwrap_err().contains("increase"));
+        assert!(matches!(MruRecord::read(&p), Err(MruRecordError::NotIncreasing { row: 3, .. })));
     }
 }

@@ -1,8 +1,8 @@
 #![allow(dead_code)]
 //! Helpers shared by the integration tests.
 
-use heavecomp::study::build::{self, AnyRig};
 use heavecomp::study::assemble::{self, AnySystem};
+use heavecomp::study::build::{self, AnyRig};
 use heavecomp::study::{Study, parse};
 use heavecomp::system::{RunResult, run};
 use std::path::{Path, PathBuf};

@@ -99,7 +99,7 @@ impl AccumulatorBank {
     }
 
     /// Gas volume at pressure `p_pa` and temperature `t_k` (the bank at rest), m³.
-    pub fn gas_volume_at(&self, p_pa: f64, t_k: f64) -> Result<f64, String> {
+    pub fn gas_volume_at(&self, p_pa: f64, t_k: f64) -> Result<f64, crate::gas::GasError> {
         Ok(self.gas_mass_kg / self.gas.density(t_k, p_pa)?)
     }
 }

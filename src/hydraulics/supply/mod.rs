@@ -13,6 +13,21 @@ pub use pump::{Compensator, PumpOperation, PumpSet, RatedPoint, SwashDynamics};
 
 use super::{Fluid, Relief};
 
+/// Why a power unit has no steady state.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SupplyError {
+    #[error("the pumps cannot deliver {:.1} L/min at any pressure above tank", flow_m3_s * 6e4)]
+    CannotDeliver { flow_m3_s: f64 },
+    #[error("the supply pressure has no steady value below twice the set pressure")]
+    NoSteadyPressure,
+    #[error("the pumps at their largest displacement hold only {:.1} bar with the valve at rest (slip and standby take their flow): they cannot reach the set pressure of {:.1} bar", held_pa * 1e-5, set_pa * 1e-5)]
+    BelowSetPressure { held_pa: f64, set_pa: f64 },
+    #[error("the accumulator bank's precharge is above the supply pressure it works at ({:.1} bar): it would hold no oil; precharge to 0.7–0.9 × the lowest working pressure", supply_pa * 1e-5)]
+    BankHoldsNoOil { supply_pa: f64 },
+    #[error(transparent)]
+    Gas(#[from] crate::gas::GasError),
+}
+
 crate::state_block! {
     /// The state a power unit owns: its line pressure, the pumps' swash plates, the bank, and
     /// the energy through the unit.
@@ -170,7 +185,7 @@ impl PumpedSupply {
     /// the bank charged to that pressure at ambient temperature. Err when the pumps cannot
     /// deliver the flow at any pressure above tank, or the bank's precharge is above the
     /// pressure it would sit at.
-    pub fn steady_state(&self, q_valve: f64) -> Result<SupplyState, String> {
+    pub fn steady_state(&self, q_valve: f64) -> Result<SupplyState, SupplyError> {
         let p_t = self.tank_pa;
         let net = |p: f64| {
             let (eps, standby, relief) = match &self.control {
@@ -182,10 +197,10 @@ impl PumpedSupply {
         // the net flow falls with pressure: bisect between tank and well above the set pressure
         let (mut lo, mut hi) = (p_t, 2.0 * self.set_pa());
         if net(lo).0 <= 0.0 {
-            return Err(format!("the pumps cannot deliver {:.1} L/min at any pressure above tank", q_valve * 6e4));
+            return Err(SupplyError::CannotDeliver { flow_m3_s: q_valve });
         }
         if net(hi).0 > 0.0 {
-            return Err("the supply pressure has no steady value below twice the set pressure".into());
+            return Err(SupplyError::NoSteadyPressure);
         }
         for _ in 0..200 {
             let mid = 0.5 * (lo + hi);
@@ -199,20 +214,13 @@ impl PumpedSupply {
             PumpControl::Fixed { relief } => relief.set_pressure_pa,
         };
         if p < floor * (1.0 - 1e-9) {
-            return Err(format!(
-                "the pumps at their largest displacement hold only {:.1} bar with the valve at rest (slip and standby take their flow): they cannot reach the set pressure of {:.1} bar",
-                p * 1e-5,
-                self.set_pa() * 1e-5
-            ));
+            return Err(SupplyError::BelowSetPressure { held_pa: p, set_pa: self.set_pa() });
         }
         let mut s = SupplyState { supply_pa: p, displacement: net(p).1, ..Default::default() };
         if let Some(b) = &self.bank {
             let v = b.gas_volume_at(p, b.ambient_k)?;
             if v >= b.volume_m3 {
-                return Err(format!(
-                    "the accumulator bank's precharge is above the supply pressure it works at ({:.1} bar): it would hold no oil; precharge to 0.7–0.9 × the lowest working pressure",
-                    p * 1e-5
-                ));
+                return Err(SupplyError::BankHoldsNoOil { supply_pa: p });
             }
             s.gas_volume_m3 = v;
             s.gas_temperature_k = b.ambient_k;

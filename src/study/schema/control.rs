@@ -1,10 +1,10 @@
 //! Study-file tables of what a controller knows: the sensors it reads (study level: the
 //! vessel's motion reference unit and the load cell and encoder of every design compared) and
 //! its own model of the plant (`[design.controller_model]`).
-use crate::study::params::Check::*;
 use crate::params;
 pub use crate::sensors::Preset;
 use crate::sensors::SensorValues;
+use crate::study::params::Check::*;
 
 params! {
     /// Sensors. `preset` gives every value; any key set here overrides the preset's. `ideal` is

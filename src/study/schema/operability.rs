@@ -1,8 +1,8 @@
 //! Study-file tables of the `operability` task: `[operability]` (the site's scatter table, the
 //! seeds and length of the runs per cell) and its `[[operability.criterion]]` list.
 
-use crate::study::params::Check::*;
 use crate::params;
+use crate::study::params::Check::*;
 use serde::{Deserialize, Serialize};
 
 /// Which period the scatter table's columns give.

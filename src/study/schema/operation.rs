@@ -1,7 +1,7 @@
 //! Study-file table of a lowering or hoisting operation (`[case.operation]`).
 
-use crate::study::params::Check::*;
 use crate::params;
+use crate::study::params::Check::*;
 
 params! {
     /// Lowering or hoisting while compensating. The winch pays out from the case's `depth_m`

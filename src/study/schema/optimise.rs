@@ -1,7 +1,7 @@
 //! Study-file tables of the design optimiser: `[optimise]` and `[[variable]]`.
 
-use crate::study::params::Check::*;
 use crate::params;
+use crate::study::params::Check::*;
 use serde::{Deserialize, Serialize};
 
 /// What the optimiser minimises.

@@ -1,10 +1,10 @@
 //! Study-file tables of the hydraulic power unit: the kind of supply (`[design.supply] kind`),
 //! its pumps (`[design.pump]`) and the accumulator bank on its pressure line
 //! (`[design.hpu_accumulator]`).
-use crate::study::params::Check::*;
 use super::kinds::Thermal;
 use crate::gas::GasModelKind;
 use crate::params;
+use crate::study::params::Check::*;
 use serde::{Deserialize, Serialize};
 
 /// What holds the supply pressure.

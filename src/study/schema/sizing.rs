@@ -1,7 +1,7 @@
 //! Study-file tables of the static sizing (sections 3.1 and 3.4, tables 6 and 7).
 
-use crate::study::params::Check::*;
 use crate::params;
+use crate::study::params::Check::*;
 
 params! {
     /// Design requirements from the sea (study level). Unset design values come from `[sea]`:

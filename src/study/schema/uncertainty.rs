@@ -1,7 +1,7 @@
 //! Study-file table of the as-built plant's tolerances (`[uncertainty]`).
 
-use crate::study::params::Check::*;
 use crate::params;
+use crate::study::params::Check::*;
 use serde::{Deserialize, Serialize};
 
 /// How a tolerance is drawn.
