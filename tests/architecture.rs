@@ -277,6 +277,10 @@ fn parse_use_tree(
     }
 }
 
+/// One binding of a `use`: its path as written, the name it binds (`None`: a glob), the line,
+/// whether it is a facade re-export, and the module it is written in.
+type RawUse = (Vec<String>, Option<String>, usize, bool, Vec<String>);
+
 const ITEM_KEYWORDS: &[&str] = &["fn", "struct", "enum", "trait", "type", "const", "static", "union", "mod"];
 
 /// Reads one file: declarations, uses and every path that may name something of the crate.
@@ -289,7 +293,7 @@ fn read_file(rel: &str, text: &str) -> FileInfo {
     let mut depth = 0usize;
     let mut child_modules: BTreeSet<String> = BTreeSet::new();
     // First pass: items, child modules, macros, uses (bindings are file-wide).
-    let mut raw_uses: Vec<(Vec<String>, Option<String>, usize, bool, Vec<String>)> = Vec::new();
+    let mut raw_uses: Vec<RawUse> = Vec::new();
     let mut i = 0;
     while i < toks.len() {
         let (t, line) = (&toks[i].0, toks[i].1);
@@ -304,7 +308,7 @@ fn read_file(rel: &str, text: &str) -> FileInfo {
             Tok::Ident(w) if w == "macro_rules" && toks.get(i + 1).map(|t| &t.0) == Some(&Tok::Bang) => {
                 if let Some(name) = toks.get(i + 2).and_then(|t| is_ident(&t.0)) {
                     info.items.insert(name.to_string());
-                    let exported = (i >= 1 && text_has_macro_export_before(&toks, i)) || false;
+                    let exported = i >= 1 && text_has_macro_export_before(&toks, i);
                     if exported {
                         info.exported_macros.insert(name.to_string());
                     }

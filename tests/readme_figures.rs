@@ -1,11 +1,13 @@
-//! The figures the README quotes are the ones the committed reports hold: each is formatted
-//! here from `reports/` as the README writes it, and must appear in the README.
+//! The figures the README and the documents in `docs/` quote are the ones the committed reports
+//! hold: each is formatted here from `reports/` as the text writes it, and must appear in the
+//! document that quotes it.
 
 mod common;
 use std::collections::HashMap;
 
-fn readme() -> String {
-    std::fs::read_to_string(common::root().join("README.md")).unwrap()
+/// The documents `names` (paths from the repository root) as one text.
+fn docs(names: &[&str]) -> String {
+    names.iter().map(|n| std::fs::read_to_string(common::root().join(n)).unwrap()).collect::<Vec<_>>().join("\n")
 }
 
 /// `reports/<study>/runs.csv` as rows of named values, keyed by `design/case`.
@@ -26,13 +28,13 @@ fn json(path: &str) -> serde_json::Value {
     serde_json::from_slice(&std::fs::read(common::root().join("reports").join(path)).unwrap()).unwrap()
 }
 
-/// A signed number as the README writes it: `+0.45`, `−0.52` (a minus sign, not a hyphen).
+/// A signed number as the documents write it: `+0.45`, `−0.52` (a minus sign, not a hyphen).
 fn signed(v: f64, decimals: usize) -> String {
     let s = format!("{:.decimals$}", v.abs());
     if v < 0.0 { format!("−{s}") } else { format!("+{s}") }
 }
 
-/// A change in per cent as the README writes it: `−39.1 %`.
+/// A change in per cent as the documents write it: `−39.1 %`.
 fn change(new: f64, old: f64) -> String {
     format!("{} %", signed(100.0 * (new / old - 1.0), 1))
 }
@@ -45,12 +47,12 @@ fn sig3(v: f64) -> String {
 
 fn assert_quoted(text: &str, quotes: &[String]) {
     let missing: Vec<&String> = quotes.iter().filter(|q| !text.contains(q.as_str())).collect();
-    assert!(missing.is_empty(), "the README does not quote these figures of the committed reports: {missing:?}");
+    assert!(missing.is_empty(), "the documents do not quote these figures of the committed reports: {missing:?}");
 }
 
 #[test]
-fn the_readme_quotes_the_committed_runs() {
-    let r = readme();
+fn the_validation_quotes_the_committed_runs() {
+    let r = docs(&["docs/validation.md"]);
     let tms = runs("tms_rotational");
     let pd = &tms["pd/3000m-30t"];
     let full = &tms["pd-ff-tension/3000m-30t"];
@@ -85,8 +87,8 @@ fn the_readme_quotes_the_committed_runs() {
 }
 
 #[test]
-fn the_readme_quotes_the_committed_optimisations_and_modes() {
-    let r = readme();
+fn the_docs_quote_the_committed_optimisations_modes_and_sizing() {
+    let r = docs(&["docs/optimisation.md", "docs/validation.md", "docs/sizing.md"]);
     let mut quotes = Vec::new();
     for study in ["optimise_translational", "optimise_rotational"] {
         let o = json(&format!("{study}/optimise.json"));
@@ -110,9 +112,9 @@ fn the_readme_quotes_the_committed_optimisations_and_modes() {
 }
 
 #[test]
-fn the_readme_quotes_the_committed_runs_with_real_sensors() {
-    let md = readme();
-    let has = |s: String| assert!(md.contains(&s), "README lacks `{s}`");
+fn the_sensors_doc_quotes_the_committed_runs_with_real_sensors() {
+    let md = docs(&["docs/sensors.md"]);
+    let has = |s: String| assert!(md.contains(&s), "docs/sensors.md lacks `{s}`");
     // chapter 6 with typical sensors: load errors, RMS over the samples, compensation
     for d in ["pd", "pd-ff", "pd-ff-tension"] {
         let j = json(&format!("tms_sensors/{d}/3000m-30t/summary.json"));
@@ -145,8 +147,8 @@ fn the_readme_quotes_the_committed_runs_with_real_sensors() {
 }
 
 #[test]
-fn the_readme_quotes_the_power_unit_runs() {
-    let r = readme();
+fn the_power_unit_doc_quotes_the_power_unit_runs() {
+    let r = docs(&["docs/power-unit.md"]);
     let s = |p: &str| json(p);
     let mut quotes = Vec::new();
     // the TMS table: load-error RMS, supply minimum and electric energy of each power unit
@@ -176,8 +178,8 @@ fn the_readme_quotes_the_power_unit_runs() {
 }
 
 #[test]
-fn the_readme_quotes_the_site_operability() {
-    let r = readme();
+fn the_operability_doc_quotes_the_site_operability() {
+    let r = docs(&["docs/operability.md"]);
     let o = json("operability_site_A/operability.json");
     let a = |d: &str, c: &str| {
         o["assessments"].as_array().unwrap().iter().find(|a| a["design"] == d && a["case"] == c).unwrap().clone()
@@ -207,8 +209,8 @@ fn the_readme_quotes_the_site_operability() {
 }
 
 #[test]
-fn the_readme_quotes_the_lowering_runs() {
-    let r = readme();
+fn the_lowering_doc_quotes_the_lowering_runs() {
+    let r = docs(&["docs/lowering.md"]);
     let mut quotes = Vec::new();
     for (design, case, short) in [
         ("cylinder", "lower-10-3000m", "lower"),

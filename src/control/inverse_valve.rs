@@ -30,6 +30,9 @@ pub struct InverseValve {
     ps: f64,
     f0: f64,
     eta_v: f64,
+    /// A₁³ + A₂³ and the floor of c in the dynamic mode, evaluated once.
+    den: f64,
+    c_floor: f64,
 }
 
 impl InverseValve {
@@ -52,6 +55,8 @@ impl InverseValve {
             ps,
             f0,
             eta_v,
+            den,
+            c_floor: 1e-3 * ps / den,
         }
     }
 
@@ -103,9 +108,9 @@ impl InverseValve {
             }
             Some((j, b)) => {
                 let f = self.f0 + j * a + b * v + extra_force;
-                let den = self.a1.powi(3) + self.a2.powi(3);
+                let den = self.den;
                 let c = if vl >= 0.0 { (self.a1 * self.ps - f) / den } else { (f + self.a2 * self.ps) / den };
-                vl / (self.k * c.max(1e-3 * self.ps / den).sqrt() * self.eta_v)
+                vl / (self.k * c.max(self.c_floor).sqrt() * self.eta_v)
             }
         };
         x * FULL_COMMAND_V

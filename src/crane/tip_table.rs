@@ -8,7 +8,7 @@
 //! frequencies below 4 rad/s, the error is below 1e-9 m.
 
 use super::Crane;
-use crate::numerics::interpolation::{hermite, quintic_hermite};
+use crate::numerics::interpolation::{hermite, quintic_hermite, quintic_hermite_at};
 use crate::vessel::VesselMotion;
 use crate::vessel::kinematics::MruTruth;
 use nalgebra::Vector3;
@@ -23,8 +23,6 @@ pub struct TipVertical {
     pub v_m_s: f64,
     /// Vertical acceleration in m/s².
     pub a_m_s2: f64,
-    /// Heave at the MRU in m.
-    pub heave_m: f64,
 }
 
 /// Tabulated vertical tip motion. A table up to [`FULL_TABLE_LIMIT_BYTES`] holds every grid
@@ -34,6 +32,8 @@ pub struct TipVertical {
 #[derive(Debug)]
 pub struct TipTable {
     dt_s: f64,
+    /// 1/dt_s, so that a lookup does not divide.
+    inv_dt: f64,
     /// Grid points in the table, the last at or beyond the end of the run.
     points: usize,
     grid: Grid,
@@ -152,7 +152,7 @@ impl Points {
         let j = i - self.first;
         let (z, v, a) = quintic_hermite(t0, t1, [c.z[j], c.v[j], c.a[j]], [c.z[j + 1], c.v[j + 1], c.a[j + 1]], t_s);
         let angle = |x: &[f64], r: &[f64]| hermite(t0, t1, x[j], x[j + 1], r[j], r[j + 1], t_s).0;
-        let tip = self.at(i, dt_s, t_s);
+        let tip = self.at(i, t_s / dt_s - i as f64, dt_s, 1.0 / dt_s);
         MruTruth {
             z_m: z,
             v_m_s: v,
@@ -171,21 +171,27 @@ impl Points {
         i >= self.first && i + 1 < self.first + self.z.len()
     }
 
-    /// Interpolated motion on the interval from point `i` (held) at `t_s`.
+    /// Interpolated motion on the interval from point `i` (held) at the fraction `s` of it
+    /// (grid step `dt_s`, its inverse `inv_dt`).
     #[inline]
-    fn at(&self, i: usize, dt_s: f64, t_s: f64) -> TipVertical {
-        let (t0, t1) = (i as f64 * dt_s, (i + 1) as f64 * dt_s);
+    fn at(&self, i: usize, s: f64, dt_s: f64, inv_dt: f64) -> TipVertical {
         let j = i - self.first;
-        let (z, v, a) = quintic_hermite(
-            t0,
-            t1,
+        let (z, v, a) = quintic_hermite_at(
+            s,
+            dt_s,
+            inv_dt,
             [self.z[j], self.v[j], self.a[j]],
             [self.z[j + 1], self.v[j + 1], self.a[j + 1]],
-            t_s,
         );
-        let (h, _, _) =
-            hermite(t0, t1, self.heave[j], self.heave[j + 1], self.heave_rate[j], self.heave_rate[j + 1], t_s);
-        TipVertical { z_m: z, v_m_s: v, a_m_s2: a, heave_m: h }
+        TipVertical { z_m: z, v_m_s: v, a_m_s2: a }
+    }
+
+    /// Interpolated heave at the MRU on the interval from point `i` (held) at `t_s`, m.
+    #[inline]
+    fn heave_at(&self, i: usize, dt_s: f64, t_s: f64) -> f64 {
+        let (t0, t1) = (i as f64 * dt_s, (i + 1) as f64 * dt_s);
+        let j = i - self.first;
+        hermite(t0, t1, self.heave[j], self.heave[j + 1], self.heave_rate[j], self.heave_rate[j + 1], t_s).0
     }
 }
 
@@ -223,7 +229,15 @@ impl TipTable {
             let points = Self::points_for(duration_s, dt_s);
             let z0_m = crane.tip_state(&motion.samples_from(dt_s, 0, 1)[0]).position_m.z;
             let p = Points::sample(crane, motion.as_ref(), dt_s, 0, points, z0_m, mru_at_m);
-            TipTable { dt_s, points, grid: Grid::Full(Arc::new(p)), z0_m, mru_at_m, mru_harmonics: None }
+            TipTable {
+                dt_s,
+                inv_dt: 1.0 / dt_s,
+                points,
+                grid: Grid::Full(Arc::new(p)),
+                z0_m,
+                mru_at_m,
+                mru_harmonics: None,
+            }
         } else {
             Self::streamed(crane, motion, duration_s, dt_s)
         };
@@ -267,7 +281,15 @@ impl TipTable {
         let points = Self::points_for(duration_s, dt_s);
         let z0_m = crane.tip_state(&motion.samples_from(dt_s, 0, 1)[0]).position_m.z;
         let p = Points::sample(crane, motion, dt_s, 0, points, z0_m, None);
-        TipTable { dt_s, points, grid: Grid::Full(Arc::new(p)), z0_m, mru_at_m: None, mru_harmonics: None }
+        TipTable {
+            dt_s,
+            inv_dt: 1.0 / dt_s,
+            points,
+            grid: Grid::Full(Arc::new(p)),
+            z0_m,
+            mru_at_m: None,
+            mru_harmonics: None,
+        }
     }
 
     /// Grid points computed as the run reaches them, a window at a time.
@@ -277,6 +299,7 @@ impl TipTable {
         let source = Arc::new(Source { crane: *crane, motion, mru_at_m: None });
         TipTable {
             dt_s,
+            inv_dt: 1.0 / dt_s,
             points,
             grid: Grid::Streamed { source, window: Mutex::default() },
             z0_m,
@@ -308,13 +331,27 @@ impl TipTable {
             heave_rate: zeros,
             mru: None,
         };
-        TipTable { dt_s: 1.0, points: 3, grid: Grid::Full(Arc::new(p)), z0_m, mru_at_m: None, mru_harmonics: None }
+        TipTable {
+            dt_s: 1.0,
+            inv_dt: 1.0,
+            points: 3,
+            grid: Grid::Full(Arc::new(p)),
+            z0_m,
+            mru_at_m: None,
+            mru_harmonics: None,
+        }
     }
 
     /// Interpolated tip motion at `t_s` (clamped to the table).
     #[inline]
     pub fn at(&self, t_s: f64) -> TipVertical {
-        self.with_points(t_s, |p, i| p.at(i, self.dt_s, t_s))
+        self.with_points(t_s, |p, i| p.at(i, t_s * self.inv_dt - i as f64, self.dt_s, self.inv_dt))
+    }
+
+    /// Heave at the MRU at `t_s`, m (clamped to the table): only the outputs need it, so it is
+    /// not part of [`Self::at`], which every derivative evaluation calls.
+    pub fn heave_at(&self, t_s: f64) -> f64 {
+        self.with_points(t_s, |p, i| p.heave_at(i, self.dt_s, t_s))
     }
 
     /// What the MRU sees at `t_s` (clamped to the table).
@@ -329,7 +366,7 @@ impl TipTable {
     #[inline]
     fn with_points<T>(&self, t_s: f64, f: impl Fn(&Points, usize) -> T) -> T {
         let last = self.points - 2;
-        let x = (t_s / self.dt_s).max(0.0);
+        let x = (t_s * self.inv_dt).max(0.0);
         let i = (x as usize).min(last);
         match &self.grid {
             Grid::Full(p) => f(p, i),
@@ -405,8 +442,9 @@ mod tests {
         times.extend([3.0, 999.99, 1000.0, 1e6, -1.0, 500.0]);
         for t in times {
             let (a, b) = (whole.at(t), streamed.at(t));
-            let bits = |x: TipVertical| [x.z_m.to_bits(), x.v_m_s.to_bits(), x.a_m_s2.to_bits(), x.heave_m.to_bits()];
+            let bits = |x: TipVertical| [x.z_m.to_bits(), x.v_m_s.to_bits(), x.a_m_s2.to_bits()];
             assert_eq!(bits(a), bits(b), "t = {t}");
+            assert_eq!(whole.heave_at(t).to_bits(), streamed.heave_at(t).to_bits(), "t = {t}");
         }
         // a clone starts with its own window and gives the same values
         let c = streamed.clone();

@@ -23,39 +23,33 @@ pub fn hermite(t0: f64, t1: f64, x0: f64, x1: f64, m0: f64, m1: f64, t: f64) -> 
 }
 
 /// Quintic Hermite value, first and second derivative on [t0, t1] through (x, ẋ, ẍ) at both ends.
+///
+/// Evaluated in power form: with s = (t − t0)/h and the end data scaled to s (x, h·ẋ, h²·ẍ),
+/// x(s) = c₀ + c₁s + … + c₅s⁵ with c₀ = x₀, c₁ = hẋ₀, c₂ = h²ẍ₀/2 and c₃…c₅ from the quintic
+/// Hermite basis (1 − 10s³ + 15s⁴ − 6s⁵, s − 6s³ + 8s⁴ − 3s⁵, (s² − 3s³ + 3s⁴ − s⁵)/2 and their
+/// mirror images), then Horner for the value and both derivatives: a third of the work of
+/// summing the eighteen basis polynomials.
 #[inline]
 pub fn quintic_hermite(t0: f64, t1: f64, p0: [f64; 3], p1: [f64; 3], t: f64) -> (f64, f64, f64) {
     let h = t1 - t0;
-    let s = (t - t0) / h;
-    let (s2, s3) = (s * s, s * s * s);
-    let (s4, s5) = (s3 * s, s3 * s2);
-    let b = [
-        1.0 - 10.0 * s3 + 15.0 * s4 - 6.0 * s5,
-        s - 6.0 * s3 + 8.0 * s4 - 3.0 * s5,
-        0.5 * (s2 - 3.0 * s3 + 3.0 * s4 - s5),
-        10.0 * s3 - 15.0 * s4 + 6.0 * s5,
-        -4.0 * s3 + 7.0 * s4 - 3.0 * s5,
-        0.5 * (s3 - 2.0 * s4 + s5),
-    ];
-    let d = [
-        -30.0 * s2 + 60.0 * s3 - 30.0 * s4,
-        1.0 - 18.0 * s2 + 32.0 * s3 - 15.0 * s4,
-        0.5 * (2.0 * s - 9.0 * s2 + 12.0 * s3 - 5.0 * s4),
-        30.0 * s2 - 60.0 * s3 + 30.0 * s4,
-        -12.0 * s2 + 28.0 * s3 - 15.0 * s4,
-        0.5 * (3.0 * s2 - 8.0 * s3 + 5.0 * s4),
-    ];
-    let dd = [
-        -60.0 * s + 180.0 * s2 - 120.0 * s3,
-        -36.0 * s + 96.0 * s2 - 60.0 * s3,
-        0.5 * (2.0 - 18.0 * s + 36.0 * s2 - 20.0 * s3),
-        60.0 * s - 180.0 * s2 + 120.0 * s3,
-        -24.0 * s + 84.0 * s2 - 60.0 * s3,
-        0.5 * (6.0 * s - 24.0 * s2 + 20.0 * s3),
-    ];
-    let c = [p0[0], h * p0[1], h * h * p0[2], p1[0], h * p1[1], h * h * p1[2]];
-    let dot = |w: &[f64; 6]| w.iter().zip(&c).map(|(a, b)| a * b).sum::<f64>();
-    (dot(&b), dot(&d) / h, dot(&dd) / (h * h))
+    quintic_hermite_at((t - t0) / h, h, 1.0 / h, p0, p1)
+}
+
+/// As [`quintic_hermite`] at s = (t − t0)/h on an interval of length `h` (`inv_h` = 1/h), for a
+/// table that knows s and 1/h without dividing.
+#[inline]
+pub fn quintic_hermite_at(s: f64, h: f64, inv_h: f64, p0: [f64; 3], p1: [f64; 3]) -> (f64, f64, f64) {
+    let (x0, d0, e0) = (p0[0], h * p0[1], h * h * p0[2]);
+    let (x1, d1, e1) = (p1[0], h * p1[1], h * h * p1[2]);
+    let dx = x1 - x0;
+    let c2 = 0.5 * e0;
+    let c3 = 10.0 * dx - 6.0 * d0 - 4.0 * d1 - 1.5 * e0 + 0.5 * e1;
+    let c4 = -15.0 * dx + 8.0 * d0 + 7.0 * d1 + 1.5 * e0 - e1;
+    let c5 = 6.0 * dx - 3.0 * d0 - 3.0 * d1 - 0.5 * e0 + 0.5 * e1;
+    let x = ((((c5 * s + c4) * s + c3) * s + c2) * s + d0) * s + x0;
+    let v = (((5.0 * c5 * s + 4.0 * c4) * s + 3.0 * c3) * s + 2.0 * c2) * s + d0;
+    let a = ((20.0 * c5 * s + 12.0 * c4) * s + 6.0 * c3) * s + 2.0 * c2;
+    (x, v * inv_h, a * (inv_h * inv_h))
 }
 
 #[cfg(test)]
@@ -70,6 +64,30 @@ mod tests {
         assert!((x - f(1.1)).abs() < 1e-12);
         assert!((v - df(1.1)).abs() < 1e-12);
         assert!((a - (-2.0 + 3.0 * 1.1)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn quintic_hermite_matches_the_end_data_and_the_basis_form() {
+        let (t0, t1) = (2.0, 2.02);
+        let (p0, p1) = ([0.731, -1.27, 3.9], [0.705, -1.31, 4.4]);
+        let (x, v, a) = quintic_hermite(t0, t1, p0, p1, t0);
+        assert!((x - p0[0]).abs() < 1e-15 && (v - p0[1]).abs() < 1e-12 && (a - p0[2]).abs() < 1e-9);
+        let (x, v, a) = quintic_hermite(t0, t1, p0, p1, t1);
+        assert!((x - p1[0]).abs() < 1e-15 && (v - p1[1]).abs() < 1e-12 && (a - p1[2]).abs() < 1e-9);
+        // the sum of the basis polynomials, at an inner point
+        let (h, s) = (t1 - t0, 0.37f64);
+        let (s2, s3, s4, s5) = (s * s, s * s * s, s.powi(4), s.powi(5));
+        let b = [
+            1.0 - 10.0 * s3 + 15.0 * s4 - 6.0 * s5,
+            s - 6.0 * s3 + 8.0 * s4 - 3.0 * s5,
+            0.5 * (s2 - 3.0 * s3 + 3.0 * s4 - s5),
+            10.0 * s3 - 15.0 * s4 + 6.0 * s5,
+            -4.0 * s3 + 7.0 * s4 - 3.0 * s5,
+            0.5 * (s3 - 2.0 * s4 + s5),
+        ];
+        let c = [p0[0], h * p0[1], h * h * p0[2], p1[0], h * p1[1], h * h * p1[2]];
+        let basis: f64 = b.iter().zip(&c).map(|(b, c)| b * c).sum();
+        assert!((quintic_hermite(t0, t1, p0, p1, t0 + s * h).0 - basis).abs() < 1e-15);
     }
 
     #[test]

@@ -1,6 +1,7 @@
 //! Output files, written under a temporary name and renamed when complete, so a reader never
 //! sees half a file and a failed write leaves nothing behind.
 
+use std::fmt::Write as _;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -54,15 +55,21 @@ pub fn write_csv(path: &Path, columns: &[&str], rows: &crate::system::Rows) -> R
     write_atomic_with(path, |out| {
         let mut w = csv::Writer::from_writer(out);
         w.write_record(columns)?;
-        let mut rec = Vec::with_capacity(columns.len());
+        let mut field = String::with_capacity(32);
         let mut failed = None;
         rows.for_each_row(|row| {
             if failed.is_some() {
                 return;
             }
-            rec.clear();
-            rec.extend(row.iter().map(|v| format_number(*v)));
-            if let Err(e) = w.write_record(&rec) {
+            let mut write = || -> csv::Result<()> {
+                for v in row {
+                    field.clear();
+                    push_number(&mut field, *v);
+                    w.write_field(&field)?;
+                }
+                w.write_record(None::<&[u8]>)
+            };
+            if let Err(e) = write() {
                 failed = Some(e);
             }
         })?;
@@ -78,26 +85,126 @@ pub fn write_csv(path: &Path, columns: &[&str], rows: &crate::system::Rows) -> R
 pub fn csv_bytes(columns: &[&str], rows: &[f64]) -> Vec<u8> {
     let mut w = csv::Writer::from_writer(Vec::with_capacity(rows.len() * 12));
     w.write_record(columns).expect("in-memory write");
-    let mut rec = Vec::with_capacity(columns.len());
+    let mut field = String::with_capacity(32);
     for row in rows.chunks(columns.len()) {
-        rec.clear();
-        rec.extend(row.iter().map(|v| format_number(*v)));
-        w.write_record(&rec).expect("in-memory write");
+        for v in row {
+            field.clear();
+            push_number(&mut field, *v);
+            w.write_field(&field).expect("in-memory write");
+        }
+        w.write_record(None::<&[u8]>).expect("in-memory write");
     }
     w.into_inner().expect("in-memory write")
 }
 
-/// A number for CSV: 10 significant digits, shortest form.
+/// A number for CSV: rounded to 10 significant digits, then in its shortest round-trip form
+/// without an exponent (as `f64`'s `Display` writes it): `0.3`, `-1234567.891`, `0.0000001`.
 pub fn format_number(v: f64) -> String {
+    let mut s = String::with_capacity(24);
+    push_number(&mut s, v);
+    s
+}
+
+/// Appends `v` to `out` as [`format_number`] writes it, without allocating.
+///
+/// The shortest round-trip digits come from ryu. When they have at most 10 significant digits
+/// they are the 10-digit rounding already (the value is within half an ulp of them, far inside
+/// half a 10-digit step). With 12 or more, rounding them gives the rounding of the exact value:
+/// a rounding boundary (an 11-digit decimal ending in 5) between the value and its shortest
+/// digits would itself round-trip and be shorter. Only 11 digits ending in 5 may be the boundary
+/// itself; that case, and magnitudes beyond 1e±300, take the exact (slow) path.
+pub fn push_number(out: &mut String, v: f64) {
     if v == 0.0 {
-        return "0".into();
+        out.push('0');
+        return;
     }
     if !v.is_finite() {
-        return v.to_string();
+        let _ = write!(out, "{v}");
+        return;
     }
-    let s = format!("{v:.9e}");
-    let parsed: f64 = s.parse().unwrap_or(v);
-    parsed.to_string()
+    let mut buf = ryu::Buffer::new();
+    let text = buf.format_finite(v).as_bytes();
+    // the decimal 0.d₀d₁…dₙ₋₁ × 10^point, leading and trailing zeros dropped
+    let (mut digits, mut n, mut point) = ([0u8; 24], 0usize, 0i32);
+    let (mut seen_point, mut leading) = (false, true);
+    let mut i = usize::from(text[0] == b'-');
+    while i < text.len() {
+        match text[i] {
+            b'.' => seen_point = true,
+            b'e' | b'E' => {
+                let e: i32 = std::str::from_utf8(&text[i + 1..]).ok().and_then(|t| t.parse().ok()).unwrap_or(0);
+                point += e;
+                break;
+            }
+            d => {
+                if leading && d == b'0' {
+                    if seen_point {
+                        point -= 1;
+                    }
+                } else {
+                    leading = false;
+                    digits[n] = d;
+                    n += 1;
+                    if !seen_point {
+                        point += 1;
+                    }
+                }
+            }
+        }
+        i += 1;
+    }
+    while n > 0 && digits[n - 1] == b'0' {
+        n -= 1;
+    }
+    // the exact path: a possible tie, and the ends of the range (a rounding above f64::MAX, a
+    // subnormal whose precision is below 10 digits)
+    if (n == 11 && digits[10] == b'5') || !(1e-300..1e300).contains(&v.abs()) {
+        let rounded: f64 = format!("{v:.9e}").parse().unwrap_or(v);
+        let _ = write!(out, "{rounded}");
+        return;
+    }
+    if n > 10 {
+        let up = digits[10] >= b'5';
+        n = 10;
+        if up {
+            let mut k = 10;
+            loop {
+                if k == 0 {
+                    // 9.999999999… rounds to 10: one digit, one place up
+                    digits[0] = b'1';
+                    n = 1;
+                    point += 1;
+                    break;
+                }
+                k -= 1;
+                if digits[k] == b'9' {
+                    digits[k] = b'0';
+                } else {
+                    digits[k] += 1;
+                    break;
+                }
+            }
+        }
+        while n > 0 && digits[n - 1] == b'0' {
+            n -= 1;
+        }
+    }
+    if v < 0.0 {
+        out.push('-');
+    }
+    let ds = std::str::from_utf8(&digits[..n]).expect("ASCII digits");
+    if point <= 0 {
+        out.push_str("0.");
+        (0..-point).for_each(|_| out.push('0'));
+        out.push_str(ds);
+    } else if (point as usize) < n {
+        out.push_str(&ds[..point as usize]);
+        out.push('.');
+        out.push_str(&ds[point as usize..]);
+    } else {
+        out.push_str(ds);
+        (n..point as usize).for_each(|_| out.push('0'));
+    }
 }
 
 /// Pretty JSON with a trailing newline.
@@ -121,6 +228,55 @@ mod tests {
         assert_eq!(names.len(), 1);
         assert_eq!(format_number(0.1 + 0.2), "0.3");
         assert_eq!(format_number(-1234567.891234), "-1234567.891");
+    }
+
+    /// The definition [`format_number`] must keep: the exact 10-digit rounding, parsed, printed
+    /// shortest.
+    fn reference(v: f64) -> String {
+        if v == 0.0 {
+            return "0".into();
+        }
+        if !v.is_finite() {
+            return v.to_string();
+        }
+        let parsed: f64 = format!("{v:.9e}").parse().unwrap_or(v);
+        parsed.to_string()
+    }
+
+    #[test]
+    fn the_fast_formatter_gives_the_bytes_of_the_exact_one() {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        let check = |v: f64| assert_eq!(format_number(v), reference(v), "{v:e} ({:#x})", v.to_bits());
+        // every finite bit pattern class: random bits, subnormals, the extremes
+        for _ in 0..400_000 {
+            let v = f64::from_bits(rng.random::<u64>());
+            if v.is_finite() {
+                check(v);
+            }
+        }
+        for v in [f64::MIN_POSITIVE, 5e-324, f64::MAX, -f64::MAX, 1e21, 1e-7, 123456789012345680.0, -0.0, 0.5] {
+            check(v);
+        }
+        // values of the size outputs hold, with few and with many digits, and the ties:
+        // 11-digit decimals ending in 5 (the exact path) and their neighbours
+        for _ in 0..400_000 {
+            let e = rng.random_range(-12..12);
+            let m: f64 = rng.random_range(-1e4..1e4);
+            let v = m * 10f64.powi(e);
+            check(v);
+            check((v * 1e6).round() / 1e6);
+            let tie: f64 = format!("{}5e{e}", rng.random_range(1_000_000_000u64..10_000_000_000)).parse().unwrap();
+            check(tie);
+            check(f64::from_bits(tie.to_bits() + 1));
+            check(f64::from_bits(tie.to_bits() - 1));
+            check(9.9999999995 * 10f64.powi(e));
+            check(f64::from_bits((9.9999999995 * 10f64.powi(e)).to_bits() + 1));
+        }
+        for k in 0..100_000u64 {
+            check(k as f64 * 0.05);
+            check(k as f64 * 0.001 - 37.5);
+        }
     }
 
     fn leftovers(dir: &Path) -> Vec<String> {

@@ -23,6 +23,13 @@ pub trait OdeSystem {
         None
     }
 
+    /// The components that change, as index ranges in order: a component left out keeps its
+    /// value through every step (its rate is identically zero: a part the model does not have).
+    /// The adaptive method does its arithmetic on these only, with the same bits. `None`: all.
+    fn changing_states(&self) -> Option<Vec<std::ops::Range<usize>>> {
+        None
+    }
+
     /// False for a state the model cannot be in (a negative absolute pressure, say); an adaptive
     /// method then rejects the step and tries a shorter one.
     fn is_admissible(&self, _y: &Self::State) -> bool {
@@ -79,13 +86,20 @@ pub struct DormandPrince<S: OdeSystem> {
     pub h_min: f64,
     /// Step to try next, s.
     h: f64,
-    /// Derivative at the current point (FSAL), valid when `fsal` is true.
-    k1: S::State,
+    /// The stage derivatives; `k[0]` is the derivative at the current point (FSAL), valid when
+    /// `fsal` is true.
+    k: [S::State; 7],
     fsal: bool,
+    /// The components that change (`OdeSystem::changing_states`).
+    changing: Vec<std::ops::Range<usize>>,
+    /// The changing components under error control (finite absolute tolerance), ascending.
+    controlled: Vec<usize>,
     probe_next: S::Probe,
     /// Accepted and rejected steps so far.
     pub accepted: u64,
     pub rejected: u64,
+    /// Error norm of the last accepted step (≤ 1).
+    pub last_error: f64,
 }
 
 /// Result of one adaptive step.
@@ -120,17 +134,24 @@ impl<S: OdeSystem> DormandPrince<S> {
             a.as_mut().iter_mut().for_each(|v| *v = atol_default);
             a
         });
+        let n = y.as_ref().len();
+        #[allow(clippy::single_range_in_vec_init)] // one range: every component
+        let changing = sys.changing_states().unwrap_or_else(|| vec![0..n]);
+        let controlled = changing.iter().flat_map(|r| r.clone()).filter(|&i| atol.as_ref()[i].is_finite()).collect();
         DormandPrince {
             rtol,
             atol,
             h_max,
             h_min,
             h: (h_max * 1e-3).max(h_min),
-            k1: *y,
+            k: [*y; 7],
             fsal: false,
+            changing,
+            controlled,
             probe_next: S::Probe::default(),
             accepted: 0,
             rejected: 0,
+            last_error: 0.0,
         }
     }
 
@@ -147,75 +168,66 @@ impl<S: OdeSystem> DormandPrince<S> {
         self.h = h_s.clamp(self.h_min, self.h_max);
     }
 
+    /// The signals at the end of the last accepted step (the first stage of the next).
+    pub fn probe_at_end(&self) -> &S::Probe {
+        &self.probe_next
+    }
+
     /// Advances `y` from `t` by one accepted step no longer than `limit` s. `probe` receives the
     /// signals at `(t, y)`, the start of the step.
     pub fn step(&mut self, sys: &S, t: f64, y: &mut S::State, limit: f64, probe: &mut S::Probe) -> Advance {
         if self.fsal {
             *probe = self.probe_next.clone();
         } else {
-            sys.derivatives(t, y, &mut self.k1, Some(probe));
+            sys.derivatives(t, y, &mut self.k[0], Some(probe));
             self.fsal = true;
         }
-        let mut k = [*y; 7];
-        k[0] = self.k1;
         let mut ytmp = *y;
-        let mut ynew = *y;
         let mut last_failed = false;
         loop {
             let h = self.h.min(self.h_max).min(limit);
+            #[allow(clippy::needless_range_loop)] // s names the stage in A, C and k alike
             for s in 1..7 {
-                {
-                    let yt = ytmp.as_mut();
-                    let y0 = y.as_ref();
-                    for i in 0..yt.len() {
-                        let mut acc = 0.0;
-                        for (j, kj) in k.iter().enumerate().take(s) {
-                            acc += A[s][j] * kj.as_ref()[i];
-                        }
-                        yt[i] = y0[i] + h * acc;
+                for r in &self.changing {
+                    let (yt, y0) = (&mut ytmp.as_mut()[r.clone()], &y.as_ref()[r.clone()]);
+                    match s {
+                        1 => stage::<S::State, 1>(yt, y0, &self.k, h, r),
+                        2 => stage::<S::State, 2>(yt, y0, &self.k, h, r),
+                        3 => stage::<S::State, 3>(yt, y0, &self.k, h, r),
+                        4 => stage::<S::State, 4>(yt, y0, &self.k, h, r),
+                        5 => stage::<S::State, 5>(yt, y0, &self.k, h, r),
+                        _ => stage::<S::State, 6>(yt, y0, &self.k, h, r),
                     }
                 }
-                let (head, tail) = k.split_at_mut(s);
-                let _ = head;
-                if s == 6 {
-                    ynew = ytmp;
-                    sys.derivatives(t + C[s] * h, &ytmp, &mut tail[0], Some(&mut self.probe_next));
-                } else {
-                    sys.derivatives(t + C[s] * h, &ytmp, &mut tail[0], None);
-                }
+                // stage 6's state is the new point; its derivative is the next step's first (FSAL)
+                let probe = if s == 6 { Some(&mut self.probe_next) } else { None };
+                sys.derivatives(t + C[s] * h, &ytmp, &mut self.k[s], probe);
             }
-            // error estimate (the 7th stage is the FSAL derivative at ynew)
+            // error estimate (the 7th stage is the FSAL derivative at ytmp, the new point)
             let mut sum = 0.0;
-            let mut n = 0usize;
             {
-                let (y0, y1, at) = (y.as_ref(), ynew.as_ref(), self.atol.as_ref());
-                for i in 0..y0.len() {
-                    if !at[i].is_finite() {
-                        continue;
-                    }
+                let (y0, y1, at) = (y.as_ref(), ytmp.as_ref(), self.atol.as_ref());
+                for &i in &self.controlled {
                     let mut e = 0.0;
-                    for (j, kj) in k.iter().enumerate() {
+                    for (j, kj) in self.k.iter().enumerate() {
                         e += E[j] * kj.as_ref()[i];
                     }
                     let sc = at[i] + self.rtol * y0[i].abs().max(y1[i].abs());
                     let r = h * e / sc;
                     sum += r * r;
-                    n += 1;
                 }
             }
+            let n = self.controlled.len();
             let err = if n > 0 { (sum / n as f64).sqrt() } else { 0.0 };
-            let err = if sys.is_admissible(&ynew) { err } else { f64::INFINITY };
+            let err = if sys.is_admissible(&ytmp) { err } else { f64::INFINITY };
             if err <= 1.0 && err.is_finite() {
-                let fac = if err == 0.0 {
-                    5.0
-                } else {
-                    (0.9 * err.powf(-0.2)).clamp(0.2, if last_failed { 1.0 } else { 5.0 })
-                };
+                let fac = if last_failed { growth(err).min(1.0) } else { growth(err) };
                 // keep the proposal from the full step, not from a step cut by `limit`
                 self.h = (self.h.max(h) * fac).min(self.h_max);
-                *y = ynew;
-                self.k1 = k[6];
+                *y = ytmp;
+                self.k[0] = self.k[6];
                 self.accepted += 1;
+                self.last_error = err;
                 return Advance::Accepted(h);
             }
             self.rejected += 1;
@@ -228,6 +240,35 @@ impl<S: OdeSystem> DormandPrince<S> {
             self.h = (h * fac).max(self.h_min);
         }
     }
+}
+
+/// Stage `S` of the changing states `r`: yt = y0 + h·Σⱼ A[S][j]·kⱼ, the sum taken in j for
+/// each state (with `S` a constant the sum unrolls and the loop over the states vectorises).
+#[inline(always)]
+fn stage<St: AsRef<[f64]>, const S: usize>(
+    yt: &mut [f64],
+    y0: &[f64],
+    k: &[St; 7],
+    h: f64,
+    r: &std::ops::Range<usize>,
+) {
+    let ks: [&[f64]; S] = std::array::from_fn(|j| &k[j].as_ref()[r.clone()]);
+    let n = yt.len();
+    assert!(y0.len() == n && ks.iter().all(|kj| kj.len() == n));
+    for i in 0..n {
+        let mut acc = 0.0;
+        for (j, kj) in ks.iter().enumerate() {
+            acc += A[S][j] * kj[i];
+        }
+        yt[i] = y0[i] + h * acc;
+    }
+}
+
+/// The factor by which a step that passed with error norm `err` may grow (Hairer, Nørsett &
+/// Wanner II.4: 0.9·err^(−1/5), within 0.2 … 5).
+#[inline]
+pub fn growth(err: f64) -> f64 {
+    if err == 0.0 { 5.0 } else { (0.9 * err.powf(-0.2)).clamp(0.2, 5.0) }
 }
 
 /// `out = y + a * k`.

@@ -144,7 +144,7 @@ pub fn operating_point(d: &Design, c: &Case) -> Result<OperatingPoint, BuildErro
                 return Err(BuildError::TooManyLayers {
                     capacity_m: ds.cable_capacity_m,
                     diameter_mm: c.cable.diameter_mm,
-                    layers: full.layers as usize,
+                    layers: full.layers,
                     max_layers: ds.max_layers,
                 });
             }

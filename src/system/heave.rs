@@ -349,6 +349,31 @@ impl<A: Actuator> OdeSystem for HeaveSystem<A> {
         Some(a)
     }
 
+    fn changing_states(&self) -> Option<Vec<std::ops::Range<usize>>> {
+        // the blocks of parts the design does not have have zero rates; the held block changes
+        // only at sample instants, between steps
+        let fixed = |block: &str| match block {
+            "passive" => self.passive.is_none(),
+            "operation" => self.operation.is_none(),
+            "supply" => self.pumped().is_none(),
+            "tension" => self.controller.tension.is_none() || self.sampled.is_some(),
+            "held" => true,
+            _ => false,
+        };
+        let mut out: Vec<std::ops::Range<usize>> = Vec::new();
+        for name in HeaveState::FIELDS {
+            if fixed(name) {
+                continue;
+            }
+            let r = HeaveState::block_of(name).expect("a block").range();
+            match out.last_mut() {
+                Some(last) if last.end == r.start => last.end = r.end,
+                _ => out.push(r),
+            }
+        }
+        Some(out)
+    }
+
     #[inline]
     fn derivatives(&self, t: f64, y: &[f64; N], dy: &mut [f64; N], probe: Option<&mut HeaveProbe>) {
         let s = HeaveState::read(y);
@@ -459,7 +484,7 @@ impl<A: Actuator> OdeSystem for HeaveSystem<A> {
 
         if let Some(p) = probe {
             *p = HeaveProbe {
-                heave_m: tip.heave_m,
+                heave_m: self.tip.heave_at(t),
                 tip_z_m: tip.z_m,
                 tip_error_m: tip.z_m + hauled,
                 load_error_m: match &op {

@@ -24,9 +24,9 @@ impl<A: Actuator> Plant for HeaveSystem<A> {
         Some(self.sampled.as_ref()?.next_instant(d.as_ref()?))
     }
 
-    fn sample(&self, t_s: f64, y: &mut [f64; N], d: &mut Option<LoopState>) {
+    fn sample(&self, t_s: f64, y: &mut [f64; N], d: &mut Option<LoopState>, at: Option<&HeaveProbe>) {
         if let (Some(lp), Some(st)) = (&self.sampled, d) {
-            self.take_samples(lp, t_s, y, st);
+            self.take_samples(lp, t_s, y, st, at);
         }
     }
 

@@ -93,8 +93,9 @@ pub trait Plant: OdeSystem + Sync {
         None
     }
     /// Takes the samples due at `t_s`: reads the continuous state, updates `d` and writes what
-    /// it holds until the next instant (the valve command) into `y`.
-    fn sample(&self, _t_s: f64, _y: &mut Self::State, _d: &mut Self::Discrete) {}
+    /// it holds until the next instant (the valve command) into `y`. `at` holds the signals at
+    /// (`t_s`, `y`) when the caller has them (the integrator's last stage), saving an evaluation.
+    fn sample(&self, _t_s: f64, _y: &mut Self::State, _d: &mut Self::Discrete, _at: Option<&Self::Probe>) {}
     /// Adds the step starting at (t, y), of length `dt`, with signals `p`.
     fn observe(&self, stats: &mut Self::Stats, t: f64, dt: f64, y: &Self::State, p: &Self::Probe);
     /// The plant's part of `summary.json`.

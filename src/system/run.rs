@@ -4,7 +4,7 @@ use super::rows::Rows;
 use super::summary::{EnergyKwh, RunSummary};
 use super::{Divergence, Plant, StepCheck};
 use crate::energy::EnergyAccount;
-use crate::solver::{Advance, DormandPrince, Rk4};
+use crate::solver::{Advance, DormandPrince, Rk4, growth};
 
 /// How to run a plant.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -78,10 +78,19 @@ impl RunResult {
 }
 
 /// Takes every sample due at `t` (within `eps` s); true when one was taken.
-fn take_samples<P: Plant>(plant: &P, t: f64, eps: f64, y: &mut P::State, d: &mut P::Discrete, count: &mut u64) -> bool {
+fn take_samples<P: Plant>(
+    plant: &P,
+    t: f64,
+    eps: f64,
+    y: &mut P::State,
+    d: &mut P::Discrete,
+    count: &mut u64,
+    at: Option<&P::Probe>,
+) -> bool {
     let mut taken = false;
     while plant.next_sample_s(d).is_some_and(|ts| ts <= t + eps) {
-        plant.sample(t, y, d);
+        // a second sample at the same instant sees the state the first one wrote
+        plant.sample(t, y, d, if taken { None } else { at });
         *count += 1;
         taken = true;
     }
@@ -122,7 +131,7 @@ pub fn run_observed<P: Plant>(plant: &P, s: &RunSettings, y0: P::State, progress
     // the samples of t = 0 set what the continuous part holds from the start
     let mut y0 = y0;
     let mut samples: u64 = 0;
-    take_samples(plant, 0.0, 1e-9, &mut y0, &mut d, &mut samples);
+    take_samples(plant, 0.0, 1e-9, &mut y0, &mut d, &mut samples, None);
     let mut y = y0;
     let mut probe = P::Probe::default();
     let mut stats = P::Stats::default();
@@ -140,7 +149,7 @@ pub fn run_observed<P: Plant>(plant: &P, s: &RunSettings, y0: P::State, progress
                 for k in 0..n_steps {
                     t = k as f64 * s.step_s;
                     if k > 0 {
-                        take_samples(plant, t, 1e-6 * s.step_s, &mut y, &mut d, &mut samples);
+                        take_samples(plant, t, 1e-6 * s.step_s, &mut y, &mut d, &mut samples, None);
                     }
                     let y_start = y;
                     rk.step(plant, t, &mut y, &mut probe);
@@ -167,9 +176,9 @@ pub fn run_observed<P: Plant>(plant: &P, s: &RunSettings, y0: P::State, progress
                 // a run that crawls is stopped with its reason, not left to run for hours: every
                 // shipped run takes 1–3 steps per largest step; allow 200 times that
                 let step_limit = (200.0 * s.duration_s / h_max) as u64 + 1_000_000;
-                // the first step that passed after the last sample instant (see
+                // the first step that passed after the last sample instant with its error norm (see
                 // `restart_with_step`), and whether the next accepted step is such a first one
-                let (mut h_after_sample, mut first_after_sample): (Option<f64>, bool) = (None, false);
+                let (mut after_sample, mut first_after_sample): (Option<(f64, f64)>, bool) = (None, false);
                 while t < s.duration_s - eps {
                     let out_time = k_out as f64 * interval;
                     let at_output = (t - out_time).abs() <= eps;
@@ -189,7 +198,7 @@ pub fn run_observed<P: Plant>(plant: &P, s: &RunSettings, y0: P::State, progress
                     if first_after_sample {
                         // a step cut by the next instant says nothing of what the transient allows
                         if (h - limit).abs() > eps {
-                            h_after_sample = Some(h);
+                            after_sample = Some((h, dp.last_error));
                         }
                         first_after_sample = false;
                     }
@@ -208,10 +217,14 @@ pub fn run_observed<P: Plant>(plant: &P, s: &RunSettings, y0: P::State, progress
                         reason = Some(r);
                         break;
                     }
-                    if take_samples(plant, t, eps, &mut y, &mut d, &mut samples) {
-                        // the derivative at t changed with the held inputs: no FSAL across it
-                        match h_after_sample {
-                            Some(h) => dp.restart_with_step(1.25 * h),
+                    // the signals at the new point are the last step's final stage
+                    if take_samples(plant, t, eps, &mut y, &mut d, &mut samples, Some(dp.probe_at_end())) {
+                        // the derivative at t changed with the held inputs: no FSAL across it. The
+                        // jumps from one instant to the next are alike, so the first step after
+                        // this one is the last first step grown or shrunk by its own error, as the
+                        // step control would have done had there been no instant between
+                        match after_sample {
+                            Some((h, err)) => dp.restart_with_step(h * growth(err)),
                             None => dp.reset(),
                         }
                         first_after_sample = true;

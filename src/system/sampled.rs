@@ -11,13 +11,25 @@ use crate::solver::OdeSystem;
 impl<A: Actuator> HeaveSystem<A> {
     /// Takes the samples due at `t`: sensors first, then the controller cycle, which writes its
     /// command into the held block of `y`.
-    pub(super) fn take_samples(&self, lp: &SampledLoop, t: f64, y: &mut [f64; N], st: &mut LoopState) {
+    pub(super) fn take_samples(
+        &self,
+        lp: &SampledLoop,
+        t: f64,
+        y: &mut [f64; N],
+        st: &mut LoopState,
+        at: Option<&HeaveProbe>,
+    ) {
         let eps = 1e-9 * lp.timing.cycle_s;
         let due = |k: usize, st: &LoopState| lp.instant(st, k) <= t + eps;
-        // the true signals at (t, y)
-        let mut dy = *y;
-        let mut probe = HeaveProbe::default();
-        self.derivatives(t, y, &mut dy, Some(&mut probe));
+        // the true signals at (t, y): the caller's, or evaluated here
+        let probe = match at {
+            Some(p) => *p,
+            None => {
+                let (mut dy, mut p) = (*y, HeaveProbe::default());
+                self.derivatives(t, y, &mut dy, Some(&mut p));
+                p
+            }
+        };
         if due(1, st) {
             let truth = self.tip.mru_at(t);
             if let Some(m) = &mut st.mru {

@@ -39,6 +39,20 @@ pub fn base_rotation(roll_rad: f64, pitch_rad: f64) -> Matrix3<f64> {
 /// State in the earth frame of the point `p3` (m, crane-base frame) fixed to the moving base
 /// (1.29–1.30).
 pub fn point_state(m: &MruSample, p3: &Vector3<f64>) -> TipState {
+    if m.roll_rad == 0.0
+        && m.pitch_rad == 0.0
+        && m.roll_rate_rad_s == 0.0
+        && m.pitch_rate_rad_s == 0.0
+        && m.roll_accel_rad_s2 == 0.0
+        && m.pitch_accel_rad_s2 == 0.0
+    {
+        // heave only: R = I and Ṙ = R̈ = 0, the same numbers without the matrices
+        return TipState {
+            position_m: Vector3::new(p3.x, p3.y, m.heave_m + p3.z),
+            velocity_m_s: Vector3::new(0.0, 0.0, m.heave_rate_m_s),
+            acceleration_m_s2: Vector3::new(0.0, 0.0, m.heave_accel_m_s2),
+        };
+    }
     let (rx0, rx1, rx2) = rx(m.roll_rad);
     let (ry0, ry1, ry2) = ry(m.pitch_rad);
     let (pd, rd) = (m.pitch_rate_rad_s, m.roll_rate_rad_s);
@@ -77,6 +91,22 @@ pub struct MruTruth {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn heave_only_motion_gives_the_bits_of_the_full_kinematics() {
+        let p3 = Vector3::new(-4.2, 8.1, 13.7);
+        for (h, v, a) in [(1.37, -0.42, 0.093), (-2.0, 0.0, -1.5), (0.0, 1e-12, 3.0)] {
+            let m = MruSample { heave_m: h, heave_rate_m_s: v, heave_accel_m_s2: a, ..Default::default() };
+            let fast = point_state(&m, &p3);
+            // the general formula, through a roll of exactly zero written as a tiny one undone
+            let r = base_rotation(0.0, 0.0);
+            let z = Vector3::z();
+            let full_position = z * h + r * p3;
+            assert_eq!(fast.position_m.z.to_bits(), full_position.z.to_bits());
+            assert_eq!(fast.velocity_m_s.z.to_bits(), (z * v + Matrix3::zeros() * p3).z.to_bits());
+            assert_eq!(fast.acceleration_m_s2.z.to_bits(), (z * a + Matrix3::zeros() * p3).z.to_bits());
+        }
+    }
 
     #[test]
     fn base_rotation_matches_eq_1_28() {

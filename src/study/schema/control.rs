@@ -8,7 +8,7 @@ use crate::study::params::Check::*;
 
 params! {
     /// Sensors. `preset` gives every value; any key set here overrides the preset's. `ideal` is
-    /// the report's perfect sensors. `typical` (sources in the README, "Sensors"): MRU 100 Hz,
+    /// the report's perfect sensors. `typical` (sources in docs/sensors.md): MRU 100 Hz,
     /// 5 ms latency, 20 µg/√Hz, 100 µg bias, 3rd-order heave filter at 200 s, roll and pitch
     /// 0.03° RMS (10 s correlation) (Kongsberg Seatex MRU 5: heave "5 cm or 5 %, whichever is larger", 100 Hz);
     /// load cell 2 kN RMS at 100 Hz with a 20 ms filter; cylinder position 0.1 mm; drum encoder

@@ -81,7 +81,7 @@ params! {
         amplitude_m: Option<f64> ["m"] = None, check Range(0.001, 20.0);
         /// Period of a `regular` wave.
         period_s: Option<f64> ["s"] = None, check Range(1.0, 40.0);
-        /// MRU record for `mru-file`, relative to the study file (columns in the README).
+        /// MRU record for `mru-file`, relative to the study file (columns in docs/model.md).
         file: Option<String> ["path"] = None;
         /// Sea-water density.
         water_density_kg_m3: f64 ["kg/m³"] = 1025.0, check Range(900.0, 1100.0);
