@@ -10,7 +10,7 @@
 use super::Crane;
 use crate::numerics::interpolation::{hermite, quintic_hermite, quintic_hermite_at};
 use crate::vessel::VesselMotion;
-use crate::vessel::kinematics::MruTruth;
+use crate::vessel::kinematics::{MruTruth, point_state};
 use nalgebra::Vector3;
 use std::sync::{Arc, Mutex};
 
@@ -122,8 +122,10 @@ impl Points {
             pitch: col(),
             pitch_rate: col(),
         });
+        // the tip in the base frame is fixed (a rigid, static crane): the chain of table 1 once
+        let tip_in_base = crane.tip_in_base_m();
         for m in motion.samples_from(dt_s, first, n) {
-            let s = crane.tip_state(&m);
+            let s = point_state(&m, &tip_in_base);
             p.z.push(s.position_m.z - z0_m);
             p.v.push(s.velocity_m_s.z);
             p.a.push(s.acceleration_m_s2.z);
@@ -131,7 +133,7 @@ impl Points {
             p.heave_rate.push(m.heave_rate_m_s);
             if let (Some(c), Some(r)) = (&mut mru, mru_at_m) {
                 // displacement from the unit's height on a vessel at rest
-                let u = super::point_state(&m, &r);
+                let u = point_state(&m, &r);
                 c.z.push(u.position_m.z - r.z);
                 c.v.push(u.velocity_m_s.z);
                 c.a.push(u.acceleration_m_s2.z);

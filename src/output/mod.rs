@@ -1,7 +1,6 @@
 //! Output files, written under a temporary name and renamed when complete, so a reader never
 //! sees half a file and a failed write leaves nothing behind.
 
-use std::fmt::Write as _;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -53,73 +52,89 @@ pub fn write_atomic_with(
 /// neither the rows nor the text need be held in memory.
 pub fn write_csv(path: &Path, columns: &[&str], rows: &crate::system::Rows) -> Result<(), WriteError> {
     write_atomic_with(path, |out| {
-        let mut w = csv::Writer::from_writer(out);
-        w.write_record(columns)?;
-        let mut field = String::with_capacity(32);
+        out.write_all(&header(columns))?;
+        let mut line = Vec::with_capacity(32 * columns.len());
         let mut failed = None;
         rows.for_each_row(|row| {
             if failed.is_some() {
                 return;
             }
-            let mut write = || -> csv::Result<()> {
-                for v in row {
-                    field.clear();
-                    push_number(&mut field, *v);
-                    w.write_field(&field)?;
-                }
-                w.write_record(None::<&[u8]>)
-            };
-            if let Err(e) = write() {
+            line.clear();
+            number_line(&mut line, row);
+            if let Err(e) = out.write_all(&line) {
                 failed = Some(e);
             }
         })?;
-        if let Some(e) = failed {
-            return Err(e.into());
+        match failed {
+            Some(e) => Err(e),
+            None => Ok(()),
         }
-        w.flush()
     })
 }
 
-/// CSV text of `columns` and flattened `rows`. Numbers use Rust's shortest round-trip form,
-/// so the same values give the same bytes.
+/// CSV text of `columns` and flattened `rows`. Numbers as [`format_number`] writes them, so
+/// the same values give the same bytes.
 pub fn csv_bytes(columns: &[&str], rows: &[f64]) -> Vec<u8> {
-    let mut w = csv::Writer::from_writer(Vec::with_capacity(rows.len() * 12));
-    w.write_record(columns).expect("in-memory write");
-    let mut field = String::with_capacity(32);
+    let mut out = header(columns);
     for row in rows.chunks(columns.len()) {
-        for v in row {
-            field.clear();
-            push_number(&mut field, *v);
-            w.write_field(&field).expect("in-memory write");
-        }
-        w.write_record(None::<&[u8]>).expect("in-memory write");
+        number_line(&mut out, row);
     }
+    out
+}
+
+/// The header line, quoted where a name needs it (the CSV writer's rules).
+fn header(columns: &[&str]) -> Vec<u8> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record(columns).expect("in-memory write");
     w.into_inner().expect("in-memory write")
+}
+
+/// One line of numbers: no number needs quoting, so the fields are written as they are.
+fn number_line(out: &mut Vec<u8>, row: &[f64]) {
+    for (k, v) in row.iter().enumerate() {
+        if k > 0 {
+            out.push(b',');
+        }
+        push_number_bytes(out, *v);
+    }
+    out.push(b'\n');
 }
 
 /// A number for CSV: rounded to 10 significant digits, then in its shortest round-trip form
 /// without an exponent (as `f64`'s `Display` writes it): `0.3`, `-1234567.891`, `0.0000001`.
 pub fn format_number(v: f64) -> String {
-    let mut s = String::with_capacity(24);
-    push_number(&mut s, v);
-    s
+    let mut s = Vec::with_capacity(24);
+    push_number_bytes(&mut s, v);
+    String::from_utf8(s).expect("ASCII")
 }
 
-/// Appends `v` to `out` as [`format_number`] writes it, without allocating.
+/// Appends `v` to `out` as [`format_number`] writes it (ASCII), without allocating.
 ///
-/// The shortest round-trip digits come from ryu. When they have at most 10 significant digits
-/// they are the 10-digit rounding already (the value is within half an ulp of them, far inside
-/// half a 10-digit step). With 12 or more, rounding them gives the rounding of the exact value:
+/// Most values take [`ten_digits`]: their 10-digit rounding straight from one multiplication by
+/// a power of ten. The others take ryu's shortest round-trip digits: when those have at most 10
+/// significant digits they are the 10-digit rounding already (the value is within half an ulp of
+/// them, far inside half a 10-digit step). With 12 or more, rounding them gives the rounding of the exact value:
 /// a rounding boundary (an 11-digit decimal ending in 5) between the value and its shortest
 /// digits would itself round-trip and be shorter. Only 11 digits ending in 5 may be the boundary
 /// itself; that case, and magnitudes beyond 1e±300, take the exact (slow) path.
-pub fn push_number(out: &mut String, v: f64) {
+pub fn push_number_bytes(out: &mut Vec<u8>, v: f64) {
     if v == 0.0 {
-        out.push('0');
+        out.push(b'0');
         return;
     }
     if !v.is_finite() {
         let _ = write!(out, "{v}");
+        return;
+    }
+    if let Some((m, point)) = ten_digits(v.abs()) {
+        let mut digits = [0u8; 10];
+        let mut m = m;
+        for d in digits.iter_mut().rev() {
+            *d = b'0' + (m % 10) as u8;
+            m /= 10;
+        }
+        let n = digits.iter().rposition(|&d| d != b'0').map_or(1, |k| k + 1);
+        write_decimal(out, v < 0.0, &digits[..n], point);
         return;
     }
     let mut buf = ryu::Buffer::new();
@@ -189,21 +204,70 @@ pub fn push_number(out: &mut String, v: f64) {
             n -= 1;
         }
     }
-    if v < 0.0 {
-        out.push('-');
+    write_decimal(out, v < 0.0, &digits[..n], point);
+}
+
+/// Exact powers of ten 10⁰ … 10²².
+const POW10: [f64; 23] = [
+    1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20,
+    1e21, 1e22,
+];
+
+/// The 10 significant digits of `a` > 0 as an integer m in [10⁹, 10¹⁰) and the decimal point's
+/// place (a ≈ 0.m × 10^point), when they are certain without exact arithmetic: a·10^(9−e) is
+/// computed with one rounding (an exact power of ten, 1e-13 ≤ a < 1e15), so it is within a
+/// millionth of the true value and rounds the same unless within 1e-4 of a half (then `None`,
+/// and the caller takes a slower path). The digits are then also the shortest form of the
+/// value they parse to (see [`push_number`]).
+#[inline]
+fn ten_digits(a: f64) -> Option<(u64, i32)> {
+    if !(1e-13..1e15).contains(&a) {
+        return None;
     }
-    let ds = std::str::from_utf8(&digits[..n]).expect("ASCII digits");
+    // floor(log10 a) from the binary exponent: exact or one too small
+    let e2 = ((a.to_bits() >> 52) & 0x7ff) as i32 - 1023;
+    let mut e = (e2 as f64 * std::f64::consts::LOG10_2).floor() as i32;
+    for _ in 0..3 {
+        let k = 9 - e;
+        if !(-22..=22).contains(&k) {
+            return None;
+        }
+        let p = if k >= 0 { a * POW10[k as usize] } else { a / POW10[(-k) as usize] };
+        if p < 1e9 {
+            e -= 1;
+            continue;
+        }
+        if p >= 1e10 {
+            e += 1;
+            continue;
+        }
+        let frac = p - p.floor();
+        if (frac - 0.5).abs() < 1e-4 {
+            return None;
+        }
+        let m = p.round() as u64;
+        return Some(if m == 10_000_000_000 { (1_000_000_000, e + 2) } else { (m, e + 1) });
+    }
+    None
+}
+
+/// Writes ±0.d₀d₁…dₙ₋₁ × 10^point without an exponent, as `f64`'s `Display` does.
+fn write_decimal(out: &mut Vec<u8>, negative: bool, digits: &[u8], point: i32) {
+    let n = digits.len();
+    if negative {
+        out.push(b'-');
+    }
     if point <= 0 {
-        out.push_str("0.");
-        (0..-point).for_each(|_| out.push('0'));
-        out.push_str(ds);
+        out.extend_from_slice(b"0.");
+        out.resize(out.len() + (-point) as usize, b'0');
+        out.extend_from_slice(digits);
     } else if (point as usize) < n {
-        out.push_str(&ds[..point as usize]);
-        out.push('.');
-        out.push_str(&ds[point as usize..]);
+        out.extend_from_slice(&digits[..point as usize]);
+        out.push(b'.');
+        out.extend_from_slice(&digits[point as usize..]);
     } else {
-        out.push_str(ds);
-        (n..point as usize).for_each(|_| out.push('0'));
+        out.extend_from_slice(digits);
+        out.resize(out.len() + (point as usize - n), b'0');
     }
 }
 

@@ -98,8 +98,9 @@ pub struct DormandPrince<S: OdeSystem> {
     /// Accepted and rejected steps so far.
     pub accepted: u64,
     pub rejected: u64,
-    /// Error norm of the last accepted step (≤ 1).
+    /// Error norm of the last accepted step (≤ 1), and the factor [`growth`] gives it.
     pub last_error: f64,
+    pub last_growth: f64,
 }
 
 /// Result of one adaptive step.
@@ -152,6 +153,7 @@ impl<S: OdeSystem> DormandPrince<S> {
             accepted: 0,
             rejected: 0,
             last_error: 0.0,
+            last_growth: 1.0,
         }
     }
 
@@ -165,6 +167,14 @@ impl<S: OdeSystem> DormandPrince<S> {
     /// would only be rejected against the transient the jump starts.
     pub fn restart_with_step(&mut self, h_s: f64) {
         self.fsal = false;
+        self.h = h_s.clamp(self.h_min, self.h_max);
+    }
+
+    /// As [`Self::restart_with_step`], keeping the stored derivative and signals when `patch`
+    /// can bring them up to date for what changed in the state (it returns false when it
+    /// cannot; they are then evaluated again).
+    pub fn restart_patched(&mut self, h_s: f64, patch: impl FnOnce(&mut S::State, &mut S::Probe) -> bool) {
+        self.fsal = self.fsal && patch(&mut self.k[0], &mut self.probe_next);
         self.h = h_s.clamp(self.h_min, self.h_max);
     }
 
@@ -221,13 +231,15 @@ impl<S: OdeSystem> DormandPrince<S> {
             let err = if n > 0 { (sum / n as f64).sqrt() } else { 0.0 };
             let err = if sys.is_admissible(&ytmp) { err } else { f64::INFINITY };
             if err <= 1.0 && err.is_finite() {
-                let fac = if last_failed { growth(err).min(1.0) } else { growth(err) };
+                let g = growth(err);
+                let fac = if last_failed { g.min(1.0) } else { g };
                 // keep the proposal from the full step, not from a step cut by `limit`
                 self.h = (self.h.max(h) * fac).min(self.h_max);
                 *y = ytmp;
                 self.k[0] = self.k[6];
                 self.accepted += 1;
                 self.last_error = err;
+                self.last_growth = g;
                 return Advance::Accepted(h);
             }
             self.rejected += 1;
@@ -243,7 +255,7 @@ impl<S: OdeSystem> DormandPrince<S> {
 }
 
 /// Stage `S` of the changing states `r`: yt = y0 + h·Σⱼ A[S][j]·kⱼ, the sum taken in j for
-/// each state (with `S` a constant the sum unrolls and the loop over the states vectorises).
+/// each state (with `S` a constant the sum unrolls).
 #[inline(always)]
 fn stage<St: AsRef<[f64]>, const S: usize>(
     yt: &mut [f64],

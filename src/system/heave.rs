@@ -109,7 +109,6 @@ pub struct Passive {
 /// Signals at one evaluation point.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct HeaveProbe {
-    pub heave_m: f64,
     pub tip_z_m: f64,
     pub tip_error_m: f64,
     pub load_error_m: f64,
@@ -484,7 +483,6 @@ impl<A: Actuator> OdeSystem for HeaveSystem<A> {
 
         if let Some(p) = probe {
             *p = HeaveProbe {
-                heave_m: self.tip.heave_at(t),
                 tip_z_m: tip.z_m,
                 tip_error_m: tip.z_m + hauled,
                 load_error_m: match &op {

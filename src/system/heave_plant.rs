@@ -30,6 +30,20 @@ impl<A: Actuator> Plant for HeaveSystem<A> {
         }
     }
 
+    fn after_sample(&self, y: &[f64; N], dy: &mut [f64; N], p: &mut HeaveProbe) -> bool {
+        if self.sampled.is_none() {
+            return false;
+        }
+        // the held command enters the rates only through the spool's acceleration (and the
+        // signals through the command itself)
+        let s = HeaveState::read(y);
+        let mut rates = HeaveState::read(dy);
+        rates.power.spool_rate = self.power.valve.spool_acceleration(s.held.valve_v, s.power.spool, s.power.spool_rate);
+        rates.write(dy);
+        p.valve_v = s.held.valve_v;
+        true
+    }
+
     #[inline]
     fn observe(&self, st: &mut HeaveStats, t: f64, dt: f64, y: &[f64; N], p: &HeaveProbe) {
         self.observe_step(st, dt, y, p);
@@ -115,7 +129,7 @@ impl<A: Actuator> Plant for HeaveSystem<A> {
         let load_z = self.tip.z0_m - sp.span.length_m - sp.static_stretch_m + s.suspension.z_m;
         out.extend_from_slice(&[
             t,
-            p.heave_m,
+            self.tip.heave_at(t),
             self.tip.z0_m + p.tip_z_m,
             p.tip_error_m,
             load_z,

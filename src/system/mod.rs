@@ -55,6 +55,11 @@ pub struct StepCheck {
 impl StepCheck {
     /// Err naming the first non-finite state (`names` gives the state names).
     pub fn finite(&self, t: f64, y: &[f64], names: &dyn Fn() -> Vec<String>) -> Result<(), Divergence> {
+        // a NaN or an infinity anywhere makes the sum non-finite: one vector pass in the usual
+        // case, the search only when the sum is not finite (or overflowed)
+        if y.iter().sum::<f64>().is_finite() {
+            return Ok(());
+        }
         match y.iter().position(|v| !v.is_finite()) {
             None => Ok(()),
             Some(k) => {
@@ -96,6 +101,12 @@ pub trait Plant: OdeSystem + Sync {
     /// it holds until the next instant (the valve command) into `y`. `at` holds the signals at
     /// (`t_s`, `y`) when the caller has them (the integrator's last stage), saving an evaluation.
     fn sample(&self, _t_s: f64, _y: &mut Self::State, _d: &mut Self::Discrete, _at: Option<&Self::Probe>) {}
+    /// After [`Self::sample`] wrote into `y`: brings the rates `dy` and signals `p` evaluated at
+    /// (t, y) before it up to date, and returns true; false when it cannot (they are then
+    /// evaluated again).
+    fn after_sample(&self, _y: &Self::State, _dy: &mut Self::State, _p: &mut Self::Probe) -> bool {
+        false
+    }
     /// Adds the step starting at (t, y), of length `dt`, with signals `p`.
     fn observe(&self, stats: &mut Self::Stats, t: f64, dt: f64, y: &Self::State, p: &Self::Probe);
     /// The plant's part of `summary.json`.

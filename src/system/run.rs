@@ -4,7 +4,7 @@ use super::rows::Rows;
 use super::summary::{EnergyKwh, RunSummary};
 use super::{Divergence, Plant, StepCheck};
 use crate::energy::EnergyAccount;
-use crate::solver::{Advance, DormandPrince, Rk4, growth};
+use crate::solver::{Advance, DormandPrince, Rk4};
 
 /// How to run a plant.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -176,7 +176,8 @@ pub fn run_observed<P: Plant>(plant: &P, s: &RunSettings, y0: P::State, progress
                 // a run that crawls is stopped with its reason, not left to run for hours: every
                 // shipped run takes 1–3 steps per largest step; allow 200 times that
                 let step_limit = (200.0 * s.duration_s / h_max) as u64 + 1_000_000;
-                // the first step that passed after the last sample instant with its error norm (see
+                // the first step that passed after the last sample instant with the growth its error
+                // allows (see
                 // `restart_with_step`), and whether the next accepted step is such a first one
                 let (mut after_sample, mut first_after_sample): (Option<(f64, f64)>, bool) = (None, false);
                 while t < s.duration_s - eps {
@@ -198,7 +199,7 @@ pub fn run_observed<P: Plant>(plant: &P, s: &RunSettings, y0: P::State, progress
                     if first_after_sample {
                         // a step cut by the next instant says nothing of what the transient allows
                         if (h - limit).abs() > eps {
-                            after_sample = Some((h, dp.last_error));
+                            after_sample = Some((h, dp.last_growth));
                         }
                         first_after_sample = false;
                     }
@@ -223,8 +224,10 @@ pub fn run_observed<P: Plant>(plant: &P, s: &RunSettings, y0: P::State, progress
                         // jumps from one instant to the next are alike, so the first step after
                         // this one is the last first step grown or shrunk by its own error, as the
                         // step control would have done had there been no instant between
+                        // what changed is the held command alone: the plant updates the stored
+                        // derivative instead of evaluating it again
                         match after_sample {
-                            Some((h, err)) => dp.restart_with_step(h * growth(err)),
+                            Some((h, grow)) => dp.restart_patched(h * grow, |k, p| plant.after_sample(&y, k, p)),
                             None => dp.reset(),
                         }
                         first_after_sample = true;
