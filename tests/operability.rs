@@ -105,6 +105,94 @@ fn three_shards_in_separate_processes_merge_into_the_unsharded_files() {
     assert!(!out.exists());
 }
 
+/// `merge` trusts nothing in the parts: a result of the wrong shape, a result moved to another
+/// unit, an unknown format, a study text that no longer loads, and a record edited between the
+/// shards and the merge are each refused naming the part file, with nothing written.
+#[test]
+fn merge_refuses_parts_it_cannot_trust_naming_the_part() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(small_path()).unwrap().edit("seeds = [1, 2]", "seeds = [1]");
+    let study = dir.path().join("small.toml");
+    std::fs::write(&study, text).unwrap();
+    let record = dir.path().join("sea_states_A_first2000h.csv");
+    std::fs::copy(root().join("tests/data/sea_states_A_first2000h.csv"), &record).unwrap();
+    let parts = dir.path().join("parts");
+    for k in 1..=2 {
+        let o = bin()
+            .arg("run")
+            .arg(&study)
+            .arg("--shard")
+            .arg(format!("{k}/2"))
+            .arg("--out")
+            .arg(&parts)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    let part = |k: usize| parts.join(format!("part-{k}-of-2.json"));
+    let read =
+        |k: usize| -> serde_json::Value { serde_json::from_str(&std::fs::read_to_string(part(k)).unwrap()).unwrap() };
+    let merge = |second: &std::path::Path, expect: &str| {
+        let out = dir.path().join("merged");
+        let o = bin().arg("merge").arg(&out).arg(part(1)).arg(second).output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{expect}: {err}");
+        assert!(
+            err.contains(&second.display().to_string()) || err.contains(&part(1).display().to_string()),
+            "no part named: {err}"
+        );
+        assert!(err.contains(expect), "`{expect}` not in: {err}");
+        assert!(!err.contains("panicked"), "{err}");
+        assert!(!out.exists(), "{expect}: output written");
+    };
+    let forged = dir.path().join("forged.json");
+    let forge = |edit: &dyn Fn(&mut serde_json::Value)| {
+        let mut v = read(2);
+        edit(&mut v);
+        std::fs::write(&forged, serde_json::to_string(&v).unwrap()).unwrap();
+    };
+    // valid JSON of the wrong shape: one figure short (this panicked in the assessment)
+    forge(&|v| {
+        v["results"][0]["figures"].as_array_mut().unwrap().pop();
+    });
+    merge(&forged, "figures for 4 criteria");
+    // a result moved to another unit
+    forge(&|v| v["results"][1]["seed"] = 7.into());
+    merge(&forged, "is not the run this shard holds there");
+    // a result left out
+    forge(&|v| {
+        v["results"].as_array_mut().unwrap().pop();
+    });
+    merge(&forged, "shard 2 of 2 has");
+    // an unknown format marker, and none
+    forge(&|v| v["heavecomp_part"] = 99.into());
+    merge(&forged, "a part of format 99");
+    forge(&|v| {
+        v.as_object_mut().unwrap().remove("heavecomp_part");
+    });
+    merge(&forged, "no `heavecomp_part` format marker");
+    // both parts carry a study text that no longer loads: the error names the part
+    let mut a = read(1);
+    let mut b = read(2);
+    for v in [&mut a, &mut b] {
+        v["source"] = v["source"].as_str().unwrap().replace("seeds = [1]", "seeds = [1]\nnot_a_key = 1").into();
+    }
+    let (pa, pb) = (dir.path().join("a.json"), dir.path().join("b.json"));
+    std::fs::write(&pa, serde_json::to_string(&a).unwrap()).unwrap();
+    std::fs::write(&pb, serde_json::to_string(&b).unwrap()).unwrap();
+    let o = bin().arg("merge").arg(dir.path().join("m2")).arg(&pa).arg(&pb).output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains(&pa.display().to_string()) && err.contains("does not load now"), "{err}");
+    // the parts as written merge; after the record is edited they do not
+    let o = bin().arg("merge").arg(dir.path().join("good")).arg(part(1)).arg(part(2)).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let csv = std::fs::read_to_string(&record).unwrap();
+    std::fs::write(&record, csv.replacen("1996-01-01T00:00Z,0.2845,4.7252", "1996-01-01T00:00Z,3.2845,4.7252", 1))
+        .unwrap();
+    merge(&part(2), "the record changed since the shards ran");
+}
+
 #[test]
 fn the_table_and_the_operability_recomputed_from_the_outputs() {
     let dir = tempfile::tempdir().unwrap();

@@ -156,6 +156,10 @@ fn the_robust_optimiser_judges_candidates_on_the_samples_and_validates_afresh() 
     assert_eq!(labels, ["robust optimum", "nominal optimum", "start design"]);
     assert!(v.designs.iter().all(|d| d.evaluation.metrics.is_some()));
     assert!(dir.path().join("validation.json").exists() && dir.path().join("evaluations-nominal.csv").exists());
+    // a complete run keeps no journal of either search
+    for journal in ["checkpoint.jsonl", "checkpoint-nominal.jsonl"] {
+        assert!(!dir.path().join(journal).exists(), "{journal} left after a complete run");
+    }
     // the evaluation on the training draws is the P90 over them: re-running the robust
     // optimum's design on those two draws gives the same figure
     let robust = &v.designs[0];

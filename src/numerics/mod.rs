@@ -1,3 +1,4 @@
-//! Numerical building blocks shared by the physics above: interpolation.
+//! Numerical building blocks shared by the layers above: interpolation, a content digest.
 
+pub mod digest;
 pub mod interpolation;

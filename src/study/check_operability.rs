@@ -105,6 +105,12 @@ pub fn resolve(
             Some(b) => (inline(occ, &spec, b, raw, errs), None),
         },
     };
+    // the record's bytes, so that a merge can tell a record edited since its shards ran
+    let record_digest = spec
+        .record
+        .as_ref()
+        .and_then(|file| std::fs::read(path.parent().unwrap_or(Path::new(".")).join(file)).ok())
+        .map(|bytes| crate::numerics::digest::hex_digest(&bytes));
     let sea = match sea {
         Some(s) if matches!(s.kind, SeaKind::Jonswap | SeaKind::PiersonMoskowitz) => Some(s),
         _ => {
@@ -170,6 +176,7 @@ pub fn resolve(
         table,
         cells,
         hourly,
+        record_digest,
         designs: design_names,
         cases: case_names,
         tz_over_tp,

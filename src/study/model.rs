@@ -183,6 +183,8 @@ pub struct OperabilityDef {
     pub cells: Vec<CellSea>,
     /// The record's hours, for the weather windows (a record with `time_utc`).
     pub hourly: Option<Hourly>,
+    /// The FNV-1a digest of the record file's bytes (a record table).
+    pub record_digest: Option<String>,
     /// Designs and cases assessed, in study order.
     pub designs: Vec<String>,
     pub cases: Vec<String>,

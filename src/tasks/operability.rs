@@ -238,21 +238,34 @@ fn summary_json(def: &OperabilityDef, all: &[Assessment]) -> serde_json::Value {
     })
 }
 
-/// A shard's partial result: the study it belongs to (its text and where it was), which shard,
-/// and its units' results.
+/// The version of the part format this heavecomp writes and reads.
+pub const PART_FORMAT: u32 = 2;
+
+/// A shard's partial result: the study it belongs to (its text and where it was), what it
+/// was run on (the record's digest and the digest of the work the study describes), which
+/// shard, and its units' results.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Part {
-    /// Format marker.
+    /// Format marker: [`PART_FORMAT`].
     pub heavecomp_part: u32,
     /// The study file as given, and its absolute path (relative paths in it resolve from there).
     pub study: PathBuf,
     pub study_absolute: PathBuf,
     /// The study text as read: every part of one run holds the same.
     pub source: String,
+    /// The FNV-1a digest of the hourly record's bytes (a study with a `record`).
+    pub record_digest: Option<String>,
+    /// The digest of the work: designs, cases, cells and their seas, seeds, criteria.
+    pub work_digest: String,
     pub shard: usize,
     pub shards: usize,
     pub units: usize,
     pub results: Vec<UnitResult>,
+}
+
+/// The digest of everything that decides the units and how they are judged.
+fn work_digest(def: &OperabilityDef) -> String {
+    crate::numerics::digest::hex_digest(format!("{def:?}").as_bytes())
 }
 
 /// The tasks `merge` runs again itself (cheap and deterministic) beside the sharded operability.
@@ -270,11 +283,13 @@ pub fn run_shard(study: &Study, out: &Path, shard: Shard, progress: bool) -> cra
     let def = def(study)?;
     let results = run_units(study, Some(shard), progress)?;
     let part = Part {
-        heavecomp_part: 1,
+        heavecomp_part: PART_FORMAT,
         study: study.path.clone(),
         study_absolute: std::path::absolute(&study.path)
             .map_err(|e| Error::Failed(format!("{}: {e}", study.path.display())))?,
         source: study.source.clone(),
+        record_digest: def.record_digest.clone(),
+        work_digest: work_digest(def),
         shard: shard.index,
         shards: shard.count,
         units: units(def).len(),
@@ -293,46 +308,133 @@ pub fn run_shard(study: &Study, out: &Path, shard: Shard, progress: bool) -> cra
     )])
 }
 
-/// Reads the parts, checks that they are the whole of one study's work, and gives the study
-/// (parsed from their text) and every unit's result.
+/// Reads the parts and checks that they are the whole of one study's work, run on the inputs
+/// the study reads now: one format, one study text, one record, every shard once, every unit
+/// of each shard once in order with a result of the shape its unit needs. Gives the study
+/// (parsed from their text) and every unit's result; anything else is an error naming the part.
 pub fn read_parts(paths: &[PathBuf]) -> crate::Result<(Study, Vec<UnitResult>)> {
+    let bad = |p: &Path, what: String| Error::Invalid(format!("{}: {what}", p.display()));
     let mut parts: Vec<(PathBuf, Part)> = Vec::new();
     for p in paths {
-        let text =
-            std::fs::read_to_string(p).map_err(|e| Error::Invalid(format!("{}: cannot read: {e}", p.display())))?;
-        let part: Part = serde_json::from_str(&text)
-            .map_err(|e| Error::Invalid(format!("{}: not a heavecomp part: {e}", p.display())))?;
+        let text = std::fs::read_to_string(p).map_err(|e| bad(p, format!("cannot read: {e}")))?;
+        let value: serde_json::Value =
+            serde_json::from_str(&text).map_err(|e| bad(p, format!("not a heavecomp part (not JSON: {e})")))?;
+        match value.get("heavecomp_part").and_then(serde_json::Value::as_u64) {
+            Some(v) if v == u64::from(PART_FORMAT) => {}
+            Some(v) => {
+                return Err(bad(
+                    p,
+                    format!(
+                        "a part of format {v}; this heavecomp reads format {PART_FORMAT}: run the shards again with it"
+                    ),
+                ));
+            }
+            None => return Err(bad(p, "not a heavecomp part (no `heavecomp_part` format marker)".into())),
+        }
+        let part: Part = serde_json::from_value(value).map_err(|e| bad(p, format!("not a heavecomp part: {e}")))?;
         parts.push((p.clone(), part));
     }
     let Some((p0, first)) = parts.first() else {
         return Err(Error::Invalid("merge: give the part files to merge".into()));
     };
     for (p, part) in &parts {
-        if part.source != first.source || part.shards != first.shards || part.units != first.units {
-            return Err(Error::Invalid(format!(
-                "{}: from another run than {} (a different study text or shard count)",
-                p.display(),
-                p0.display()
-            )));
+        if part.source != first.source
+            || part.shards != first.shards
+            || part.units != first.units
+            || part.record_digest != first.record_digest
+            || part.work_digest != first.work_digest
+        {
+            return Err(bad(
+                p,
+                format!("from another run than {} (a different study text, record or shard count)", p0.display()),
+            ));
         }
+    }
+    if first.shards == 0 {
+        return Err(bad(p0, "a part of 0 shards".into()));
     }
     let mut seen = vec![false; first.shards];
     for (p, part) in &parts {
         let k = part.shard.wrapping_sub(1);
         if k >= first.shards || std::mem::replace(&mut seen[k], true) {
-            return Err(Error::Invalid(format!(
-                "{}: shard {} of {} given twice or out of range",
-                p.display(),
-                part.shard,
-                first.shards
-            )));
+            return Err(bad(p, format!("shard {} of {} given twice or out of range", part.shard, first.shards)));
         }
     }
     let missing: Vec<String> = (0..first.shards).filter(|k| !seen[*k]).map(|k| (k + 1).to_string()).collect();
     if !missing.is_empty() {
         return Err(Error::Invalid(format!("merge: shard(s) {} of {} missing", missing.join(", "), first.shards)));
     }
-    let study = crate::study::parse(&first.study_absolute, &first.source)?;
+    // the study as it reads now, from the parts' text: its record and its work must be the
+    // ones the shards ran
+    let study = crate::study::parse(&first.study_absolute, &first.source).map_err(|e| {
+        bad(p0, format!("the study it carries ({}) does not load now: {e}", first.study_absolute.display()))
+    })?;
+    let def = study.operability.as_ref().ok_or_else(|| bad(p0, "its study has no [operability] table".into()))?;
+    if def.record_digest != first.record_digest {
+        return Err(bad(
+            p0,
+            format!(
+                "the record changed since the shards ran (digest {} then, {} now): run the shards again",
+                first.record_digest.as_deref().unwrap_or("none"),
+                def.record_digest.as_deref().unwrap_or("none")
+            ),
+        ));
+    }
+    let all = units(def);
+    if first.work_digest != work_digest(def) || first.units != all.len() {
+        return Err(bad(
+            p0,
+            "the work its study describes now (designs, cases, cells, seeds or criteria) is not the work the shards ran: run the shards again".into(),
+        ));
+    }
+    for (p, part) in &parts {
+        let mine = all.iter().filter(|u| u.index % part.shards == part.shard - 1);
+        let expected = mine.clone().count();
+        if part.results.len() != expected {
+            return Err(bad(
+                p,
+                format!("{} results; shard {} of {} has {expected} runs", part.results.len(), part.shard, part.shards),
+            ));
+        }
+        for (u, r) in mine.zip(&part.results) {
+            let cell = &def.cells[u.cell];
+            let same_unit = r.index == u.index
+                && r.design == def.designs[u.design]
+                && r.case == def.cases[u.case]
+                && (r.hs_bin, r.period_bin) == cell.cell
+                && r.seed == u.seed;
+            if !same_unit {
+                return Err(bad(
+                    p,
+                    format!(
+                        "result {} ({} on {}, cell ({}, {}), seed {}) is not the run this shard holds there ({} on {}, cell ({}, {}), seed {})",
+                        r.index,
+                        r.design,
+                        r.case,
+                        r.hs_bin,
+                        r.period_bin,
+                        r.seed,
+                        def.designs[u.design],
+                        def.cases[u.case],
+                        cell.cell.0,
+                        cell.cell.1,
+                        u.seed
+                    ),
+                ));
+            }
+            if r.figures.len() != def.criteria.len() || r.figures.iter().flatten().any(|x| !x.is_finite()) {
+                return Err(bad(
+                    p,
+                    format!(
+                        "result {}: {} figures for {} criteria, or a figure that is not finite",
+                        r.index,
+                        r.figures.len(),
+                        def.criteria.len()
+                    ),
+                ));
+            }
+        }
+    }
     let results = parts.into_iter().flat_map(|(_, p)| p.results).collect();
     Ok((study, results))
 }

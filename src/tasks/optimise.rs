@@ -177,6 +177,9 @@ pub fn write(out: &Path, study: &Study, o: &Outcome) -> crate::Result<Vec<String
     Ok(lines)
 }
 
+/// The journal of a robust study's nominal search, beside the robust search's `checkpoint.jsonl`.
+const NOMINAL_CHECKPOINT: &str = "checkpoint-nominal.jsonl";
+
 /// Prepares, runs and writes an optimisation into `out`.
 pub fn optimise_study(study: &Study, out: &Path, opts: &RunOptions) -> crate::Result<(Outcome, Vec<String>)> {
     let ev = optimise::prepare(study)?;
@@ -188,7 +191,7 @@ pub fn optimise_study(study: &Study, out: &Path, opts: &RunOptions) -> crate::Re
     // is a candidate of the robust search (robustifying it may keep it)
     let nominal = if spec.robust && spec.compare_nominal {
         let mut on = opts.clone();
-        on.checkpoint = Some(out.join("checkpoint-nominal.jsonl"));
+        on.checkpoint = Some(out.join(NOMINAL_CHECKPOINT));
         let n = optimise::run(&ev.nominal(), &on)?;
         if n.interrupted {
             return Err(crate::Error::Interrupted("during the nominal optimisation".into()));
@@ -211,5 +214,11 @@ pub fn optimise_study(study: &Study, out: &Path, opts: &RunOptions) -> crate::Re
         o.validation = Some(v);
     }
     lines.extend(write(out, study, &o)?);
+    // the nominal search's journal is needed only until the whole run is complete
+    let nominal_checkpoint = out.join(NOMINAL_CHECKPOINT);
+    if nominal_checkpoint.exists() {
+        std::fs::remove_file(&nominal_checkpoint)
+            .map_err(|e| crate::Error::Failed(format!("{}: {e}", nominal_checkpoint.display())))?;
+    }
     Ok((o, lines))
 }
