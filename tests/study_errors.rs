@@ -372,6 +372,14 @@ fn work_that_cannot_fit_is_refused_before_it_starts_with_the_estimate() {
     // below the smallest step any hydraulic run needs: refused by its range
     let tinier = GOOD.edit("step_s = 1e-4", "step_s = 1e-9");
     check("tinier_step", &tinier, &["simulation.step_s", "1e-9 is not allowed", "1e-7 … 0.01"]);
+    // a key that sets the size of a table is in the estimate: 1e-12 s aborted on a 4.8 PB
+    // allocation
+    check(
+        "fine_surface",
+        &include_str!("../studies/lowering_3000m.toml")
+            .edit_once("target_length_m = 3000.0", "target_length_m = 3000.0\nsurface_table_step_s = 1e-12"),
+        &["case[0].operation.surface_table_step_s", "GB", "--allow-large"],
+    );
     check("huge_optimise", &QUICK.edit("duration_s = 60.0", "duration_s = 1e9"), &["optimise.duration_s", "≤ 1e7"]);
     assert!(t0.elapsed().as_secs() < 10, "refused, not attempted");
 }

@@ -27,6 +27,12 @@ impl SurfaceTable {
         SurfaceTable { t0_s: 0.0, dt_s: 1.0, points: Vec::new(), peak_wave_number_per_m: 0.0 }
     }
 
+    /// Bytes a table over `duration_s` on a grid of `dt_s` holds at most (its window is never
+    /// longer than the run).
+    pub fn held_bytes(duration_s: f64, dt_s: f64) -> f64 {
+        ((duration_s + dt_s) / dt_s + 2.0) * std::mem::size_of::<[f64; 3]>() as f64
+    }
+
     /// The elevation ζ(x, y, t) of the harmonics `heave` (the realisation at x = y = 0, the
     /// vessel's heave) at the point (`x_m`, `y_m`) for waves travelling towards `direction_rad`,
     /// on [`t0_s`, `t1_s`] with step `dt_s`: each component's phase shifted by

@@ -5,6 +5,7 @@
 use super::model::Study;
 use super::schema::IntegratorKind;
 use crate::crane::tip_table::TipTable;
+use crate::sea::surface::SurfaceTable;
 use crate::system::rows::MEMORY_LIMIT_VALUES;
 use std::path::PathBuf;
 
@@ -125,6 +126,13 @@ pub enum OverBudget {
         human_seconds(steps * 0.4e-6)
     )]
     Bode { file: PathBuf, steps: f64, limit: f64 },
+    #[error(
+        "{}: `{key}` = {step_s:e} s tabulates the run on a grid that needs about {:.1} GB, above the limit of {:.1} GB: take a step of a few hundredths of a second (the default is 0.05 s), or pass --allow-large",
+        file.display(),
+        bytes / 1e9,
+        limit_bytes / 1e9
+    )]
+    Table { file: PathBuf, key: String, step_s: f64, bytes: f64, limit_bytes: f64 },
 }
 
 /// Every run the study's tasks will make, checked against `limits`.
@@ -144,6 +152,21 @@ pub fn check_study(study: &Study, limits: &Limits) -> Result<(), OverBudget> {
             b.omega_rad_s.iter().map(|w| (b.settle_s + b.periods * std::f64::consts::TAU / w) / b.step_s).sum();
         if steps > limits.steps_per_run {
             return Err(OverBudget::Bode { file: study.path.clone(), steps, limit: limits.steps_per_run });
+        }
+    }
+    // the wave surface at the load of a lowering or hoisting case, held for the whole run
+    for (i, c) in study.cases.iter().enumerate() {
+        if let Some(op) = &c.operation {
+            let bytes = SurfaceTable::held_bytes(study.simulation.duration_s, op.spec.surface_table_step_s);
+            if bytes > limits.memory_per_run_bytes {
+                return Err(OverBudget::Table {
+                    file: study.path.clone(),
+                    key: format!("case[{i}].operation.surface_table_step_s"),
+                    step_s: op.spec.surface_table_step_s,
+                    bytes,
+                    limit_bytes: limits.memory_per_run_bytes,
+                });
+            }
         }
     }
     for r in &study.rigs {
