@@ -223,10 +223,15 @@ fn load(path: &Path) -> heavecomp::Result<Study> {
 
 /// Refuses a study whose runs exceed the work limits (see `study::budget`), unless allowed.
 fn within_limits(s: &Study, allow_large: bool) -> heavecomp::Result<()> {
-    if allow_large {
-        return Ok(());
+    if !allow_large {
+        heavecomp::study::budget::check_study(s, &Default::default())?;
     }
-    Ok(heavecomp::study::budget::check_study(s, &Default::default())?)
+    // the estimate of long work, before it starts
+    let work = heavecomp::study::budget::study_work(s);
+    if work.core_seconds() > 60.0 {
+        eprintln!("{}: {}", s.path.display(), work.describe());
+    }
+    Ok(())
 }
 
 /// Ctrl-C sets the returned flag (the optimiser and `run` stop at the next safe point and keep

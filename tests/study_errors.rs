@@ -360,6 +360,28 @@ fn a_huge_line_is_quoted_in_part_with_its_line_and_column() {
     }
 }
 
+/// Every shipped study's work is within the default limits, and its estimate bounds the runs
+/// its tasks make: site A's operability is 5 × 2 × 63 × 3 units.
+#[test]
+fn the_shipped_studies_are_within_the_limits() {
+    let dir = common::root().join("studies");
+    let mut n = 0;
+    for e in std::fs::read_dir(&dir).unwrap() {
+        let p = e.unwrap().path();
+        if p.extension().is_some_and(|x| x == "toml") {
+            let s = heavecomp::study::load(&p).unwrap();
+            heavecomp::study::budget::check_study(&s, &Default::default()).unwrap_or_else(|e| panic!("{e}"));
+            n += 1;
+        }
+    }
+    assert!(n >= 20, "{n} studies");
+    let site = heavecomp::study::load(&dir.join("operability_site_A.toml")).unwrap();
+    let w = heavecomp::study::budget::study_work(&site);
+    assert_eq!(w.runs, 1890.0);
+    // 1200 s at the 10 ms output interval's largest step, or 2.5 steps per 10 ms cycle
+    assert!(w.steps >= 1890.0 * 1200.0 / 0.01, "{}", w.steps);
+}
+
 #[test]
 fn work_that_cannot_fit_is_refused_before_it_starts_with_the_estimate() {
     let t0 = std::time::Instant::now();
@@ -379,6 +401,18 @@ fn work_that_cannot_fit_is_refused_before_it_starts_with_the_estimate() {
         &include_str!("../studies/lowering_3000m.toml")
             .edit_once("target_length_m = 3000.0", "target_length_m = 3000.0\nsurface_table_step_s = 1e-12"),
         &["case[0].operation.surface_table_step_s", "GB", "--allow-large"],
+    );
+    // every key that multiplies the runs is in one estimate: 10 000 as-built plants of the
+    // sensors study are 90 009 runs of a 10 ms controller
+    check(
+        "many_plants",
+        &include_str!("../studies/tms_sensors.toml").edit("samples = 8", "samples = 10000"),
+        &[
+            "90009 runs",
+            "integration steps in all",
+            "sweep `latency-typical-mru`: 6 values × 1 seas × 10001 plants",
+            "--allow-large",
+        ],
     );
     check("huge_optimise", &QUICK.edit("duration_s = 60.0", "duration_s = 1e9"), &["optimise.duration_s", "≤ 1e7"]);
     assert!(t0.elapsed().as_secs() < 10, "refused, not attempted");

@@ -2,8 +2,8 @@
 //! steps, memory and output bytes per run. Work beyond [`Limits`] is refused with the estimate
 //! in the message (the command line's `--allow-large` lifts the limits).
 
-use super::model::Study;
-use super::schema::IntegratorKind;
+use super::model::{Design, Study};
+use super::schema::{IntegratorKind, Task};
 use crate::crane::tip_table::TipTable;
 use crate::sea::surface::SurfaceTable;
 use crate::system::rows::MEMORY_LIMIT_VALUES;
@@ -19,13 +19,17 @@ pub struct Limits {
     pub memory_per_run_bytes: f64,
     /// `timeseries.csv` of one run, bytes.
     pub output_per_run_bytes: f64,
+    /// Integration steps of all the runs of a study's tasks together.
+    pub steps_per_study: f64,
 }
 
 impl Default for Limits {
     fn default() -> Self {
         // 1e9 RK4 steps: about 7 minutes a run; 4 GB of a 24 GB machine with two runs at once;
-        // a 2 GB CSV is beyond what pandas or Excel open comfortably
-        Limits { steps_per_run: 1e9, memory_per_run_bytes: 4e9, output_per_run_bytes: 2e9 }
+        // a 2 GB CSV is beyond what pandas or Excel open comfortably; 5e9 estimated steps of a
+        // study are about two hours of one core (a heave run takes about 1.3 µs per step of
+        // this estimate, ideal or sampled; see docs/performance.md)
+        Limits { steps_per_run: 1e9, memory_per_run_bytes: 4e9, output_per_run_bytes: 2e9, steps_per_study: 5e9 }
     }
 }
 
@@ -133,6 +137,119 @@ pub enum OverBudget {
         limit_bytes / 1e9
     )]
     Table { file: PathBuf, key: String, step_s: f64, bytes: f64, limit_bytes: f64 },
+    #[error(
+        "{}: the study's tasks make {runs:.0} runs of at least {steps:.2e} integration steps in all (about {} on one core), above the limit of {limit:.0e}; most of it is {most}: fewer samples, values, seeds, cells or a shorter duration, or pass --allow-large",
+        file.display(),
+        human_seconds(steps * 1.5e-6)
+    )]
+    Study { file: PathBuf, runs: f64, steps: f64, most: String, limit: f64 },
+}
+
+/// Adaptive steps per controller cycle of a sampled run: the step restarts after every jump of
+/// the held command (measured: 2.8 accepted and rejected steps per 10 ms cycle on the TMS with
+/// typical sensors; the estimate keeps below it).
+const SAMPLED_STEPS_PER_CYCLE: f64 = 2.5;
+
+/// The fewest integration steps of one run of `design` over `duration_s`.
+fn run_steps(study: &Study, design: Option<&Design>, duration_s: f64) -> f64 {
+    let steps = Budget::of(study, duration_s).steps;
+    match design.map(|d| d.controller.cycle_time_s) {
+        Some(ct) if ct > 0.0 => steps.max(duration_s * SAMPLED_STEPS_PER_CYCLE / ct),
+        _ => steps,
+    }
+}
+
+/// The runs a study's tasks make and their integration steps, with where they come from.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StudyWork {
+    /// Runs of every task.
+    pub runs: f64,
+    /// Their integration steps together (the fewest the settings allow).
+    pub steps: f64,
+    /// The share of each task: (what, runs, steps), e.g. ("simulate: 3 designs × 1 case × 1 sea
+    /// × 10001 plants", 30003, 9e8).
+    pub parts: Vec<(String, f64, f64)>,
+}
+
+/// Every run the study's tasks will make: designs × cases × seas × as-built plants for
+/// `simulate`, values × seas × plants per `[[sweep]]`, units for `operability`, and for
+/// `optimise` the most evaluations its search settings allow times the runs of each, plus the
+/// validation draws. A bound of the optimiser's work, not its count: repeated candidates are
+/// looked up.
+pub fn study_work(study: &Study) -> StudyWork {
+    let has = |t: Task| study.meta.tasks.contains(&t);
+    let seas = study.seas().len() as f64;
+    let plants = 1.0 + study.uncertainty.as_ref().map_or(0.0, |u| u.samples as f64);
+    let duration = study.simulation.duration_s;
+    let mut parts = Vec::new();
+    if has(Task::Simulate) {
+        let cases = study.cases.len() as f64;
+        let steps: f64 = study.designs.iter().map(|d| run_steps(study, Some(d), duration)).sum();
+        let runs = study.designs.len() as f64 * cases * seas * plants;
+        parts.push((
+            format!("simulate: {} designs × {cases} cases × {seas} seas × {plants} plants", study.designs.len()),
+            runs,
+            steps * cases * seas * plants,
+        ));
+    }
+    if has(Task::Sweep) {
+        for sw in &study.sweeps {
+            let n = sw.values.len() as f64 * seas * plants;
+            parts.push((
+                format!("sweep `{}`: {} values × {seas} seas × {plants} plants", sw.name, sw.values.len()),
+                n,
+                n * run_steps(study, study.design(&sw.design), duration),
+            ));
+        }
+    }
+    if has(Task::Operability)
+        && let Some(o) = &study.operability
+    {
+        let per_design = o.cases.len() as f64 * o.cells.len() as f64 * o.spec.seeds.len() as f64;
+        let steps: f64 =
+            o.designs.iter().map(|d| per_design * run_steps(study, study.design(d), o.spec.duration_s)).sum();
+        parts.push((
+            format!(
+                "operability: {} designs × {} cases × {} cells × {} seeds",
+                o.designs.len(),
+                o.cases.len(),
+                o.cells.len(),
+                o.spec.seeds.len()
+            ),
+            per_design * o.designs.len() as f64,
+            steps,
+        ));
+    }
+    if has(Task::Optimise)
+        && let Some(o) = &study.optimise
+    {
+        let d = o.duration_s.unwrap_or(duration);
+        let cases = o.cases.as_ref().map_or(study.cases.len(), Vec::len) as f64;
+        let per_evaluation = cases * o.seeds.len() as f64 * seas * if o.robust { plants - 1.0 } else { 1.0 };
+        let levels = o.error_limits_m.as_ref().map_or(o.error_levels.len(), Vec::len) as f64;
+        let vars = study.variables.len() as f64;
+        // the swarm, then Nelder–Mead (a shrink evaluates every vertex), per level and search
+        let per_search =
+            o.swarm_size as f64 * (o.swarm_iterations as f64 + 1.0) + o.polish_iterations as f64 * (vars + 1.0);
+        let searches = levels * (1.0 + o.restarts as f64) * if o.robust && o.compare_nominal { 2.0 } else { 1.0 };
+        let evaluations = per_search * searches;
+        let validation = o.validation_samples as f64 * 3.0 * cases * o.seeds.len() as f64 * seas;
+        let runs = evaluations * per_evaluation + validation;
+        parts.push((
+            format!(
+                "optimise: at most {evaluations} evaluations × {per_evaluation} runs, {validation} validation runs"
+            ),
+            runs,
+            runs * run_steps(study, study.design(&o.design), d),
+        ));
+    }
+    if has(Task::Simulate) && !study.rigs.is_empty() {
+        let steps = study.rigs.iter().map(|r| run_steps(study, None, r.head.duration_s.unwrap_or(duration))).sum();
+        parts.push((format!("simulate: {} rigs", study.rigs.len()), study.rigs.len() as f64, steps));
+    }
+    let runs = parts.iter().fold(0.0, |a, p| a + p.1);
+    let steps = parts.iter().fold(0.0, |a, p| a + p.2);
+    StudyWork { runs, steps, parts }
 }
 
 /// Every run the study's tasks will make, checked against `limits`.
@@ -174,11 +291,40 @@ pub fn check_study(study: &Study, limits: &Limits) -> Result<(), OverBudget> {
             Budget::of(study, d).check(limits, study)?;
         }
     }
+    // then the runs together
+    let work = study_work(study);
+    if work.steps > limits.steps_per_study {
+        let (what, _, _) = work.parts.iter().max_by(|a, b| a.2.total_cmp(&b.2)).expect("steps come from a part");
+        return Err(OverBudget::Study {
+            file: study.path.clone(),
+            runs: work.runs,
+            steps: work.steps,
+            most: what.clone(),
+            limit: limits.steps_per_study,
+        });
+    }
     Ok(())
 }
 
+impl StudyWork {
+    /// Seconds of one core the steps take at about 1.5 µs each.
+    pub fn core_seconds(&self) -> f64 {
+        self.steps * 1.5e-6
+    }
+
+    /// "1890 runs, at least 5.67e8 integration steps: about 14.2 min of one core".
+    pub fn describe(&self) -> String {
+        format!(
+            "{:.0} runs, at least {:.2e} integration steps: about {} of one core",
+            self.runs,
+            self.steps,
+            human_seconds(self.core_seconds())
+        )
+    }
+}
+
 /// "3.2 s", "4.1 min", "2.5 h", "3.0 days".
-fn human_seconds(s: f64) -> String {
+pub fn human_seconds(s: f64) -> String {
     if s < 120.0 {
         format!("{s:.1} s")
     } else if s < 7200.0 {
