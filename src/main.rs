@@ -339,7 +339,7 @@ fn real_main() -> heavecomp::Result<()> {
             within_limits(&s, allow_large)?;
             let out = out.unwrap_or_else(|| default_out(&s.stem));
             let runs = runs::simulate(&s, &runs::Selection { design, case }, true)?;
-            simulate::write(&out, &runs)?;
+            simulate::write(&out, &runs, &s.warning_lines())?;
             print(&runs.iter().map(|f| format!("{}\n", tasks::describe(f))).collect::<String>())?;
             unstable(&runs)?;
         }
@@ -401,7 +401,7 @@ fn real_main() -> heavecomp::Result<()> {
             within_limits(&s, allow_large)?;
             let out = out.unwrap_or_else(|| default_out(&s.stem));
             let runs = runs::simulate(&s, &runs::Selection::default(), true)?;
-            simulate::write(&out, &runs)?;
+            simulate::write(&out, &runs, &s.warning_lines())?;
             let text = heavecomp::report::compare_text(&runs);
             heavecomp::output::write_atomic(&out.join("compare.md"), text.as_bytes())?;
             heavecomp::output::write_atomic(&out.join("compare.csv"), &heavecomp::report::compare_csv(&runs))?;

@@ -316,6 +316,19 @@ fn bad_operability_input_is_refused_with_its_key_or_file_and_line() {
         &["neg.csv:2", "`hs_m` = -0.5"],
     );
     refused(
+        "column_twice",
+        &csv("twice.csv", "time_utc,hs_m,tz_s,hs_m\n1996-01-01T00:00Z,1.0,5.0,2.0\n"),
+        &["twice.csv:1", "the column `hs_m` is named twice"],
+    );
+    // hours outside the bins are not counted, and the study is told how many
+    let outside = csv(
+        "outside.csv",
+        "time_utc,hs_m,tz_s\n1996-01-01T00:00Z,1.5,5.0\n1996-01-01T01:00Z,7.5,5.0\n1996-01-01T02:00Z,1.5,15.0\n",
+    );
+    let s = heavecomp::study::parse(&small_path(), &outside).unwrap();
+    let w = s.warning_lines();
+    assert!(w.iter().any(|l| l.starts_with("operability.record: 2 of the 3 hours")), "{w:?}");
+    refused(
         "summary_without_metric",
         &text.edit_once("kind = \"load-motion-max\"", "kind = \"summary\""),
         &["operability.criterion[0].metric", "operability.criterion[0].bound"],

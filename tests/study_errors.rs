@@ -360,7 +360,7 @@ fn a_huge_line_is_quoted_in_part_with_its_line_and_column() {
     }
 }
 
-/// Every shipped study's work is within the default limits, and its estimate bounds the runs
+/// Every shipped study's work is within the default limits without a warning, and its estimate bounds the runs
 /// its tasks make: site A's operability is 5 × 2 × 63 × 3 units.
 #[test]
 fn the_shipped_studies_are_within_the_limits() {
@@ -371,6 +371,8 @@ fn the_shipped_studies_are_within_the_limits() {
         if p.extension().is_some_and(|x| x == "toml") {
             let s = heavecomp::study::load(&p).unwrap();
             heavecomp::study::budget::check_study(&s, &Default::default()).unwrap_or_else(|e| panic!("{e}"));
+            // and none of them is told its values look unintended
+            assert!(s.warnings.is_empty(), "{}: {:?}", p.display(), s.warning_lines());
             n += 1;
         }
     }
@@ -599,4 +601,79 @@ fn tolerances_that_could_make_a_value_non_physical() {
         &with_uncertainty("cable_stiffness_percent = 100.0", "preset = \"typical\""),
         &["uncertainty.cable_stiffness_percent", "100 is not allowed"],
     );
+}
+
+const SENSORS: &str = include_str!("../studies/tms_sensors.toml");
+
+/// Combinations that can only be meant otherwise are refused with their key.
+#[test]
+fn impossible_combinations_are_refused_with_their_key() {
+    check(
+        "latency_beyond_run",
+        &SENSORS
+            .edit("[sensors]\npreset = \"typical\"", "[sensors]\npreset = \"typical\"\nmru_latency_s = 1.5")
+            .edit("duration_s = 300.0", "duration_s = 1.0"),
+        &["sensors.mru_latency_s", "not shorter than the run"],
+    );
+    check(
+        "fractional_count",
+        &SENSORS.edit(
+            "[sensors]\npreset = \"typical\"",
+            "[sensors]\npreset = \"typical\"\nencoder_counts_per_rev = 1000.5",
+        ),
+        &["sensors.encoder_counts_per_rev", "whole steps"],
+    );
+}
+
+/// Legal combinations that are almost certainly unintended run (exit 0) with a named warning on
+/// stderr, in every summary.json and at the top of the report.
+#[test]
+fn unintended_combinations_run_with_a_named_warning_everywhere() {
+    let text = SENSORS
+        .edit("[sensors]\npreset = \"typical\"", "[sensors]\npreset = \"typical\"\nmru_sample_rate_hz = 1.0")
+        .edit("duration_s = 300.0", "duration_s = 2.0")
+        .edit("tasks = [\"simulate\", \"sweep\"]", "tasks = [\"simulate\"]")
+        .edit("samples = 8", "samples = 1");
+    let dir = tempfile::tempdir().unwrap();
+    let study = dir.path().join("slow_mru.toml");
+    std::fs::write(&study, &text).unwrap();
+    let out = dir.path().join("out");
+    let o =
+        Command::new(env!("CARGO_BIN_EXE_heavecomp")).arg("run").arg(&study).arg("--out").arg(&out).output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    let expect = "each sample is read 100 times";
+    assert!(err.contains("warning:") && err.contains("sensors.mru_sample_rate_hz") && err.contains(expect), "{err}");
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    let head: String = report.lines().take(12).collect::<Vec<_>>().join("\n");
+    assert!(head.contains("## Warnings") && head.contains("`sensors.mru_sample_rate_hz`"), "{head}");
+    let s = heavecomp::study::parse(&study, &text).unwrap();
+    let first = &s.designs[0].head.name;
+    let summary: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(out.join(first).join(&s.cases[0].spec.name).join("summary.json")).unwrap(),
+    )
+    .unwrap();
+    let w = summary["study_warnings"].as_array().expect("study_warnings in summary.json");
+    assert!(w.iter().any(|x| x.as_str().unwrap().contains(expect)), "{w:?}");
+
+    // the same, read by the library, for the other combinations
+    let warned = |text: &str, key: &str, expect: &str| {
+        let s = heavecomp::study::parse(std::path::Path::new("studies/x.toml"), text).unwrap();
+        assert!(
+            s.warnings.iter().any(|w| w.key == key && w.message.contains(expect)),
+            "{key}: {:?}",
+            s.warning_lines()
+        );
+    };
+    let zero = SENSORS
+        .lines()
+        .filter(|l| {
+            !l.ends_with("_percent = 0.0")
+                && !l.contains("_percent = ")
+                && !l.starts_with("mru_bias_ug")
+                && !l.starts_with("mru_latency_s")
+        })
+        .collect::<Vec<_>>()
+        .join("\n");
+    warned(&zero, "uncertainty", "every tolerance is 0");
 }

@@ -274,6 +274,13 @@ pub fn write(out: &Path, study: &Study, p: &Parts) -> Result<Vec<String>, Report
         serde_json::to_string(&study.meta.tasks).unwrap_or_default(),
         study.simulation.seed
     );
+    if !study.warnings.is_empty() {
+        md.push_str("## Warnings\n\nThe study runs, but these values lie outside their typical range or combine in a way that is almost certainly not meant (docs/checks.md):\n\n");
+        for w in &study.warnings {
+            let _ = writeln!(md, "- `{}`: {}", w.key, w.message);
+        }
+        md.push('\n');
+    }
     md.push_str(&references(study, p));
     if let Some(runs) = p.runs {
         md.push_str(&runs_table(runs));

@@ -97,6 +97,9 @@ impl SeaStateRecord {
             .iter()
             .map(|h| h.trim().to_string())
             .collect();
+        if let Some((k, h)) = header.iter().enumerate().find(|(k, h)| header[..*k].contains(h)) {
+            return Err(err(Some(1), format!("the column `{h}` is named twice (column {} again)", k + 1)));
+        }
         let col = |name: &str| header.iter().position(|h| h == name);
         let hs = col("hs_m");
         let (period, pk) = match (col("tz_s"), col("tp_s")) {

@@ -298,6 +298,17 @@ fn from_record(
             }
         },
     };
+    let outside = record.hs_m.iter().zip(&record.period_s).filter(|&(&h, &p)| bins.cell(h, p).is_none()).count();
+    if outside > 0 {
+        super::params::warn(
+            "operability.record",
+            &format!(
+                "{outside} of the {} hours of {} lie outside the bins (`hs_edges_m`, `period_edges_s`) and are not counted: widen the edges to judge them",
+                record.hs_m.len(),
+                full.display()
+            ),
+        );
+    }
     (Some(ScatterTable::from_record(&record, bins.clone())), hourly)
 }
 

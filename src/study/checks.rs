@@ -454,10 +454,50 @@ pub fn check_sensors(sensors: &SensorSpec, sim: &Simulation, designs: &[Design],
     if let Some(r) = values.load_cell_sample_rate_hz {
         honour("sensors.load_cell_sample_rate_hz", 1.0 / r, errs);
     }
+    // what can only be meant otherwise: a latency that holds the run's whole heave back, a
+    // fraction of an encoder count
+    if values.mru_latency_s >= sim.duration_s {
+        errs.push(KeyError::value(
+            "sensors.mru_latency_s",
+            format!(
+                "{} s is not shorter than the run ({} s): the controller would never read a heave",
+                number(values.mru_latency_s),
+                number(sim.duration_s)
+            ),
+        ));
+    }
+    if values.encoder_counts_per_rev.fract() != 0.0 {
+        errs.push(KeyError::value(
+            "sensors.encoder_counts_per_rev",
+            format!("{}: an encoder counts whole steps per revolution", values.encoder_counts_per_rev),
+        ));
+    }
     let ideal = values.sensors(1.0, false).is_ideal() && values.sensors(1.0, true).is_ideal();
     for (di, d) in designs.iter().enumerate() {
-        let key = format!("design[{di}]({}).controller.cycle_time_s", d.head.name);
         let ct = d.controller.cycle_time_s;
+        // a sensor sampled more slowly than the controller reads it: the controller reads the
+        // same sample several times (legal; a slow MRU or fieldbus may be what is studied)
+        for (key, rate) in [
+            ("sensors.mru_sample_rate_hz", values.mru_sample_rate_hz),
+            ("sensors.load_cell_sample_rate_hz", values.load_cell_sample_rate_hz),
+        ] {
+            if let Some(r) = rate
+                && ct > 0.0
+                && r * ct < 0.5
+            {
+                super::params::warn(
+                    key,
+                    &format!(
+                        "{} Hz under a {} Hz controller (`design[{di}]({}).controller.cycle_time_s`): each sample is read {:.0} times",
+                        number(r),
+                        number(1.0 / ct),
+                        d.head.name,
+                        1.0 / (r * ct)
+                    ),
+                );
+            }
+        }
+        let key = format!("design[{di}]({}).controller.cycle_time_s", d.head.name);
         if ct == 0.0 {
             if !ideal {
                 errs.push(KeyError::value(

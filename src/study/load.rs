@@ -278,6 +278,16 @@ fn resolve(path: &Path, raw: &RawStudy, errs: &mut Vec<KeyError>) -> Option<Stud
         for (key, msg) in u.problems(se) {
             errs.push(KeyError::value(key, msg));
         }
+        // every tolerance 0: the samples are the nominal plant, and their "spread" is none
+        if u.relative().iter().all(|(_, t)| *t == 0.0) && u.mru_bias_ug == 0.0 && u.mru_latency_s == 0.0 {
+            super::params::warn(
+                "uncertainty",
+                &format!(
+                    "every tolerance is 0: the {} samples are copies of the nominal plant and show no spread",
+                    u.samples
+                ),
+            );
+        }
     }
     let study_cable = optional(&raw.cable, "cable", errs);
     let requirements = defaulted(&raw.sizing, "sizing", errs);

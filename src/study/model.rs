@@ -144,6 +144,11 @@ impl Study {
         }
     }
 
+    /// The warnings as `key: message` lines, for the outputs.
+    pub fn warning_lines(&self) -> Vec<String> {
+        self.warnings.iter().map(|w| format!("{}: {}", w.key, w.message)).collect()
+    }
+
     /// A path given in the study, relative to the study file.
     pub fn relative(&self, file: &str) -> PathBuf {
         self.path.parent().unwrap_or(Path::new(".")).join(file)

@@ -83,7 +83,7 @@ pub fn run_all(study: &Study, out: &Path, opts: &crate::optimise::RunOptions) ->
             }
             Task::Simulate => {
                 let r = crate::runs::simulate(study, &crate::runs::Selection::default(), progress)?;
-                simulate::write(out, &r)?;
+                simulate::write(out, &r, &study.warning_lines())?;
                 for f in &r {
                     lines.push(describe(f));
                 }

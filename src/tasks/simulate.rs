@@ -6,8 +6,9 @@ use crate::runs::Finished;
 use std::path::Path;
 
 /// Writes `timeseries.csv` and `summary.json` of every run, and `runs.csv` with one line per
-/// run, under `out`.
-pub fn write(out: &Path, runs: &[Finished]) -> Result<(), WriteError> {
+/// run, under `out`. The study's warnings (`key: message`), when it has any, go into every
+/// `summary.json` as `study_warnings`.
+pub fn write(out: &Path, runs: &[Finished], study_warnings: &[String]) -> Result<(), WriteError> {
     // large outputs take seconds to write: say so on a terminal (hidden elsewhere)
     let rows: usize = runs.iter().map(|f| f.result.rows.len()).sum();
     let bar = indicatif::ProgressBar::new(runs.len() as u64);
@@ -24,7 +25,13 @@ pub fn write(out: &Path, runs: &[Finished]) -> Result<(), WriteError> {
     for f in runs {
         let dir = out.join(f.folder());
         write_csv(&dir.join("timeseries.csv"), &f.result.columns, &f.result.rows)?;
-        write_atomic(&dir.join("summary.json"), &json_bytes(&f.summary_json()))?;
+        let mut summary = f.summary_json();
+        if !study_warnings.is_empty()
+            && let Some(o) = summary.as_object_mut()
+        {
+            o.insert("study_warnings".into(), study_warnings.into());
+        }
+        write_atomic(&dir.join("summary.json"), &json_bytes(&summary))?;
         if let Some(u) = &f.spread {
             write_atomic(&dir.join("uncertainty.csv"), &u.csv())?;
         }
