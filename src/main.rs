@@ -215,6 +215,7 @@ fn print(text: &str) -> heavecomp::Result<()> {
 /// Loads and checks a study, printing its warnings (values outside their typical range).
 fn load(path: &Path) -> heavecomp::Result<Study> {
     let s = heavecomp::study::load(path)?;
+    heavecomp::runs::sweep::check(&s)?;
     for w in &s.warnings {
         eprintln!("warning: {}: `{}`: {}", path.display(), w.key, w.message);
     }

@@ -677,3 +677,39 @@ fn unintended_combinations_run_with_a_named_warning_everywhere() {
         .join("\n");
     warned(&zero, "uncertainty", "every tolerance is 0");
 }
+
+/// A sweep that could only fail at every point is refused before any work: a key that does not
+/// exist or is misspelt, a boolean key, values outside the key's range, a metric the summary
+/// does not hold; a table whose task the study does not run warns.
+#[test]
+fn sweeps_that_can_only_fail_are_refused_with_their_key() {
+    let sw =
+        |from: &str, to: &str| SENSORS.edit("tasks = [\"simulate\", \"sweep\"]", "tasks = [\"sweep\"]").edit(from, to);
+    check(
+        "sweep_misspelt",
+        &sw("key = \"sensors.mru_latency_s\"", "key = \"sensors.mru_latncy_s\""),
+        &["sweep[0](latency-typical-mru).values", "mru_latncy_s"],
+    );
+    check(
+        "sweep_boolean",
+        &sw("key = \"sensors.mru_latency_s\"", "key = \"controller.feedforward\""),
+        &["sweep[0](latency-typical-mru).key", "holds boolean, not a number"],
+    );
+    check(
+        "sweep_out_of_range",
+        &sw("values = [0.005, 0.01, 0.02, 0.05, 0.1, 0.15]", "values = [0.005, 5.0]"),
+        &["sweep[0](latency-typical-mru).values", "5 set into `sensors.mru_latency_s` is refused", "0 … 2"],
+    );
+    check(
+        "sweep_metric",
+        &sw("values = [0.005, 0.01, 0.02, 0.05, 0.1, 0.15]", "values = [0.005, 0.01]\nmetric = \"load_eror_m.rms\""),
+        &["sweep[0](latency-typical-mru).metric", "`load_eror_m.rms` is not a number"],
+    );
+    let no_task = SENSORS.edit("tasks = [\"simulate\", \"sweep\"]", "tasks = [\"simulate\"]");
+    let s = heavecomp::study::parse(std::path::Path::new("studies/x.toml"), &no_task).unwrap();
+    assert!(
+        s.warning_lines().iter().any(|w| w.starts_with("sweep: the study's tasks do not include `sweep`")),
+        "{:?}",
+        s.warning_lines()
+    );
+}

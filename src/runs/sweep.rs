@@ -63,6 +63,59 @@ fn point(study: &Study, sw: &SweepSpec, key: &KeyPath, value: f64) -> SweepPoint
     SweepPoint { value, metric: Some(values.iter().sum::<f64>() / values.len() as f64), stable: true, reason: None }
 }
 
+/// Checks every `[[sweep]]` before any work: each value set into its key must give a study
+/// that loads (the key exists, is a number and the value is in its range), and the metric must
+/// be a number of the summary that design on that case writes (found from a run of a few
+/// output rows). The first failure of each sweep is reported with its key.
+pub fn check(study: &Study) -> Result<(), crate::study::StudyError> {
+    use crate::study::params::KeyError;
+    let mut errors = Vec::new();
+    for (i, sw) in study.sweeps.iter().enumerate() {
+        let Ok(key) = KeyPath::parse(&sw.key) else { continue };
+        let mut first: Option<Study> = None;
+        for &v in &sw.values {
+            let mut doc = study.document.clone();
+            if let Err(e) = key.set(&mut doc, &sw.design, v) {
+                errors.push(KeyError::value(format!("sweep[{i}]({}).key", sw.name), e.to_string()));
+                break;
+            }
+            match crate::study::from_document(&study.path, doc) {
+                Ok(s) => {
+                    first.get_or_insert(s);
+                }
+                Err(e) => {
+                    errors.push(KeyError::value(
+                        format!("sweep[{i}]({}).values", sw.name),
+                        format!("{v} set into `{}` is refused: {}", sw.key, e.brief()),
+                    ));
+                    break;
+                }
+            }
+        }
+        let Some(mut s) = first else { continue };
+        // a run of a few rows gives the summary's shape for this design and case
+        s.simulation.duration_s = (5.0 * s.simulation.output_interval_s).max(0.05);
+        s.scatter = None;
+        if let Some(u) = &mut s.uncertainty {
+            u.samples = 1;
+        }
+        let sel = Selection { design: Some(sw.design.clone()), case: Some(sw.case.clone()) };
+        if let Ok(runs) = simulate(&s, &sel, false)
+            && let Some(f) = runs.first()
+            && json_path(&f.summary_json(), &sw.metric).is_none()
+        {
+            errors.push(KeyError::value(
+                format!("sweep[{i}]({}).metric", sw.name),
+                format!(
+                    "`{}` is not a number of the summary.json of `{}` on `{}` (e.g. `load_error_m.rms`, `pump_energy_kwh`; see a run's summary.json)",
+                    sw.metric, sw.design, sw.case
+                ),
+            ));
+        }
+    }
+    if errors.is_empty() { Ok(()) } else { Err(crate::study::StudyError { file: study.path.clone(), errors }) }
+}
+
 /// Runs every `[[sweep]]` of the study, its points in parallel.
 pub fn sweep(study: &Study) -> Result<Vec<Sweep>, KeyPathError> {
     study

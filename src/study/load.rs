@@ -108,6 +108,29 @@ pub fn from_document(path: &Path, doc: toml::Table) -> Result<Study, StudyError>
     resolve_document(path, doc, text)
 }
 
+/// A table whose task the study does not run is read and checked but never used: a warning,
+/// since a user may keep it while switching tasks.
+fn unused_tables(s: &Study) {
+    use super::schema::Task;
+    let unused = [
+        ("sweep", !s.sweeps.is_empty(), Task::Sweep),
+        ("operability", s.operability.is_some(), Task::Operability),
+        ("optimise", s.optimise.is_some(), Task::Optimise),
+        ("bode", s.bode.is_some(), Task::Bode),
+    ];
+    for (table, present, task) in unused {
+        if present && !s.meta.tasks.contains(&task) {
+            super::params::warn(
+                table,
+                &format!(
+                    "the study's tasks do not include `{}`, so this table is checked but not run (add the task to `study.tasks`, or remove the table)",
+                    task.name()
+                ),
+            );
+        }
+    }
+}
+
 fn resolve_document(path: &Path, mut doc: toml::Table, source: String) -> Result<Study, StudyError> {
     let file = path.to_path_buf();
     let _ = super::params::take_warnings(); // what an earlier study on this thread left
@@ -127,6 +150,7 @@ fn resolve_document(path: &Path, mut doc: toml::Table, source: String) -> Result
     let study = resolve(path, &raw, &mut errs);
     match study {
         Some(mut s) if errs.is_empty() => {
+            unused_tables(&s);
             s.document = doc;
             s.source = source;
             s.warnings = super::params::take_warnings();
