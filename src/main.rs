@@ -216,6 +216,7 @@ fn print(text: &str) -> heavecomp::Result<()> {
 fn load(path: &Path) -> heavecomp::Result<Study> {
     let s = heavecomp::study::load(path)?;
     heavecomp::runs::sweep::check(&s)?;
+    heavecomp::optimise::variables::check_bounds(&s)?;
     for w in &s.warnings {
         eprintln!("warning: {}: `{}`: {}", path.display(), w.key, w.message);
     }

@@ -713,3 +713,14 @@ fn sweeps_that_can_only_fail_are_refused_with_their_key() {
         s.warning_lines()
     );
 }
+
+/// An optimiser variable whose bound is outside its key's own range is refused before any
+/// candidate runs.
+#[test]
+fn variable_bounds_outside_the_keys_range_are_refused() {
+    check(
+        "variable_bound",
+        &QUICK.edit("min = 260.0\nmax = 380.0", "min = 260.0\nmax = 3800.0"),
+        &["variable[0].max", "3800 set into `supply.supply_pressure_bar` is refused"],
+    );
+}
