@@ -724,3 +724,35 @@ fn variable_bounds_outside_the_keys_range_are_refused() {
         &["variable[0].max", "3800 set into `supply.supply_pressure_bar` is refused"],
     );
 }
+
+const POWER: &str = include_str!("../studies/compare_power_unit.toml");
+
+/// `based_on` may leave out inherited tables with `drop`: a design based on a pumped one goes
+/// back to the ideal source; dropping what the base has not, or without `based_on`, is refused.
+#[test]
+fn based_on_drops_inherited_tables() {
+    let back = format!(
+        "{POWER}\n[[design]]\nname = \"bank-ideal\"\nbased_on = \"cylinder-bank\"\ndrop = [\"pump\", \"hpu_accumulator\"]\n[design.supply]\nkind = \"ideal\"\n"
+    );
+    let s = heavecomp::study::parse(std::path::Path::new("studies/x.toml"), &back).unwrap();
+    let d = s.design("bank-ideal").unwrap();
+    let ideal = s.design("cylinder-ideal").unwrap();
+    assert_eq!(format!("{:?}", d.supply), format!("{:?}", ideal.supply));
+    // without `drop` it is told to remove the tables it inherits
+    let kept = back.replace("drop = [\"pump\", \"hpu_accumulator\"]\n", "");
+    assert!(heavecomp::study::parse(std::path::Path::new("studies/x.toml"), &kept).is_err());
+    check(
+        "drop_missing",
+        &back.replace("drop = [\"pump\", \"hpu_accumulator\"]", "drop = [\"pump\", \"hpu_accumulator\", \"sizing\"]"),
+        &["design[6].drop", "`sizing` is not a table or key that `cylinder-bank` gives"],
+    );
+    check(
+        "drop_alone",
+        &POWER.replacen(
+            "name = \"cylinder-peak\"\nbased_on = \"cylinder-ideal\"",
+            "name = \"cylinder-peak\"\ndrop = [\"pump\"]",
+            1,
+        ),
+        &["design[2].drop", "which this entry has not"],
+    );
+}

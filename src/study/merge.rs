@@ -3,7 +3,9 @@
 use super::params::KeyError;
 
 /// Merges `based_on` entries of the arrays `design`, `case` and `rig`: an entry starts from a
-/// copy of the named entry (itself merged first) and its own keys override, table by table.
+/// copy of the named entry (itself merged first), leaves out the inherited tables or keys it
+/// lists in `drop` (dotted, e.g. `drop = ["supply.pump", "accumulator"]`), and its own keys
+/// override, table by table.
 pub fn merge_based_on(doc: &mut toml::Table) -> Result<(), KeyError> {
     for array in ["design", "case", "rig"] {
         let Some(toml::Value::Array(items)) = doc.get(array).cloned() else {
@@ -25,6 +27,23 @@ pub fn merge_based_on(doc: &mut toml::Table) -> Result<(), KeyError> {
             }
             let mut own = items[i].clone();
             let base = own.as_table_mut().and_then(|t| t.remove("based_on"));
+            let drop = own.as_table_mut().and_then(|t| t.remove("drop"));
+            let drop_key = format!("{array}[{i}].drop");
+            let drop: Vec<String> = match drop {
+                None => Vec::new(),
+                Some(toml::Value::Array(a)) if a.iter().all(|v| v.is_str()) => {
+                    a.iter().filter_map(|v| v.as_str().map(String::from)).collect()
+                }
+                Some(_) => {
+                    return Err(KeyError::new(&drop_key, "must be a list of inherited tables, e.g. [\"supply.pump\"]"));
+                }
+            };
+            if base.is_none() && !drop.is_empty() {
+                return Err(KeyError::new(
+                    &drop_key,
+                    "drops tables inherited with `based_on`, which this entry has not",
+                ));
+            }
             let merged = match base {
                 None => own,
                 Some(b) => {
@@ -38,6 +57,15 @@ pub fn merge_based_on(doc: &mut toml::Table) -> Result<(), KeyError> {
                         return Err(KeyError::new(&key, "`based_on` chain is circular"));
                     }
                     let mut base = resolve(j, items, names, done, depth + 1, array)?;
+                    // the inherited tables this entry leaves out, before its own keys go in
+                    for path in &drop {
+                        if !remove_path(&mut base, path) {
+                            return Err(KeyError::new(
+                                &drop_key,
+                                format!("`{path}` is not a table or key that `{b}` gives, so there is nothing to drop"),
+                            ));
+                        }
+                    }
                     deep_merge(&mut base, own);
                     base
                 }
@@ -52,6 +80,19 @@ pub fn merge_based_on(doc: &mut toml::Table) -> Result<(), KeyError> {
         doc.insert(array.into(), toml::Value::Array(out));
     }
     Ok(())
+}
+
+/// Removes the dotted `path` (`supply.pump`) from `v`; whether it was there.
+fn remove_path(v: &mut toml::Value, path: &str) -> bool {
+    let (head, rest) = match path.split_once('.') {
+        Some((h, r)) => (h, Some(r)),
+        None => (path, None),
+    };
+    let Some(t) = v.as_table_mut() else { return false };
+    match rest {
+        None => t.remove(head).is_some(),
+        Some(r) => t.get_mut(head).is_some_and(|inner| remove_path(inner, r)),
+    }
 }
 
 fn deep_merge(base: &mut toml::Value, over: toml::Value) {
