@@ -1,0 +1,261 @@
+//! The mutation sweep: every key the schema declares, in every table of every shipped study
+//! that has that table, given a wrong type, nan, ±inf, 0, −1, 1e300 and 1e-300, deleted, and
+//! given an unknown sibling; every table header duplicated. Each mutated study goes through
+//! the loader and the work estimate only (no simulation): each must load cleanly or be refused
+//! with a key error that names a key, never panic. A key declared later is covered without
+//! anyone listing it here.
+
+use heavecomp::study::params::ParamDoc;
+use heavecomp::study::schema::all_tables;
+use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::path::{Path, PathBuf};
+use toml::Value;
+
+/// The tables at `path` (`design.valve`: the `valve` table of every design) in `doc`, as key
+/// paths into it (`design[2].valve`) with a way back to each.
+fn instances(doc: &toml::Table, path: &str) -> Vec<Vec<Step>> {
+    let mut found = vec![Vec::new()];
+    for seg in path.split('.') {
+        let mut next = Vec::new();
+        for at in found {
+            let table = if at.is_empty() { Some(doc) } else { get(doc, &at).and_then(|v| v.as_table()) };
+            match table.and_then(|t| t.get(seg)) {
+                Some(Value::Table(_)) => next.push([at.clone(), vec![Step::Key(seg.into())]].concat()),
+                Some(Value::Array(a)) => {
+                    for (i, v) in a.iter().enumerate() {
+                        if v.is_table() {
+                            next.push([at.clone(), vec![Step::Key(seg.into()), Step::Index(i)]].concat());
+                        }
+                    }
+                }
+                _ => {}
+            }
+        }
+        found = next;
+    }
+    found
+}
+
+#[derive(Debug, Clone)]
+enum Step {
+    Key(String),
+    Index(usize),
+}
+
+fn get<'a>(doc: &'a toml::Table, at: &[Step]) -> Option<&'a Value> {
+    let mut v: &Value = doc.get(match at.first() {
+        Some(Step::Key(k)) => k,
+        None => return None,
+        _ => unreachable!(),
+    })?;
+    for s in &at[1..] {
+        v = match s {
+            Step::Key(k) => v.as_table()?.get(k)?,
+            Step::Index(i) => v.as_array()?.get(*i)?,
+        };
+    }
+    Some(v)
+}
+
+fn table_mut<'a>(doc: &'a mut toml::Table, at: &[Step]) -> &'a mut toml::Table {
+    let Step::Key(k) = &at[0] else { unreachable!() };
+    let mut v = doc.get_mut(k).unwrap();
+    for s in &at[1..] {
+        v = match s {
+            Step::Key(k) => v.as_table_mut().unwrap().get_mut(k).unwrap(),
+            Step::Index(i) => v.as_array_mut().unwrap().get_mut(*i).unwrap(),
+        };
+    }
+    v.as_table_mut().unwrap()
+}
+
+/// The mutations of one key: (label, new value or none for deletion).
+fn mutations(p: &ParamDoc, present: Option<&Value>) -> Vec<(&'static str, Option<Value>)> {
+    let wrong_type = match present {
+        Some(Value::String(_)) => Value::Integer(7),
+        _ => Value::String("wrong".into()),
+    };
+    let mut out = vec![
+        ("wrong type", Some(wrong_type)),
+        ("nan", Some(Value::Float(f64::NAN))),
+        ("inf", Some(Value::Float(f64::INFINITY))),
+        ("-inf", Some(Value::Float(f64::NEG_INFINITY))),
+        ("0", Some(Value::Float(0.0))),
+        ("-1", Some(Value::Float(-1.0))),
+        ("1e300", Some(Value::Float(1e300))),
+        ("1e-300", Some(Value::Float(1e-300))),
+    ];
+    if present.is_some() {
+        out.push(("deleted", None));
+    }
+    let _ = p;
+    out
+}
+
+struct Outcome {
+    loaded: usize,
+    refused: usize,
+}
+
+/// Loads `doc` as the study at `path` and estimates its work; panics (with what was mutated)
+/// on a panic inside, or on a refusal without a key or a message.
+fn try_load(path: &Path, doc: toml::Table, what: &str, out: &mut Outcome) {
+    let r = catch_unwind(AssertUnwindSafe(|| match heavecomp::study::from_document(path, doc) {
+        Ok(s) => {
+            let w = heavecomp::study::budget::study_work(&s);
+            assert!(w.steps.is_finite() && w.steps >= 0.0, "{what}: work estimate {}", w.steps);
+            let _ = heavecomp::study::budget::check_study(&s, &Default::default());
+            Ok(())
+        }
+        Err(e) => Err(e),
+    }));
+    match r {
+        Err(_) => panic!("{}: {what}: the loader panicked", path.display()),
+        Ok(Ok(())) => {
+            if std::env::var_os("MUTATION_SWEEP_LIST").is_some() {
+                eprintln!("loaded: {}: {what}", path.file_name().unwrap().to_string_lossy());
+            }
+            out.loaded += 1
+        }
+        Ok(Err(e)) => {
+            assert!(!e.errors.is_empty(), "{}: {what}: refused without an error", path.display());
+            for k in &e.errors {
+                assert!(!k.message.trim().is_empty(), "{}: {what}: an error without a message", path.display());
+            }
+            out.refused += 1;
+        }
+    }
+}
+
+fn shipped() -> Vec<PathBuf> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("studies");
+    let mut v: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .collect();
+    v.sort();
+    v
+}
+
+/// Every mutation of one study: the outcome and the declared keys it reached.
+fn sweep_study(
+    path: &PathBuf,
+    tables: &[heavecomp::study::params::TableDoc],
+    create: &[&str],
+) -> (Outcome, std::collections::BTreeSet<String>) {
+    let path = path.clone();
+    let mut out = Outcome { loaded: 0, refused: 0 };
+    let mut keys_covered = std::collections::BTreeSet::new();
+    let text = std::fs::read_to_string(&path).unwrap();
+    let mut doc: toml::Table = toml::from_str(&text).unwrap();
+    // the site's ten-year record is read at every load (90 s for site A's mutations): its
+    // first 2000 hours (tests/data, the same columns) keep every key and take seconds
+    if let Some(Value::Table(o)) = doc.get_mut("operability")
+        && o.contains_key("record")
+    {
+        let short = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/sea_states_A_first2000h.csv");
+        o.insert("record".into(), Value::String(short.display().to_string()));
+    }
+    let original = doc;
+    for t in tables {
+        // a table no shipped study has: created empty under every instance of its parent, for
+        // its own mutations only
+        let mut doc = original.clone();
+        if create.contains(&t.table) {
+            let (parent, name) = t.table.rsplit_once('.').unwrap_or(("", t.table));
+            let parents = if parent.is_empty() { vec![Vec::new()] } else { instances(&doc, parent) };
+            for at in parents {
+                let tab = if at.is_empty() { &mut doc } else { table_mut(&mut doc, &at) };
+                tab.insert(name.to_string(), Value::Table(toml::Table::new()));
+            }
+        }
+        for at in instances(&doc, t.table) {
+            let here = table_mut(&mut doc.clone(), &at).clone();
+            for p in t.params {
+                keys_covered.insert(format!("{}.{}", t.table, p.key));
+                for (label, value) in mutations(p, here.get(p.key)) {
+                    let mut m = doc.clone();
+                    let tab = table_mut(&mut m, &at);
+                    match value {
+                        Some(v) => {
+                            tab.insert(p.key.into(), v);
+                        }
+                        None => {
+                            tab.remove(p.key);
+                        }
+                    }
+                    try_load(&path, m, &format!("{}.{} = {label}", t.table, p.key), &mut out);
+                }
+            }
+            // an unknown sibling is refused by name
+            let mut m = doc.clone();
+            table_mut(&mut m, &at).insert("not_a_key_s".into(), Value::Float(1.0));
+            let r = heavecomp::study::from_document(&path, m);
+            let e = r.err().unwrap_or_else(|| panic!("{}: an unknown key in {} loaded", path.display(), t.table));
+            assert!(e.to_string().contains("not_a_key_s"), "{}: {e}", path.display());
+            out.refused += 1;
+        }
+    }
+    // every table header given again at the end: a TOML error with its line, or (a header
+    // under an array of tables, which TOML reads as the last entry's) a clean load or key
+    // error
+    for (n, line) in text.lines().enumerate() {
+        let l = line.trim();
+        if l.starts_with('[') && !l.starts_with("[[") {
+            let twice = format!("{text}\n{l}\n");
+            let r = catch_unwind(|| heavecomp::study::parse(&path, &twice))
+                .unwrap_or_else(|_| panic!("{}: duplicated {l} (line {}) panicked", path.display(), n + 1));
+            match r {
+                Ok(_) => out.loaded += 1,
+                Err(e) => {
+                    assert!(!e.errors.is_empty() && !e.to_string().trim().is_empty(), "{}: {l}", path.display());
+                    out.refused += 1;
+                }
+            }
+        }
+    }
+    (out, keys_covered)
+}
+
+#[test]
+fn every_declared_key_of_every_shipped_study_mutated_loads_or_is_refused_cleanly() {
+    let t0 = std::time::Instant::now();
+    let tables = all_tables();
+    // the studies in parallel (each mutation is independent; the outcome is a count)
+    use rayon::prelude::*;
+    let studies = shipped();
+    let docs: Vec<toml::Table> =
+        studies.iter().map(|p| toml::from_str(&std::fs::read_to_string(p).unwrap()).unwrap()).collect();
+    let create: Vec<&str> =
+        tables.iter().map(|t| t.table).filter(|t| docs.iter().all(|d| instances(d, t).is_empty())).collect();
+    let per_study: Vec<(Outcome, std::collections::BTreeSet<String>)> = studies
+        .par_iter()
+        .map(|path| {
+            // the tables no shipped study has go into the TMS study
+            let here: &[&str] = if path.ends_with("tms_rotational.toml") { &create } else { &[] };
+            sweep_study(path, &tables, here)
+        })
+        .collect();
+    let mut out = Outcome { loaded: 0, refused: 0 };
+    let mut keys_covered = std::collections::BTreeSet::new();
+    for (o, k) in per_study {
+        out.loaded += o.loaded;
+        out.refused += o.refused;
+        keys_covered.extend(k);
+    }
+    let total = out.loaded + out.refused;
+    eprintln!(
+        "mutation sweep: {total} mutated studies ({} loaded, {} refused) over {} declared keys in {:.1} s",
+        out.loaded,
+        out.refused,
+        keys_covered.len(),
+        t0.elapsed().as_secs_f64()
+    );
+    // every declared key is reached: each table sits in at least one shipped study
+    let declared: std::collections::BTreeSet<String> =
+        tables.iter().flat_map(|t| t.params.iter().map(move |p| format!("{}.{}", t.table, p.key))).collect();
+    let missed: Vec<&String> = declared.difference(&keys_covered).collect();
+    assert!(missed.is_empty(), "declared keys no shipped study reaches: {missed:?}");
+    assert!(total >= 30_000, "{total} mutations");
+}
