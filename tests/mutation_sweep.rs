@@ -140,11 +140,11 @@ fn shipped() -> Vec<PathBuf> {
 
 /// Every mutation of one study: the outcome and the declared keys it reached.
 fn sweep_study(
-    path: &PathBuf,
+    path: &Path,
     tables: &[heavecomp::study::params::TableDoc],
     create: &[&str],
 ) -> (Outcome, std::collections::BTreeSet<String>) {
-    let path = path.clone();
+    let path = path.to_path_buf();
     let mut out = Outcome { loaded: 0, refused: 0 };
     let mut keys_covered = std::collections::BTreeSet::new();
     let text = std::fs::read_to_string(&path).unwrap();

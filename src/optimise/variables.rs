@@ -59,6 +59,33 @@ impl Variable {
     }
 }
 
+/// Checks every decision variable's bounds before any work: the study with the key set to the
+/// variable's least and to its largest value (after the catalogue's rounding) must load, so a
+/// bound outside the key's own allowed range is found here rather than as failed candidates.
+pub fn check_bounds(study: &crate::study::Study) -> Result<(), crate::study::StudyError> {
+    use crate::study::params::KeyError;
+    let Some(o) = &study.optimise else { return Ok(()) };
+    let mut errors = Vec::new();
+    for (i, spec) in study.variables.iter().enumerate() {
+        let Ok(v) = Variable::new(spec) else { continue };
+        for (bound, x) in [("min", v.snap(spec.min)), ("max", v.snap(spec.max))] {
+            let mut doc = study.document.clone();
+            let loaded = v
+                .set(&mut doc, &o.design, x)
+                .map_err(|e| e.to_string())
+                .and_then(|()| crate::study::from_document(&study.path, doc).map_err(|e| e.brief()));
+            if let Err(e) = loaded {
+                errors.push(KeyError::value(
+                    format!("variable[{i}].{bound}"),
+                    format!("{x} set into `{}` is refused: {e}", spec.key),
+                ));
+                break;
+            }
+        }
+    }
+    if errors.is_empty() { Ok(()) } else { Err(crate::study::StudyError { file: study.path.clone(), errors }) }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -92,31 +119,4 @@ mod tests {
         assert_eq!(v.get(&doc, "a"), Some(12.0));
         assert_eq!(b.to_unit(b.from_unit(0.3)), 0.3);
     }
-}
-
-/// Checks every decision variable's bounds before any work: the study with the key set to the
-/// variable's least and to its largest value (after the catalogue's rounding) must load, so a
-/// bound outside the key's own allowed range is found here rather than as failed candidates.
-pub fn check_bounds(study: &crate::study::Study) -> Result<(), crate::study::StudyError> {
-    use crate::study::params::KeyError;
-    let Some(o) = &study.optimise else { return Ok(()) };
-    let mut errors = Vec::new();
-    for (i, spec) in study.variables.iter().enumerate() {
-        let Ok(v) = Variable::new(spec) else { continue };
-        for (bound, x) in [("min", v.snap(spec.min)), ("max", v.snap(spec.max))] {
-            let mut doc = study.document.clone();
-            let loaded = v
-                .set(&mut doc, &o.design, x)
-                .map_err(|e| e.to_string())
-                .and_then(|()| crate::study::from_document(&study.path, doc).map_err(|e| e.brief()));
-            if let Err(e) = loaded {
-                errors.push(KeyError::value(
-                    format!("variable[{i}].{bound}"),
-                    format!("{x} set into `{}` is refused: {e}", spec.key),
-                ));
-                break;
-            }
-        }
-    }
-    if errors.is_empty() { Ok(()) } else { Err(crate::study::StudyError { file: study.path.clone(), errors }) }
 }
