@@ -60,8 +60,11 @@ impl Variable {
 }
 
 /// Checks every decision variable's bounds before any work: the study with the key set to the
-/// variable's least and to its largest value (after the catalogue's rounding) must load, so a
-/// bound outside the key's own allowed range is found here rather than as failed candidates.
+/// variable's least and to its largest value (after the catalogue's rounding) must not break
+/// the key's own declaration (its type and allowed range), so a bound outside it is found here
+/// rather than as failed candidates. A bound that breaks a rule across keys (a small bore that
+/// only holds the load at a higher supply pressure, itself a variable) is a legitimate corner
+/// of the search.
 pub fn check_bounds(study: &crate::study::Study) -> Result<(), crate::study::StudyError> {
     use crate::study::params::KeyError;
     let Some(o) = &study.optimise else { return Ok(()) };
@@ -70,10 +73,9 @@ pub fn check_bounds(study: &crate::study::Study) -> Result<(), crate::study::Stu
         let Ok(v) = Variable::new(spec) else { continue };
         for (bound, x) in [("min", v.snap(spec.min)), ("max", v.snap(spec.max))] {
             let mut doc = study.document.clone();
-            let loaded = v
-                .set(&mut doc, &o.design, x)
-                .map_err(|e| e.to_string())
-                .and_then(|()| crate::study::from_document(&study.path, doc).map_err(|e| e.brief()));
+            let loaded = v.set(&mut doc, &o.design, x).map_err(|e| e.to_string()).and_then(|()| {
+                crate::study::from_document(&study.path, doc).map(|_| ()).or_else(|e| e.own_value_errors())
+            });
             if let Err(e) = loaded {
                 errors.push(KeyError::value(
                     format!("variable[{i}].{bound}"),

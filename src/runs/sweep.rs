@@ -63,8 +63,9 @@ fn point(study: &Study, sw: &SweepSpec, key: &KeyPath, value: f64) -> SweepPoint
     SweepPoint { value, metric: Some(values.iter().sum::<f64>() / values.len() as f64), stable: true, reason: None }
 }
 
-/// Checks every `[[sweep]]` before any work: each value set into its key must give a study
-/// that loads (the key exists, is a number and the value is in its range), and the metric must
+/// Checks every `[[sweep]]` before any work: each value set into its key must keep to the
+/// key's own declaration (the key exists, is a number and the value is in its range; a rule
+/// across keys that a value breaks fails only that point), and the metric must
 /// be a number of the summary that design on that case writes (found from a run of a few
 /// output rows). The first failure of each sweep is reported with its key.
 pub fn check(study: &Study) -> Result<(), crate::study::StudyError> {
@@ -84,11 +85,13 @@ pub fn check(study: &Study) -> Result<(), crate::study::StudyError> {
                     first.get_or_insert(s);
                 }
                 Err(e) => {
-                    errors.push(KeyError::value(
-                        format!("sweep[{i}]({}).values", sw.name),
-                        format!("{v} set into `{}` is refused: {}", sw.key, e.brief()),
-                    ));
-                    break;
+                    if let Err(own) = e.own_value_errors() {
+                        errors.push(KeyError::value(
+                            format!("sweep[{i}]({}).values", sw.name),
+                            format!("{v} set into `{}` is refused: {own}", sw.key),
+                        ));
+                        break;
+                    }
                 }
             }
         }

@@ -54,6 +54,20 @@ impl StudyError {
     }
 
     /// The errors on one line, `key: message; …` (without the file).
+    /// Ok unless a value error (a key's own type or range, an unknown key) is among the
+    /// errors; those errors as one line. A value set into a key by a sweep or an optimiser
+    /// bound is judged by its own declaration: a rule across keys it breaks may hold at other
+    /// values of the other keys.
+    pub fn own_value_errors(&self) -> Result<(), String> {
+        let own: Vec<String> = self
+            .errors
+            .iter()
+            .filter(|k| k.kind == super::params::ErrorKind::Value)
+            .map(|k| format!("{}: {}", k.key, k.message))
+            .collect();
+        if own.is_empty() { Ok(()) } else { Err(own.join("; ")) }
+    }
+
     pub fn brief(&self) -> String {
         self.errors.iter().map(|k| format!("{}: {}", k.key, k.message)).collect::<Vec<_>>().join("; ")
     }
