@@ -756,3 +756,37 @@ fn based_on_drops_inherited_tables() {
         &["design[2].drop", "which this entry has not"],
     );
 }
+
+/// Pump keys of the other kind are refused, not ignored; a bank precharged next to the set
+/// pressure warns with the oil it holds.
+#[test]
+fn pump_keys_of_the_other_kind_are_refused_and_a_nearly_full_bank_warns() {
+    check(
+        "droop_on_fixed",
+        &POWER.replacen(
+            "kind = \"pressure-compensated\"\n[design.pump]\ncount = 3",
+            "kind = \"fixed-displacement\"\n[design.pump]\ncount = 3\ndroop_bar = 5.0",
+            1,
+        ),
+        &["design[2](cylinder-peak).pump.droop_bar", "a `fixed-displacement` supply does not read it"],
+    );
+    check(
+        "relief_on_compensated",
+        &POWER.replacen("[design.pump]\ncount = 3", "[design.pump]\ncount = 3\nrelief_override_bar = 10.0", 1),
+        &["pump.relief_override_bar", "a `pressure-compensated` supply does not read it"],
+    );
+    // the bank's power_limit_kw, inherited by a fixed-displacement design, can be dropped
+    let fixed = format!(
+        "{POWER}\n[[design]]\nname = \"bank-fixed\"\nbased_on = \"cylinder-bank\"\ndrop = [\"pump.power_limit_kw\"]\n[design.supply]\nkind = \"fixed-displacement\"\n"
+    );
+    heavecomp::study::parse(std::path::Path::new("studies/x.toml"), &fixed).unwrap();
+    let near = POWER.replacen("precharge_bar = 279.0", "precharge_bar = 345.0", 1);
+    let s = heavecomp::study::parse(std::path::Path::new("studies/x.toml"), &near).unwrap();
+    assert!(
+        s.warning_lines()
+            .iter()
+            .any(|w| w.contains("hpu_accumulator.precharge_bar") && w.contains("of its 500 L at the set pressure")),
+        "{:?}",
+        s.warning_lines()
+    );
+}

@@ -76,12 +76,50 @@ pub(super) fn power_unit_tables(
         return (None, None);
     }
     let pump = defaulted(&d.pump, &format!("{p}.pump"), errs);
+    // keys the other kind of pump reads: refused, as `[sea]` refuses keys its kind does not read
+    if let Some(rp) = &d.pump {
+        let not_read: &[(&str, bool)] = match s.kind {
+            SupplyKind::FixedDisplacement => &[
+                ("droop_bar", rp.droop_bar.is_some()),
+                ("swash_order", rp.swash_order.is_some()),
+                ("swash_time_constant_s", rp.swash_time_constant_s.is_some()),
+                ("swash_damping", rp.swash_damping.is_some()),
+                ("power_limit_kw", rp.power_limit_kw.is_some()),
+            ],
+            SupplyKind::PressureCompensated => &[("relief_override_bar", rp.relief_override_bar.is_some())],
+            SupplyKind::Ideal => &[],
+        };
+        let kind = if s.kind == SupplyKind::FixedDisplacement { "fixed-displacement" } else { "pressure-compensated" };
+        for (key, _) in not_read.iter().filter(|(_, set)| *set) {
+            errs.push(KeyError::value(
+                format!("{p}.pump.{key}"),
+                format!(
+                    "a `{kind}` supply does not read it: remove it, or leave it out of an inherited pump with `drop = [\"pump.{key}\"]`"
+                ),
+            ));
+        }
+    }
     let bank = optional(&d.hpu_accumulator, &format!("{p}.hpu_accumulator"), errs);
     if let Some(pu) = &pump {
         check_pump(p, s, pu, errs);
     }
     if let Some(b) = &bank {
         check_whole(&format!("{p}.hpu_accumulator.count"), b.count, errs);
+        // the oil the bank holds at the set pressure, isothermal from the precharge (Boyle)
+        let held = 1.0 - b.precharge_bar / s.supply_pressure_bar;
+        if b.precharge_bar < s.supply_pressure_bar && held < 0.05 {
+            super::params::warn(
+                &format!("{p}.hpu_accumulator.precharge_bar"),
+                &format!(
+                    "{} bar against the set pressure of {} bar: the bank holds {:.1} L of oil of its {:.0} L at the set pressure ({:.1} %); a bank usually holds 20–40 % (precharge at 0.7–0.9 × the lowest working pressure)",
+                    b.precharge_bar,
+                    s.supply_pressure_bar,
+                    held * b.count * b.volume_l,
+                    b.count * b.volume_l,
+                    100.0 * held
+                ),
+            );
+        }
         if b.precharge_bar >= s.supply_pressure_bar {
             errs.push(KeyError::value(
                 format!("{p}.hpu_accumulator.precharge_bar"),
