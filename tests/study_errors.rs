@@ -790,3 +790,22 @@ fn pump_keys_of_the_other_kind_are_refused_and_a_nearly_full_bank_warns() {
         s.warning_lines()
     );
 }
+
+/// What can only fail: a lowering to where it starts, a least supply pressure above the set
+/// pressure the optimiser cannot change.
+#[test]
+fn operations_and_constraints_that_can_only_fail_are_refused() {
+    check(
+        "lowering_to_its_start",
+        &include_str!("../studies/lowering_3000m.toml")
+            .edit_once("target_length_m = 3000.0", "target_length_m = 10.0")
+            .edit_once("hold_lengths_m = [40.0]\nhold_times_s = [60.0]\nload_height_m", "load_height_m"),
+        &["case[0](lower-10-3000m).operation.target_length_m", "would pay out nothing"],
+    );
+    check(
+        "supply_above_set",
+        &include_str!("../studies/optimise_power_unit.toml")
+            .edit("min_supply_pressure_bar = 320.0", "min_supply_pressure_bar = 360.0"),
+        &["optimise.min_supply_pressure_bar", "360 bar is not below the set pressure of `cylinder-bank` (350 bar"],
+    );
+}

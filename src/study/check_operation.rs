@@ -31,6 +31,17 @@ pub fn check_operation(
         ));
         return;
     }
+    // a lowering or hoisting that does not move the cable is a held case
+    if op.target_length_m == c.spec.depth_m && op.hold_lengths_m.is_empty() {
+        errs.push(KeyError::value(
+            format!("{p}.target_length_m"),
+            format!(
+                "{} m is the start (depth_m): the operation would pay out nothing; for a load held at its depth leave out [case.operation]",
+                op.target_length_m
+            ),
+        ));
+        return;
+    }
     if c.cable.top_half_mass == TopHalfMass::MovesWithCable {
         errs.push(KeyError::new(
             format!("case[{ci}]({}).cable.top_half_mass", c.spec.name),

@@ -478,6 +478,22 @@ fn resolve(path: &Path, raw: &RawStudy, errs: &mut Vec<KeyError>) -> Option<Stud
                 "the optimised design has an ideal supply, whose pressure never falls; give it a pumped supply (`supply.kind`)",
             ));
         }
+        // a least supply pressure at or above the set pressure no pumped unit can hold (its
+        // pressure only falls from the set pressure), unless the set pressure is searched
+        let searched = variables.iter().any(|v| v.key.ends_with("supply_pressure_bar"));
+        if let (Some(m), Some(d), false) =
+            (o.min_supply_pressure_bar, designs.iter().find(|d: &&Design| d.head.name == o.design), searched)
+            && d.supply.kind != SupplyKind::Ideal
+            && m >= d.supply.supply_pressure_bar
+        {
+            errs.push(KeyError::new(
+                "optimise.min_supply_pressure_bar",
+                format!(
+                    "{m} bar is not below the set pressure of `{}` ({} bar, supply.supply_pressure_bar), from which a pumped supply only falls: every candidate would fail; lower it, or search the set pressure with a variable",
+                    d.head.name, d.supply.supply_pressure_bar
+                ),
+            ));
+        }
         if !designs.iter().any(|d: &Design| d.head.name == o.design) {
             errs.push(KeyError::value(
                 "optimise.design",
