@@ -344,6 +344,12 @@ fn bad_operability_input_is_refused_with_its_key_or_file_and_line() {
         &text.edit_once("kind = \"load-motion-max\"", "kind = \"load-motion-wave-band\"\ncutoff_hz = 3.0"),
         &["operability.criterion[0].cutoff_hz", "Nyquist"],
     );
+    // a corner whose filter needs longer runs than the study's: every cell would fail
+    refused(
+        "wave_band_longer_than_the_runs",
+        &text.edit_once("kind = \"load-motion-max\"", "kind = \"load-motion-wave-band\"\ncutoff_hz = 0.02"),
+        &["operability.criterion[0].cutoff_hz", "needs runs of at least 151 s", "every cell would fail"],
+    );
     refused(
         "cutoff_on_another_kind",
         &text.edit_once("kind = \"load-motion-max\"", "kind = \"load-motion-max\"\ncutoff_hz = 0.02"),

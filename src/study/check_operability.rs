@@ -221,6 +221,18 @@ fn criteria(spec: &OperabilitySpec, output_interval_s: f64, errs: &mut Vec<KeyEr
                     0.25 / output_interval_s
                 ),
             )),
+            // the filter leaves out 1/f_c at each end and needs three of them (see
+            // operability::criteria::wave_band_significant_m)
+            (CriterionKind::LoadMotionWaveBand, Some(f)) if spec.duration_s < 3.0 / f + 3.0 * output_interval_s => {
+                errs.push(KeyError::value(
+                    format!("{p}.cutoff_hz"),
+                    format!(
+                        "{f} Hz needs runs of at least {:.0} s (three periods of the corner: the zero-phase filter leaves out one at each end), longer than `operability.duration_s` = {} s: every cell would fail",
+                        (3.0 / f + 3.0 * output_interval_s).ceil(),
+                        spec.duration_s
+                    ),
+                ))
+            }
             (CriterionKind::LoadMotionWaveBand, Some(_)) => {}
             (_, Some(_)) => errs.push(KeyError::new(
                 format!("{p}.cutoff_hz"),
