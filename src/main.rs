@@ -217,6 +217,7 @@ fn load(path: &Path) -> heavecomp::Result<Study> {
     let s = heavecomp::study::load(path)?;
     heavecomp::runs::sweep::check(&s)?;
     heavecomp::optimise::variables::check_bounds(&s)?;
+    heavecomp::operability::criteria::check_metrics(&s)?;
     for w in &s.warnings {
         eprintln!("warning: {}: `{}`: {}", path.display(), w.key, w.message);
     }

@@ -344,6 +344,19 @@ fn bad_operability_input_is_refused_with_its_key_or_file_and_line() {
         &text.edit_once("kind = \"load-motion-max\"", "kind = \"load-motion-wave-band\"\ncutoff_hz = 3.0"),
         &["operability.criterion[0].cutoff_hz", "Nyquist"],
     );
+    // a summary metric that no summary holds
+    refused(
+        "summary_metric_typo",
+        &text.edit_once(
+            "kind = \"load-motion-max\"",
+            "kind = \"summary\"\nmetric = \"min_presure_bar\"\nbound = \"min\"",
+        ),
+        &[
+            "operability.criterion[0].metric",
+            "`min_presure_bar` is not a number of the summary.json",
+            "every cell would fail",
+        ],
+    );
     // a corner whose filter needs longer runs than the study's: every cell would fail
     refused(
         "wave_band_longer_than_the_runs",
