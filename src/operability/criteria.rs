@@ -109,6 +109,46 @@ pub fn worse(c: &CriterionSpec, a: Option<f64>, b: Option<f64>) -> Option<f64> {
     }
 }
 
+/// Checks the metric of every `summary` criterion before any work: it must be a number of the
+/// summary each assessed design writes (found from a run of a few output rows on the first
+/// assessed case). A misspelt metric fails every cell.
+pub fn check_metrics(study: &crate::study::Study) -> Result<(), crate::study::StudyError> {
+    use crate::study::params::KeyError;
+    let Some(def) = &study.operability else { return Ok(()) };
+    let summary: Vec<(usize, &str)> = def
+        .criteria
+        .iter()
+        .enumerate()
+        .filter(|(_, c)| c.kind == CriterionKind::Summary)
+        .filter_map(|(i, c)| c.metric.as_deref().map(|m| (i, m)))
+        .collect();
+    let Some(case) = def.cases.first() else { return Ok(()) };
+    if summary.is_empty() {
+        return Ok(());
+    }
+    let mut s = super::assess::base_study(study);
+    s.simulation.duration_s = (5.0 * s.simulation.output_interval_s).max(0.05);
+    let mut errors = Vec::new();
+    for (i, metric) in summary {
+        for design in &def.designs {
+            let sel = crate::runs::Selection { design: Some(design.clone()), case: Some(case.clone()) };
+            let Ok(runs) = crate::runs::simulate(&s, &sel, false) else { continue };
+            let Some(f) = runs.first() else { continue };
+            let v = serde_json::to_value(&f.result.summary).expect("plain values");
+            if crate::system::summary::json_path(&v, metric).is_none() {
+                errors.push(KeyError::value(
+                    format!("operability.criterion[{i}].metric"),
+                    format!(
+                        "`{metric}` is not a number of the summary.json of `{design}` on `{case}` (e.g. `min_pressure_bar`, `load_error_m.rms`): every cell would fail"
+                    ),
+                ));
+                break;
+            }
+        }
+    }
+    if errors.is_empty() { Ok(()) } else { Err(crate::study::StudyError { file: study.path.clone(), errors }) }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -166,44 +206,4 @@ mod tests {
         assert_eq!(worse(&slack, Some(0.2), Some(0.3)), Some(0.2));
         assert_eq!(worse(&slack, None, Some(0.3)), None);
     }
-}
-
-/// Checks the metric of every `summary` criterion before any work: it must be a number of the
-/// summary each assessed design writes (found from a run of a few output rows on the first
-/// assessed case). A misspelt metric fails every cell.
-pub fn check_metrics(study: &crate::study::Study) -> Result<(), crate::study::StudyError> {
-    use crate::study::params::KeyError;
-    let Some(def) = &study.operability else { return Ok(()) };
-    let summary: Vec<(usize, &str)> = def
-        .criteria
-        .iter()
-        .enumerate()
-        .filter(|(_, c)| c.kind == CriterionKind::Summary)
-        .filter_map(|(i, c)| c.metric.as_deref().map(|m| (i, m)))
-        .collect();
-    let Some(case) = def.cases.first() else { return Ok(()) };
-    if summary.is_empty() {
-        return Ok(());
-    }
-    let mut s = super::assess::base_study(study);
-    s.simulation.duration_s = (5.0 * s.simulation.output_interval_s).max(0.05);
-    let mut errors = Vec::new();
-    for (i, metric) in summary {
-        for design in &def.designs {
-            let sel = crate::runs::Selection { design: Some(design.clone()), case: Some(case.clone()) };
-            let Ok(runs) = crate::runs::simulate(&s, &sel, false) else { continue };
-            let Some(f) = runs.first() else { continue };
-            let v = serde_json::to_value(&f.result.summary).expect("plain values");
-            if crate::system::summary::json_path(&v, metric).is_none() {
-                errors.push(KeyError::value(
-                    format!("operability.criterion[{i}].metric"),
-                    format!(
-                        "`{metric}` is not a number of the summary.json of `{design}` on `{case}` (e.g. `min_pressure_bar`, `load_error_m.rms`): every cell would fail"
-                    ),
-                ));
-                break;
-            }
-        }
-    }
-    if errors.is_empty() { Ok(()) } else { Err(crate::study::StudyError { file: study.path.clone(), errors }) }
 }
