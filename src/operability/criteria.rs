@@ -126,7 +126,11 @@ pub fn check_metrics(study: &crate::study::Study) -> Result<(), crate::study::St
     if summary.is_empty() {
         return Ok(());
     }
-    let mut s = super::assess::base_study(study);
+    // the study without what a unit's run does not read
+    let mut s = study.clone();
+    s.operability = None;
+    s.scatter = None;
+    s.uncertainty = None;
     s.simulation.duration_s = (5.0 * s.simulation.output_interval_s).max(0.05);
     let mut errors = Vec::new();
     for (i, metric) in summary {
