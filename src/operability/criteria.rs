@@ -126,18 +126,10 @@ pub fn check_metrics(study: &crate::study::Study) -> Result<(), crate::study::St
     if summary.is_empty() {
         return Ok(());
     }
-    // the study without what a unit's run does not read
-    let mut s = study.clone();
-    s.operability = None;
-    s.scatter = None;
-    s.uncertainty = None;
-    s.simulation.duration_s = (5.0 * s.simulation.output_interval_s).max(0.05);
     let mut errors = Vec::new();
     for (i, metric) in summary {
         for design in &def.designs {
-            let sel = crate::runs::Selection { design: Some(design.clone()), case: Some(case.clone()) };
-            let Ok(runs) = crate::runs::simulate(&s, &sel, false) else { continue };
-            let Some(f) = runs.first() else { continue };
+            let Some(f) = crate::runs::short_run(study, design, case) else { continue };
             let v = serde_json::to_value(&f.result.summary).expect("plain values");
             if crate::system::summary::json_path(&v, metric).is_none() {
                 errors.push(KeyError::value(

@@ -127,6 +127,23 @@ impl RunsError {
     }
 }
 
+/// A run of a few output rows of `design` on `case`, on the study's one sea (and one as-built
+/// plant when it has `[uncertainty]`):
+/// what a summary of that design and case holds, for checking a metric before any work.
+/// `None` when the design or case cannot be run.
+pub fn short_run(study: &Study, design: &str, case: &str) -> Option<Finished> {
+    let mut s = study.clone();
+    s.simulation.duration_s = (5.0 * s.simulation.output_interval_s).max(0.05);
+    s.scatter = None;
+    s.operability = None;
+    // one as-built plant keeps the summary's `uncertainty` figures in its shape
+    if let Some(u) = &mut s.uncertainty {
+        u.samples = 1;
+    }
+    let sel = Selection { design: Some(design.to_string()), case: Some(case.to_string()) };
+    simulate(&s, &sel, false).ok()?.into_iter().next()
+}
+
 /// Runs the selected design × case combinations and rigs. Errors only for a bad selection.
 pub fn simulate(study: &Study, sel: &Selection, progress: bool) -> Result<Vec<Finished>, RunsError> {
     let names = |v: Vec<&String>| v.iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", ");

@@ -95,16 +95,9 @@ pub fn check(study: &Study) -> Result<(), crate::study::StudyError> {
                 }
             }
         }
-        let Some(mut s) = first else { continue };
         // a run of a few rows gives the summary's shape for this design and case
-        s.simulation.duration_s = (5.0 * s.simulation.output_interval_s).max(0.05);
-        s.scatter = None;
-        if let Some(u) = &mut s.uncertainty {
-            u.samples = 1;
-        }
-        let sel = Selection { design: Some(sw.design.clone()), case: Some(sw.case.clone()) };
-        if let Ok(runs) = simulate(&s, &sel, false)
-            && let Some(f) = runs.first()
+        if let Some(s) = first
+            && let Some(f) = super::short_run(&s, &sw.design, &sw.case)
             && json_path(&f.summary_json(), &sw.metric).is_none()
         {
             errors.push(KeyError::value(
