@@ -3,7 +3,7 @@
 //! Every dissipation is integrated as an extra state, in the block of the component that
 //! dissipates it, by the same integrator; each component adds its entries to the account.
 //! Stored energies are evaluated as functions of the state. The balance
-//! pump + vessel work = losses + oil compression + Δ(kinetic + elastic + potential)
+//! pump + vessel work (+ make-up) = losses + oil compression + Δ(kinetic + elastic + potential)
 //! then closes to the integrator's accuracy, which checks that the equations of motion conserve
 //! energy (a missing or wrong-signed force shows up as a residual).
 
@@ -57,6 +57,18 @@ pub struct EnergyAccount {
     /// A lowering or hoisting operation's entries (`None` at a fixed depth).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub operation: Option<OperationEnergy>,
+    /// The make-up check valves' entries (`None` without them).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub makeup: Option<MakeUpEnergy>,
+}
+
+/// Energy through the anti-cavitation make-up check valves, J.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+pub struct MakeUpEnergy {
+    /// Hydraulic energy the boost line delivered, (p_b − p_t)∫q_mk dt: an input.
+    pub delivered_j: f64,
+    /// Lost across the check valves, ∫(p_b − p) q_mk dt.
+    pub check_valve_j: f64,
 }
 
 /// Energy into the system through a lowering or hoisting operation, J.
@@ -124,6 +136,7 @@ impl EnergyAccount {
         self.pump_hydraulic_j
             + self.vessel_work_j
             + self.operation.map_or(0.0, |o| o.winch_work_j + o.water_work_j + o.parametric_j)
+            + self.makeup.map_or(0.0, |m| m.delivered_j)
             - (self.valve_throttling_j
                 + self.leakage_j
                 + self.relief_j
@@ -138,6 +151,7 @@ impl EnergyAccount {
                 + self.gas_heat_loss_j
                 + self.line_loss_j
                 + self.gas_stored_change_j
+                + self.makeup.map_or(0.0, |m| m.check_valve_j)
                 + self.power_unit.map_or(0.0, |e| e.hydraulic_sinks_j()))
     }
 
@@ -151,6 +165,7 @@ impl EnergyAccount {
             + self.friction_j.abs()
             + self.cable_damping_j.abs()
             + self.power_unit.map_or(0.0, |e| e.shaft_j.abs())
+            + self.makeup.map_or(0.0, |m| m.delivered_j.abs())
             + self.operation.map_or(0.0, |o| o.winch_work_j.abs() + o.water_work_j.abs() + o.parametric_j.abs());
         if gross > 0.0 { self.residual_j().abs() / gross } else { 0.0 }
     }

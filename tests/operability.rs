@@ -492,3 +492,166 @@ fn the_slurm_script_submits_an_array_and_a_dependent_merge_and_runs_both_roles()
     assert!(!o.status.success());
     assert!(String::from_utf8_lossy(&o.stderr).contains("SLURM_ARRAY_TASK_ID"));
 }
+
+/// The small study on the default vessel (its crane base as in studies/vessel_tms.toml), each
+/// cell at the headings `headings` (a TOML list), or at the vessel's `heading` alone.
+fn small_on_vessel(heading: f64, headings: Option<&str>) -> heavecomp::study::Study {
+    let mut text = std::fs::read_to_string(small_path()).unwrap().edit(
+        "[cable]",
+        &format!(
+            "[vessel]\nkind = \"rao-table\"\nfile = \"../../studies/data/vessel/box100_rao.csv\"\nwave_heading_deg = {heading}\ncrane_base_m = [-30.0, -8.0, 6.0]\n\n[cable]"
+        ),
+    );
+    if let Some(h) = headings {
+        text = text.edit("window_hours = [6.0, 24.0]", &format!("window_hours = [6.0, 24.0]\nwave_headings_deg = {h}"));
+    }
+    heavecomp::study::parse(&small_path(), &text).unwrap_or_else(|e| panic!("{e}"))
+}
+
+#[test]
+fn a_cell_at_several_headings_is_judged_at_each_and_by_the_rule() {
+    let headings = [180.0, 135.0, 90.0];
+    let study = small_on_vessel(180.0, Some("[180.0, 135.0, 90.0]"));
+    let def = study.operability.as_ref().unwrap();
+    assert_eq!(heavecomp::operability::assess::units(def).len(), 2 * 17 * 3 * 2);
+    let results = heavecomp::tasks::operability::run_units(&study, None, false).unwrap();
+    let every = assess(def, &results);
+    let mut d = def.clone();
+    d.spec.heading_rule = heavecomp::study::schema::HeadingRule::Best;
+    let best = assess(&d, &results);
+    // each heading's runs are the runs of the study at that heading alone, bit for bit, and its
+    // operability is that study's
+    for (h, &deg) in headings.iter().enumerate() {
+        let alone = small_on_vessel(deg, None);
+        let alone_results = heavecomp::tasks::operability::run_units(&alone, None, false).unwrap();
+        let mine: Vec<_> = results.iter().filter(|r| r.heading_deg == Some(deg)).collect();
+        assert_eq!(mine.len(), alone_results.len());
+        for (a, b) in mine.iter().zip(&alone_results) {
+            assert_eq!(
+                (a.design.as_str(), a.hs_bin, a.period_bin, a.seed),
+                (b.design.as_str(), b.hs_bin, b.period_bin, b.seed)
+            );
+            assert_eq!(a.figures, b.figures, "heading {deg}: run {} differs from the study at {deg}° alone", a.index);
+        }
+        let alone_def = alone.operability.as_ref().unwrap();
+        for (a, b) in every.iter().zip(assess(alone_def, &alone_results)) {
+            assert_eq!(a.by_heading[h].heading_deg, deg);
+            assert_eq!(a.by_heading[h].operability, b.operability, "{} at {deg}°", a.design);
+        }
+    }
+    let mut differ = false;
+    for (e, b) in every.iter().zip(&best) {
+        let ops: Vec<f64> = e.by_heading.iter().map(|h| h.operability).collect();
+        let (lo, hi) = (ops.iter().cloned().fold(1.0, f64::min), ops.iter().cloned().fold(0.0, f64::max));
+        differ |= hi > lo;
+        println!("{} {}: every {:.4}, best {:.4}, by heading {ops:?}", e.design, e.case, e.operability, b.operability);
+        // every heading: no better than the worst heading alone; best: no worse than the best
+        assert!(
+            e.operability <= lo + 1e-15 && b.operability >= hi - 1e-15,
+            "{}: {} {} {ops:?}",
+            e.design,
+            e.operability,
+            b.operability
+        );
+        for (ce, cb) in e.cells.iter().zip(&b.cells) {
+            assert_eq!(ce.pass, ce.pass_by_heading.iter().all(|&p| p));
+            assert_eq!(cb.pass, cb.pass_by_heading.iter().any(|&p| p));
+            assert!(headings.contains(&ce.heading_deg.unwrap()));
+        }
+    }
+    assert!(differ, "the headings give the same operability: the test cannot tell them apart");
+}
+
+#[test]
+fn bad_headings_are_refused_with_their_key() {
+    let abs = |p: &str| format!("{:?}", root().join(p).to_str().unwrap());
+    let text = std::fs::read_to_string(small_path())
+        .unwrap()
+        .edit("\"sea_states_A_first2000h.csv\"", &abs("tests/data/sea_states_A_first2000h.csv"));
+    let vessel = text.edit(
+        "[cable]",
+        &format!(
+            "[vessel]\nkind = \"rao-table\"\nfile = {}\ncrane_base_m = [-30.0, -8.0, 6.0]\n\n[cable]",
+            abs("studies/data/vessel/box100_rao.csv")
+        ),
+    );
+    let with =
+        |t: &str, keys: &str| t.edit("window_hours = [6.0, 24.0]", &format!("window_hours = [6.0, 24.0]\n{keys}"));
+    refused(
+        "no_vessel",
+        &with(&text, "wave_headings_deg = [180.0, 90.0]"),
+        &["operability.wave_headings_deg", "needs a `[vessel]` with RAOs"],
+    );
+    refused("empty", &with(&vessel, "wave_headings_deg = []"), &["operability.wave_headings_deg", "is empty"]);
+    refused(
+        "twice",
+        &with(&vessel, "wave_headings_deg = [180.0, 90.0, 180.0]"),
+        &["operability.wave_headings_deg[2]", "given twice"],
+    );
+    refused("beyond", &with(&vessel, "wave_headings_deg = [180.0, 400.0]"), &["operability.wave_headings_deg", "400"]);
+    refused(
+        "rule_alone",
+        &with(&vessel, "heading_rule = \"best\""),
+        &["operability.heading_rule", "`operability.wave_headings_deg` gives none"],
+    );
+    refused(
+        "rule_unknown",
+        &with(&vessel, "wave_headings_deg = [180.0]\nheading_rule = \"worst\""),
+        &["operability.heading_rule", "every", "best"],
+    );
+}
+
+#[test]
+fn a_study_at_several_headings_shards_and_merges_into_the_unsharded_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let abs = |p: &str| format!("{:?}", root().join(p).to_str().unwrap());
+    let text = std::fs::read_to_string(small_path())
+        .unwrap()
+        .edit("\"sea_states_A_first2000h.csv\"", &abs("tests/data/sea_states_A_first2000h.csv"))
+        .edit(
+            "[cable]",
+            &format!(
+                "[vessel]\nkind = \"rao-table\"\nfile = {}\ncrane_base_m = [-30.0, -8.0, 6.0]\n\n[cable]",
+                abs("studies/data/vessel/box100_rao.csv")
+            ),
+        )
+        .edit(
+            "window_hours = [6.0, 24.0]",
+            "window_hours = [6.0, 24.0]\nwave_headings_deg = [180.0, 90.0]\nheading_rule = \"best\"",
+        );
+    let study = dir.path().join("headings.toml");
+    std::fs::write(&study, text).unwrap();
+    let (whole, parts, merged) = (dir.path().join("whole"), dir.path().join("parts"), dir.path().join("merged"));
+    let o = bin().arg("run").arg(&study).arg("--out").arg(&whole).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for k in 1..=2 {
+        let o = bin()
+            .arg("run")
+            .arg(&study)
+            .arg("--shard")
+            .arg(format!("{k}/2"))
+            .arg("--out")
+            .arg(&parts)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    let o = bin()
+        .arg("merge")
+        .arg(&merged)
+        .args([parts.join("part-1-of-2.json"), parts.join("part-2-of-2.json")])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let (a, b) = (output_files(&whole), output_files(&merged));
+    assert_eq!(a.len(), b.len());
+    for ((k, x), (_, y)) in a.iter().zip(&b) {
+        assert!(x == y, "{k} differs between the unsharded and the merged run");
+    }
+    let runs = String::from_utf8(a.iter().find(|(n, _)| n == "operability_runs.csv").unwrap().1.clone()).unwrap();
+    assert!(runs.lines().next().unwrap().contains(",heading_deg,seed,"), "{}", runs.lines().next().unwrap());
+    let json: serde_json::Value =
+        serde_json::from_slice(&a.iter().find(|(n, _)| n == "operability.json").unwrap().1).unwrap();
+    assert_eq!(json["heading_rule"], "best");
+    assert_eq!(json["assessments"][0]["by_heading"].as_array().unwrap().len(), 2);
+}

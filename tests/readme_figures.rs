@@ -259,5 +259,22 @@ fn the_vessel_doc_quotes_the_vessel_runs() {
             ));
         }
     }
+    // the operability at every heading and at each alone
+    let o = s("operability_site_A_headings/operability.json");
+    let pct = |v: &serde_json::Value| format!("{:.1} %", 100.0 * v.as_f64().unwrap());
+    for (label, design) in [("variable motor (table 7)", "improved-motor"), ("robust cylinder", "robust-cylinder")] {
+        for (case, depth) in [("lc1-3000m", "3000 m"), ("lc2-100m", "100 m")] {
+            let a = o["assessments"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .find(|a| a["design"] == design && a["case"] == case)
+                .unwrap();
+            let each: Vec<String> =
+                a["by_heading"].as_array().unwrap().iter().map(|h| pct(&h["operability"])).collect();
+            quotes.push(format!("| {label} | {depth} | {} | {} |", pct(&a["operability"]), each.join(" | ")));
+        }
+    }
+    quotes.push(format!("{} runs of 1200 s", o["runs"]));
     assert_quoted(&text, &quotes);
 }

@@ -311,3 +311,100 @@ fn the_closed_form_hull_warns_outside_its_validity_band() {
     let heavecomp::vessel::response::VesselRaos::Hull(h) = &s.vessel.as_ref().unwrap().raos else { panic!("a hull") };
     assert!((h.roll_period_s - TAU * 7.0 / (9.80665f64 * 2.06).sqrt()).abs() < 1e-12, "{}", h.roll_period_s);
 }
+
+/// The MSS supply vessel's strip-theory RAOs (tests/data/mss_supply_veres_re1_excerpt.txt, VERES
+/// via the MSS toolbox): per VERES heading (0 head seas, 90 beam seas) and degree of freedom
+/// (3 heave, 4 roll, 5 pitch), (ω rad/s, |H| in m/m or rad/m) in increasing ω.
+fn mss_supply() -> std::collections::BTreeMap<(u32, u32), Vec<(f64, f64)>> {
+    let text = std::fs::read_to_string(common::root().join("tests/data/mss_supply_veres_re1_excerpt.txt")).unwrap();
+    let mut out: std::collections::BTreeMap<(u32, u32), Vec<(f64, f64)>> = Default::default();
+    let (mut heading, mut w) = (0, 0.0);
+    for l in text.lines().filter(|l| !l.starts_with('#')) {
+        let f: Vec<f64> = l.split_whitespace().map(|x| x.parse().unwrap()).collect();
+        match f[..] {
+            [h] if l.trim().ends_with(".00") => heading = h as u32,
+            [x] => w = x,
+            [dof, re, im] => out.entry((heading, dof as u32)).or_default().push((w, re.hypot(im))),
+            _ => panic!("{l}"),
+        }
+    }
+    out
+}
+
+/// |H| of a (ω, |H|) list at `w`, linear between its points.
+fn at(points: &[(f64, f64)], w: f64) -> f64 {
+    let i = points.windows(2).position(|p| p[0].0 <= w && w <= p[1].0).expect("inside the list");
+    let ((w0, a0), (w1, a1)) = (points[i], points[i + 1]);
+    a0 + (a1 - a0) * (w - w0) / (w1 - w0)
+}
+
+/// The default vessel (a 100 × 20 × 6 m box, Capytaine) beside a published ship of the same
+/// beam and draft: the MSS toolbox's supply vessel (Lpp 82.8 m, B 19.2 m, T 6.0 m) computed with
+/// the strip-theory code VERES, at the same wavelength over length (Froude scaling; T ∝ √L).
+/// Heave and pitch agree in shape and in where they turn (head seas: the cancellation near
+/// λ = L; beam seas: the heave resonance at λ/L ≈ 0.9); the box heaves more at resonance and
+/// less where the ship's finer ends leave more heave in head seas; roll is not alike (it is the
+/// GM and the roll damping, which the two loadings choose differently). docs/vessel.md gives
+/// the table.
+#[test]
+fn the_default_vessel_beside_a_published_supply_vessel() {
+    let s = study(&on_vessel(180.0, 38, 300.0));
+    let raos = &s.vessel.as_ref().unwrap().raos;
+    let sup = mss_supply();
+    let (g, l_box, l_sup) = (9.81, 100.0, 82.8);
+    // ω at wavelength λ = r L (deep water)
+    let omega = |r: f64, l: f64| (g * TAU / (r * l)).sqrt();
+    let k = |r: f64, l: f64| TAU / (r * l);
+    // (box, supply) at r: heave head, pitch/(ka) head, heave beam, roll/(ka) beam
+    let both = |r: f64| {
+        let (wb, ws) = (omega(r, l_box), omega(r, l_sup));
+        [
+            (raos.rao(Dof::Heave, wb, 180.0).norm(), at(&sup[&(0, 3)], ws)),
+            (raos.rao(Dof::Pitch, wb, 180.0).norm() / k(r, l_box), at(&sup[&(0, 5)], ws) / k(r, l_sup)),
+            (raos.rao(Dof::Heave, wb, 90.0).norm(), at(&sup[&(90, 3)], ws)),
+            (raos.rao(Dof::Roll, wb, 90.0).norm() / k(r, l_box), at(&sup[&(90, 4)], ws) / k(r, l_sup)),
+        ]
+    };
+    eprintln!("λ/L   T_box  T_sup | head heave box/sup | head pitch/(ka) | beam heave | beam roll/(ka)");
+    for r in [0.5, 0.7, 0.8, 0.9, 1.0, 1.2, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0] {
+        let v = both(r);
+        eprintln!(
+            "{r:4.2} {:6.2} {:6.2} | {:.3} {:.3} | {:.3} {:.3} | {:.3} {:.3} | {:.2} {:.2}",
+            TAU / omega(r, l_box),
+            TAU / omega(r, l_sup),
+            v[0].0,
+            v[0].1,
+            v[1].0,
+            v[1].1,
+            v[2].0,
+            v[2].1,
+            v[3].0,
+            v[3].1
+        );
+    }
+    let grid: Vec<f64> = (0..=450).map(|i| 0.5 + 0.01 * f64::from(i)).collect();
+    let argmax = |f: &dyn Fn(f64) -> f64, lo: f64, hi: f64| {
+        grid.iter().copied().filter(|&r| r >= lo && r <= hi).fold((0.0, f64::NEG_INFINITY), |b, r| {
+            let v = f(r);
+            if v > b.1 { (r, v) } else { b }
+        })
+    };
+    // beam seas: the heave resonance at the same λ/L, the box's peak higher
+    let (rb, pb) = argmax(&|r| both(r)[2].0, 0.5, 2.0);
+    let (rs, ps) = argmax(&|r| both(r)[2].1, 0.5, 2.0);
+    eprintln!("beam heave peak: box {pb:.3} at λ/L {rb:.2}, supply {ps:.3} at λ/L {rs:.2}");
+    assert!((rb - rs).abs() <= 0.06, "the beam-sea heave resonances at λ/L {rb} and {rs}");
+    assert!((1.27..=1.33).contains(&(pb / ps)), "box over supply at the beam-sea heave peak: {}", pb / ps);
+    // head seas: the heave cancellation near λ = L in both
+    let (rb, mb) = argmax(&|r| -both(r)[0].0, 0.8, 1.3);
+    let (rs, ms) = argmax(&|r| -both(r)[0].1, 0.8, 1.3);
+    eprintln!("head heave minimum: box {:.3} at λ/L {rb:.2}, supply {:.3} at λ/L {rs:.2}", -mb, -ms);
+    assert!((0.9..=1.1).contains(&rb) && (0.85..=1.05).contains(&rs), "head-sea heave minima at λ/L {rb} and {rs}");
+    // longer waves: heave within 0.12 m/m, pitch the box's 80–90 % of the ship's
+    for &r in grid.iter().filter(|&&r| r >= 1.5) {
+        let v = both(r);
+        assert!((v[0].0 - v[0].1).abs() <= 0.12, "head heave at λ/L {r}: {:?}", v[0]);
+        assert!((v[1].0 / v[1].1 - 0.87).abs() <= 0.07, "head pitch at λ/L {r}: {:?}", v[1]);
+        assert!((v[2].0 - v[2].1).abs() <= 0.07, "beam heave at λ/L {r}: {:?}", v[2]);
+    }
+}

@@ -1,9 +1,11 @@
-//! Hydraulic components (chapter 3): oil, orifice, valve, cylinder, motor, relief valve.
+//! Hydraulic components (chapter 3): oil, orifice, valve, cylinder, motor, relief valve, and the
+//! anti-cavitation make-up check valves.
 
 pub mod accumulator;
 pub mod actuator;
 pub mod cylinder;
 pub mod fluid;
+pub mod makeup;
 pub mod motor;
 pub mod orifice;
 pub mod power;
@@ -14,6 +16,7 @@ pub mod valve;
 pub use actuator::{Actuator, EndStop};
 pub use cylinder::Cylinder;
 pub use fluid::Fluid;
+pub use makeup::MakeUp;
 pub use motor::Motor;
 pub use power::PowerUnit;
 pub use relief::Relief;

@@ -1,9 +1,11 @@
 //! The hydraulic power unit of a valve drive: constant-pressure supply, tank, pump efficiency,
-//! oil, the four-way valve and the relief valves, shared by every valve-driven system.
+//! oil, the four-way valve, the relief valves and the optional make-up check valves, shared by
+//! every valve-driven system.
 
 use super::actuator::{Actuator, ChamberRates, chamber_rates, hydraulic_force};
+use super::makeup::MakeUpFlows;
 use super::supply::Supply;
-use super::{Fluid, Relief, Valve, ValveFlows};
+use super::{Fluid, MakeUp, Relief, Valve, ValveFlows};
 
 crate::state_block! {
     /// The state the power unit owns: the valve spool and the energy through the unit.
@@ -18,6 +20,11 @@ crate::state_block! {
         throttling_j ["J", f64::INFINITY],
         /// Energy through the relief valves.
         relief_j ["J", f64::INFINITY],
+        /// Hydraulic energy the boost line delivered through the make-up check valves,
+        /// ∫(p_b − p_t) q_mk dt.
+        makeup_j ["J", f64::INFINITY],
+        /// Energy lost across the make-up check valves, ∫(p_b − p) q_mk dt.
+        makeup_check_j ["J", f64::INFINITY],
     }
 }
 
@@ -36,6 +43,9 @@ pub struct PowerUnit {
     /// What holds the supply pressure: an ideal source at `supply_pa`, or a power unit whose
     /// pressure is a state.
     pub source: Supply,
+    /// Anti-cavitation check valves from a boost line into both actuator lines (`None`: the
+    /// report's circuit, a chamber may fall to the oil's vapour pressure).
+    pub makeup: Option<MakeUp>,
 }
 
 /// The valve-controlled actuator at one state: valve flows (3.2), relief flows, chamber rates
@@ -50,6 +60,8 @@ pub struct Drive {
     pub relief_power_w: f64,
     /// Hydraulic power drawn from the supply, (p_s − p_t) q_P, W.
     pub pump_power_w: f64,
+    /// Flows through the make-up check valves (zero without them).
+    pub makeup: MakeUpFlows,
 }
 
 impl PowerUnit {
@@ -76,12 +88,20 @@ impl PowerUnit {
         let p_t = self.tank_pa;
         let flows = self.valve.flows(spool, p_s, p_t, p1, p2);
         let (r1, r2) = (self.relief.flow(p1), self.relief.flow(p2));
+        let (makeup, q1, q2) = match &self.makeup {
+            None => (MakeUpFlows::default(), flows.q_a - r1, flows.q_b - r2),
+            Some(m) => {
+                let mk = m.flows(p1, p2, p_t);
+                (mk, flows.q_a - r1 + mk.q1_m3_s, flows.q_b - r2 + mk.q2_m3_s)
+            }
+        };
         Drive {
             flows,
-            chambers: chamber_rates(a, &self.fluid, q, qdot, p1, p2, p_t, flows.q_a - r1, flows.q_b - r2),
+            chambers: chamber_rates(a, &self.fluid, q, qdot, p1, p2, p_t, q1, q2),
             force: hydraulic_force(a, p1, p2, p_t),
             relief_power_w: r1 * (p1 - p_t) + r2 * (p2 - p_t),
             pump_power_w: (p_s - p_t) * flows.q_p,
+            makeup,
         }
     }
 
@@ -95,6 +115,8 @@ impl PowerUnit {
             pump_hydraulic_j: drive.pump_power_w,
             throttling_j: drive.flows.throttle_power_w,
             relief_j: drive.relief_power_w,
+            makeup_j: drive.makeup.delivered_w,
+            makeup_check_j: drive.makeup.check_valve_w,
         }
     }
 
@@ -108,6 +130,11 @@ impl PowerUnit {
         }
         acc.valve_throttling_j += to.throttling_j - from.throttling_j;
         acc.relief_j += to.relief_j - from.relief_j;
+        if self.makeup.is_some() {
+            let e = acc.makeup.get_or_insert_with(Default::default);
+            e.delivered_j += to.makeup_j - from.makeup_j;
+            e.check_valve_j += to.makeup_check_j - from.makeup_check_j;
+        }
     }
 
     /// Pump shaft power in W for pump flow `q_p` m³/s.

@@ -1,34 +1,38 @@
 //! The operability task's work and its figures: the work units (design × case × occupied cell ×
-//! seed, in that order), one run per unit, and what the runs say per design and case (passing
-//! cells, the operability, the limiting criterion and H_s, the weather windows).
+//! heading × seed, in that order), one run per unit, and what the runs say per design and case
+//! (passing cells, the operability, the limiting criterion and H_s, the weather windows).
 
 use super::criteria::{figure, utilisation, worse};
 use super::windows::{Windows, windows};
 use crate::study::assemble;
 use crate::study::model::OperabilityDef;
+use crate::study::schema::HeadingRule;
 use crate::study::statics;
 use crate::study::{Study, build};
 use serde::{Deserialize, Serialize};
 
-/// One unit of work: the indices of its design, case and cell in the [`OperabilityDef`] and its
-/// seed.
+/// One unit of work: the indices of its design, case, cell and heading in the
+/// [`OperabilityDef`] and its seed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Unit {
     pub index: usize,
     pub design: usize,
     pub case: usize,
     pub cell: usize,
+    pub heading: usize,
     pub seed: u64,
 }
 
-/// Every unit, design outermost, then case, cell (row order) and seed.
+/// Every unit, design outermost, then case, cell (row order), heading and seed.
 pub fn units(def: &OperabilityDef) -> Vec<Unit> {
     let mut out = Vec::new();
     for design in 0..def.designs.len() {
         for case in 0..def.cases.len() {
             for cell in 0..def.cells.len() {
-                for &seed in &def.spec.seeds {
-                    out.push(Unit { index: out.len(), design, case, cell, seed });
+                for heading in 0..def.headings.len() {
+                    for &seed in &def.spec.seeds {
+                        out.push(Unit { index: out.len(), design, case, cell, heading, seed });
+                    }
                 }
             }
         }
@@ -45,6 +49,9 @@ pub struct UnitResult {
     pub case: String,
     pub hs_bin: usize,
     pub period_bin: usize,
+    /// The wave heading of the run, deg (`None`: the vessel's own, or a wave-following vessel).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub heading_deg: Option<f64>,
     pub seed: u64,
     pub stable: bool,
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -75,6 +82,7 @@ pub fn run_unit(base: &Study, def: &OperabilityDef, u: &Unit) -> UnitResult {
         case: case.clone(),
         hs_bin: cell.cell.0,
         period_bin: cell.cell.1,
+        heading_deg: def.headings[u.heading],
         seed: u.seed,
         stable: false,
         reason: None,
@@ -91,6 +99,9 @@ pub fn run_unit(base: &Study, def: &OperabilityDef, u: &Unit) -> UnitResult {
     if let Some(sea) = &mut s.sea {
         sea.hs_m = Some(cell.hs_m);
         sea.tp_s = Some(cell.tp_s);
+    }
+    if let (Some(h), Some(v)) = (def.headings[u.heading], &mut s.vessel) {
+        v.spec.wave_heading_deg = h;
     }
     let (Some(d), Some(c)) = (s.design(design), s.case(case)) else {
         result.reason = Some("the design or case is missing".into());
@@ -140,6 +151,21 @@ pub struct CellResult {
     /// Why a run failed, when one did.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub reason: Option<String>,
+    /// The heading that decides the cell, deg: the worst under `heading_rule = "every"`, the
+    /// best under `"best"` (`None` without `wave_headings_deg`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub heading_deg: Option<f64>,
+    /// Whether the cell passes at each of `wave_headings_deg` alone (empty without them).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub pass_by_heading: Vec<bool>,
+}
+
+/// Operability had the vessel met every sea state at one heading.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct HeadingOperability {
+    pub heading_deg: f64,
+    pub operability: f64,
+    pub cells_passed: usize,
 }
 
 /// The operability curve at one period bin: the criteria hold up to `limiting_hs_m`.
@@ -176,6 +202,8 @@ pub struct Assessment {
     pub unstable_fraction: f64,
     pub cells_passed: usize,
     pub cells_failed: usize,
+    /// Operability at each of `wave_headings_deg` alone (empty without them).
+    pub by_heading: Vec<HeadingOperability>,
     pub curve: Vec<CurvePoint>,
     /// Weather windows in the hourly record (empty without one).
     pub windows: Vec<Windows>,
@@ -189,8 +217,45 @@ pub struct Outcome {
     pub assessments: Vec<Assessment>,
 }
 
+/// One cell's runs judged together: stable, the worst figure per criterion, the largest
+/// utilisation and its criterion, pass.
+struct Judged {
+    stable: bool,
+    worst: Vec<Option<f64>>,
+    utilisation: f64,
+    limiting: usize,
+    pass: bool,
+    reason: Option<String>,
+}
+
+/// Judges the runs of one cell (`expected` of them when all are there).
+fn judge(def: &OperabilityDef, runs: &[&UnitResult], expected: usize) -> Judged {
+    let nk = def.criteria.len();
+    let stable = runs.len() == expected && runs.iter().all(|r| r.stable);
+    let mut worst: Vec<Option<f64>> = runs.first().map_or(vec![None; nk], |r| r.figures.clone());
+    for r in runs.iter().skip(1) {
+        for (j, c) in def.criteria.iter().enumerate() {
+            worst[j] = worse(c, worst[j], r.figures[j]);
+        }
+    }
+    let u: Vec<f64> = def.criteria.iter().zip(&worst).map(|(c, f)| utilisation(c, *f)).collect();
+    // the first criterion of the largest utilisation limits
+    let (limiting, umax) =
+        u.iter().enumerate().fold((0, f64::NEG_INFINITY), |b, (j, &x)| if x > b.1 { (j, x) } else { b });
+    Judged {
+        stable,
+        pass: stable && u.iter().all(|&x| x <= 1.0),
+        worst,
+        utilisation: if stable { umax } else { f64::INFINITY },
+        limiting,
+        reason: runs.iter().find_map(|r| r.reason.clone()),
+    }
+}
+
 /// What the unit results say per design and case, in the order of the units. `results` holds
-/// every unit's result, in any order.
+/// every unit's result, in any order. A cell run at several headings is judged by
+/// `heading_rule`: `every` over all its runs (so at its worst heading), `best` at the heading of
+/// the least utilisation.
 pub fn assess(def: &OperabilityDef, results: &[UnitResult]) -> Vec<Assessment> {
     let mut by_index: Vec<Option<&UnitResult>> = vec![None; results.len()];
     for r in results {
@@ -199,41 +264,48 @@ pub fn assess(def: &OperabilityDef, results: &[UnitResult]) -> Vec<Assessment> {
         }
     }
     let ns = def.spec.seeds.len();
-    let nk = def.criteria.len();
+    let nh = def.headings.len();
+    let several = def.spec.wave_headings_deg.is_some();
     let labels: Vec<String> = def.criteria.iter().map(|c| c.label()).collect();
     let total = def.table.total().max(1) as f64;
+    let (nhs, np) = def.table.bins.shape();
     let mut out = Vec::new();
     for (di, design) in def.designs.iter().enumerate() {
         for (ci, case) in def.cases.iter().enumerate() {
             let mut cells = Vec::new();
             for (k, cs) in def.cells.iter().enumerate() {
-                let first = ((di * def.cases.len() + ci) * def.cells.len() + k) * ns;
-                let runs: Vec<&UnitResult> =
-                    (first..first + ns).filter_map(|i| by_index.get(i).copied().flatten()).collect();
-                let stable = runs.len() == ns && runs.iter().all(|r| r.stable);
-                let mut worst: Vec<Option<f64>> = runs.first().map_or(vec![None; nk], |r| r.figures.clone());
-                for r in runs.iter().skip(1) {
-                    for (j, c) in def.criteria.iter().enumerate() {
-                        worst[j] = worse(c, worst[j], r.figures[j]);
+                let first = ((di * def.cases.len() + ci) * def.cells.len() + k) * nh * ns;
+                let runs_at = |h: usize| -> Vec<&UnitResult> {
+                    let a = first + h * ns;
+                    (a..a + ns).filter_map(|i| by_index.get(i).copied().flatten()).collect()
+                };
+                let per: Vec<Judged> = (0..nh).map(|h| judge(def, &runs_at(h), ns)).collect();
+                let (judged, decides) = match def.spec.heading_rule {
+                    HeadingRule::Every => {
+                        let all: Vec<&UnitResult> = (0..nh).flat_map(runs_at).collect();
+                        // the worst heading: the first of the largest utilisation
+                        let h = (0..nh).fold(0, |b, h| if per[h].utilisation > per[b].utilisation { h } else { b });
+                        (judge(def, &all, nh * ns), h)
                     }
-                }
-                let u: Vec<f64> = def.criteria.iter().zip(&worst).map(|(c, f)| utilisation(c, *f)).collect();
-                // the first criterion of the largest utilisation limits
-                let (jmax, umax) =
-                    u.iter().enumerate().fold((0, f64::NEG_INFINITY), |b, (j, &x)| if x > b.1 { (j, x) } else { b });
-                let pass = stable && u.iter().all(|&x| x <= 1.0);
+                    HeadingRule::Best => {
+                        let h = (0..nh).fold(0, |b, h| if per[h].utilisation < per[b].utilisation { h } else { b });
+                        (judge(def, &runs_at(h), ns), h)
+                    }
+                };
                 cells.push(CellResult {
                     hs_bin: cs.cell.0,
                     period_bin: cs.cell.1,
                     hours: cs.hours,
                     hs_m: cs.hs_m,
                     tp_s: cs.tp_s,
-                    pass,
-                    stable,
-                    utilisation: if stable { umax } else { f64::INFINITY },
-                    limiting: if stable { labels[jmax].clone() } else { "unstable".into() },
-                    worst,
-                    reason: runs.iter().find_map(|r| r.reason.clone()),
+                    pass: judged.pass,
+                    stable: judged.stable,
+                    utilisation: judged.utilisation,
+                    limiting: if judged.stable { labels[judged.limiting].clone() } else { "unstable".into() },
+                    worst: judged.worst,
+                    reason: judged.reason,
+                    heading_deg: def.headings[decides].filter(|_| several),
+                    pass_by_heading: if several { per.iter().map(|j| j.pass).collect() } else { Vec::new() },
                 });
             }
             let hours_where = |f: &dyn Fn(&CellResult) -> bool| -> f64 {
@@ -251,11 +323,28 @@ pub fn assess(def: &OperabilityDef, results: &[UnitResult]) -> Vec<Assessment> {
                 .collect();
             let curve = curve(def, &cells);
             // whether each cell of the table passes ([H_s bin][period bin]; unoccupied: no)
-            let (nh, np) = def.table.bins.shape();
-            let mut passes = vec![vec![false; np]; nh];
-            for x in cells.iter().filter(|x| x.pass) {
-                passes[x.hs_bin][x.period_bin] = true;
-            }
+            let grid = |pass: &dyn Fn(&CellResult) -> bool| -> Vec<Vec<bool>> {
+                let mut passes = vec![vec![false; np]; nhs];
+                for x in cells.iter().filter(|x| pass(x)) {
+                    passes[x.hs_bin][x.period_bin] = true;
+                }
+                passes
+            };
+            let passes = grid(&|x| x.pass);
+            let by_heading = def
+                .headings
+                .iter()
+                .enumerate()
+                .filter_map(|(h, deg)| {
+                    let deg = deg.filter(|_| several)?;
+                    let p = grid(&|x: &CellResult| x.pass_by_heading[h]);
+                    Some(HeadingOperability {
+                        heading_deg: deg,
+                        operability: def.table.operability(|i, j| p[i][j]),
+                        cells_passed: cells.iter().filter(|x| x.pass_by_heading[h]).count(),
+                    })
+                })
+                .collect();
             let windows = match &def.hourly {
                 None => Vec::new(),
                 Some(h) => {
@@ -271,6 +360,7 @@ pub fn assess(def: &OperabilityDef, results: &[UnitResult]) -> Vec<Assessment> {
                 unstable_fraction: hours_where(&|x: &CellResult| !x.stable),
                 cells_passed: cells.iter().filter(|c| c.pass).count(),
                 cells_failed: cells.iter().filter(|c| !c.pass).count(),
+                by_heading,
                 curve,
                 windows,
                 cells,

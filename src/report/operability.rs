@@ -27,7 +27,8 @@ fn heatmap(def: &OperabilityDef, a: &Assessment) -> Heatmap {
     Heatmap { x_edges: def.table.bins.period_edges_s.clone(), y_edges: def.table.bins.hs_edges_m.clone(), cells }
 }
 
-/// The figures: `operability_<design>`, `operability_curves`, `operability_bars`.
+/// The figures: `operability_<design>`, `operability_curves`, `operability_bars`, and
+/// `operability_headings` for a study with `wave_headings_deg`.
 pub fn figures(out: &Path, def: &OperabilityDef, o: &Outcome) -> Result<Vec<Figure>, FigureError> {
     let mut figs = Vec::new();
     let p = period_name(def);
@@ -105,6 +106,35 @@ pub fn figures(out: &Path, def: &OperabilityDef, o: &Outcome) -> Result<Vec<Figu
         &[Panel::bars("Operability at the site", "operability (%)", def.cases.clone(), groups)],
     )?;
     figs.push(Figure { stem: "operability_bars".into(), caption: "Operability of every design on every case".into() });
+    if def.spec.wave_headings_deg.is_some() {
+        let panels: Vec<Panel> = def
+            .cases
+            .iter()
+            .map(|c| {
+                let series = o
+                    .assessments
+                    .iter()
+                    .filter(|a| &a.case == c)
+                    .map(|a| {
+                        let x = a.by_heading.iter().map(|h| h.heading_deg).collect();
+                        let y = a.by_heading.iter().map(|h| 100.0 * h.operability).collect();
+                        Series::line(&a.design, x, y).with(Mark::LinePoints)
+                    })
+                    .collect();
+                Panel::new(
+                    &format!("Operability against the wave heading on {c}"),
+                    "wave heading (deg; 180 head seas, 90 beam seas)",
+                    "operability (%)",
+                    series,
+                )
+            })
+            .collect();
+        save(&out.join("operability_headings"), &panels)?;
+        figs.push(Figure {
+            stem: "operability_headings".into(),
+            caption: "Operability of every design had the vessel met every sea state at one heading".into(),
+        });
+    }
     Ok(figs)
 }
 
@@ -193,6 +223,7 @@ pub fn section(def: &OperabilityDef, o: &Outcome) -> String {
         }
         s.push('\n');
     }
+    s.push_str(&by_heading(def, o));
     s.push_str("\nOperability under each criterion alone (a diverged run fails every one):\n\n| design | case |");
     for c in &def.criteria {
         let _ = write!(s, " {} |", c.label());
@@ -210,6 +241,41 @@ pub fn section(def: &OperabilityDef, o: &Outcome) -> String {
     s.push('\n');
     s.push_str(&calm_failures(def, o));
     s.push_str(&trades(def, o));
+    s
+}
+
+/// The operability at each heading alone beside the headline of `heading_rule` (a study with
+/// `wave_headings_deg`; empty otherwise).
+fn by_heading(def: &OperabilityDef, o: &Outcome) -> String {
+    let Some(headings) = &def.spec.wave_headings_deg else { return String::new() };
+    let mut s = String::new();
+    let rule = match def.spec.heading_rule {
+        crate::study::schema::HeadingRule::Every => {
+            "a cell passes when it passes at every heading (`heading_rule = \"every\"`: the vessel may meet the seas at any of them)"
+        }
+        crate::study::schema::HeadingRule::Best => {
+            "a cell passes when it passes at one heading at least (`heading_rule = \"best\"`: the vessel turns to its best heading for each sea state)"
+        }
+    };
+    let _ = writeln!(
+        s,
+        "\nEvery cell runs at {} wave headings (180° head seas, 90° beam seas); {rule}. Operability had the vessel met every sea state at one heading:\n",
+        headings.len()
+    );
+    s.push_str("| design | case | headline |");
+    for h in headings {
+        let _ = write!(s, " {}° |", crate::output::format_number(*h));
+    }
+    s.push_str("\n| --- | --- | --- |");
+    s.push_str(&" --- |".repeat(headings.len()));
+    s.push('\n');
+    for a in &o.assessments {
+        let _ = write!(s, "| {} | {} | **{}** |", a.design, a.case, pct(a.operability));
+        for h in &a.by_heading {
+            let _ = write!(s, " {} |", pct(h.operability));
+        }
+        s.push('\n');
+    }
     s
 }
 

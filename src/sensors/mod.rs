@@ -8,6 +8,7 @@
 pub mod heave_filter;
 pub mod load_cell;
 pub mod mru;
+pub mod phase_correction;
 
 pub use heave_filter::HeaveFilter;
 pub use load_cell::{Encoder, LoadCell, LoadCellSpec};
@@ -57,6 +58,10 @@ pub struct SensorValues {
     /// 0: no heave filter (the exact heave).
     pub mru_heave_filter_order: u64,
     pub mru_heave_filter_period_s: f64,
+    /// All-pass sections of the phase-corrected heave (0: the raw filter).
+    pub mru_heave_correction_sections: u64,
+    /// Heave period the correction is tuned to, s (`None`: the sea's peak period).
+    pub mru_heave_correction_period_s: Option<f64>,
     pub mru_angle_noise_deg: f64,
     pub mru_angle_noise_correlation_s: f64,
     pub mru_lever_arm_m: [f64; 3],
@@ -101,6 +106,8 @@ impl Preset {
                 mru_accel_bias_ug: 0.0,
                 mru_heave_filter_order: 0,
                 mru_heave_filter_period_s: 100.0,
+                mru_heave_correction_sections: 0,
+                mru_heave_correction_period_s: None,
                 mru_angle_noise_deg: 0.0,
                 mru_angle_noise_correlation_s: 0.0,
                 mru_lever_arm_m: [0.0; 3],
@@ -117,6 +124,8 @@ impl Preset {
                 mru_accel_bias_ug: 100.0,
                 mru_heave_filter_order: 3,
                 mru_heave_filter_period_s: 200.0,
+                mru_heave_correction_sections: 0,
+                mru_heave_correction_period_s: None,
                 mru_angle_noise_deg: 0.03,
                 mru_angle_noise_correlation_s: 10.0,
                 mru_lever_arm_m: [0.0; 3],
@@ -132,8 +141,15 @@ impl Preset {
 
 impl SensorValues {
     /// The sensors in SI, for a controller of cycle `cycle_time_s` on a cylinder (`rotational`
-    /// false) or a drum. A sensor whose every value is exact is left out.
+    /// false) or a drum, the heave correction tuned to `sea_period_s` unless the values give
+    /// its period. A sensor whose every value is exact is left out.
     pub fn sensors(&self, cycle_time_s: f64, rotational: bool) -> Sensors {
+        self.sensors_on(cycle_time_s, rotational, None)
+    }
+
+    /// As [`Self::sensors`], on a sea of peak period `sea_period_s` (the heave correction's
+    /// period when the values give none).
+    pub fn sensors_on(&self, cycle_time_s: f64, rotational: bool, sea_period_s: Option<f64>) -> Sensors {
         let rate = |r: Option<f64>| r.unwrap_or(if cycle_time_s > 0.0 { 1.0 / cycle_time_s } else { 0.0 });
         let mru_exact = self.mru_latency_s == 0.0
             && self.mru_accel_noise_ug_per_sqrt_hz == 0.0
@@ -148,6 +164,8 @@ impl SensorValues {
             accel_bias_m_s2: self.mru_accel_bias_ug * 1e-6 * GRAVITY_M_S2,
             filter_order: self.mru_heave_filter_order as usize,
             filter_period_s: self.mru_heave_filter_period_s,
+            correction_sections: self.mru_heave_correction_sections as usize,
+            correction_period_s: self.mru_heave_correction_period_s.or(sea_period_s).unwrap_or(f64::NAN),
             angle_noise_rad: self.mru_angle_noise_deg.to_radians(),
             angle_noise_correlation_s: self.mru_angle_noise_correlation_s,
             lever_arm_m: self.mru_lever_arm_m,

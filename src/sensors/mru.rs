@@ -11,6 +11,7 @@
 //! reading is released `latency_s` after its sample instant.
 
 use super::heave_filter::{HeaveEstimate, HeaveFilter};
+use super::phase_correction::PhaseCorrection;
 use crate::vessel::kinematics::{MruTruth, base_rotation};
 use nalgebra::Vector3;
 use rand::Rng;
@@ -33,6 +34,11 @@ pub struct MruSpec {
     pub filter_order: usize,
     /// Heave filter corner period, s.
     pub filter_period_s: f64,
+    /// All-pass sections of the phase correction after the heave filter (0: none, the raw
+    /// filter's heave).
+    pub correction_sections: usize,
+    /// Heave period the correction cancels the filter's phase lead at, s.
+    pub correction_period_s: f64,
     /// RMS error of roll and pitch, rad.
     pub angle_noise_rad: f64,
     /// Correlation time of the roll and pitch errors (first-order Gauss–Markov), s; 0: white,
@@ -78,6 +84,8 @@ pub struct MruReading {
 pub struct Mru {
     pub spec: MruSpec,
     filter: Option<HeaveFilter>,
+    /// The phase corrections of the filter's heave, rate and acceleration.
+    correction: Option<[PhaseCorrection; 3]>,
     in_flight: VecDeque<MruReading>,
     /// Tip minus unit position in the crane-base frame, Δ, m.
     lever_m: Vector3<f64>,
@@ -92,8 +100,15 @@ impl Mru {
     pub fn new(spec: MruSpec, tip_in_base_m: Vector3<f64>) -> Self {
         let h = spec.sample_period_s();
         let cap = (spec.latency_s / h).ceil() as usize + 3;
+        let filter = (spec.filter_order > 0).then(|| HeaveFilter::new(spec.filter_order, spec.filter_period_s, h));
+        let correction = filter.as_ref().filter(|_| spec.correction_sections > 0).map(|f| {
+            let w0 = 2.0 * std::f64::consts::PI / spec.correction_period_s;
+            let (gain, lead) = f.response(w0);
+            [PhaseCorrection::new(spec.correction_sections, w0, lead, gain, h); 3]
+        });
         Mru {
-            filter: (spec.filter_order > 0).then(|| HeaveFilter::new(spec.filter_order, spec.filter_period_s, h)),
+            filter,
+            correction,
             in_flight: VecDeque::with_capacity(cap),
             lever_m: tip_in_base_m - Vector3::from(spec.lever_arm_m),
             spec,
@@ -114,6 +129,26 @@ impl Mru {
         if let Some(f) = &mut self.filter {
             f.settle_on(harmonics, self.spec.accel_bias_m_s2);
             self.started = true;
+            if let Some(c) = &mut self.correction {
+                // the filter's outputs in the steady state: H(jω)·(jω)^r·a e^{jφ}, r = 0, 1, 2,
+                // and the bias's static heave offset
+                let h = self.spec.sample_period_s();
+                for (r, cr) in c.iter_mut().enumerate() {
+                    let phasors: Vec<(nalgebra::Complex<f64>, f64)> = harmonics
+                        .iter()
+                        .map(|&(a, w, phi)| {
+                            let (g, ph) = f.response(w);
+                            (
+                                nalgebra::Complex::from_polar(a * g, phi + ph)
+                                    * nalgebra::Complex::new(0.0, w).powu(r as u32),
+                                w,
+                            )
+                        })
+                        .collect();
+                    let dc = if r == 0 { self.spec.accel_bias_m_s2 * f.bias_gain_s2() } else { 0.0 };
+                    cr.settle_on(&phasors, dc, h);
+                }
+            }
         }
     }
 
@@ -132,9 +167,22 @@ impl Mru {
                 if !self.started {
                     // the unit has run long before the lift: its filter starts on the true heave
                     f.start_at(truth.z_m, truth.v_m_s, accel, s.accel_bias_m_s2);
+                    if let Some(c) = &mut self.correction {
+                        for (cr, x) in c.iter_mut().zip([truth.z_m, truth.v_m_s, accel]) {
+                            cr.start_at(x);
+                        }
+                    }
                     self.started = true;
                 }
-                f.update(accel)
+                let e = f.update(accel);
+                match &mut self.correction {
+                    None => e,
+                    Some([ch, cv, ca]) => HeaveEstimate {
+                        heave_m: ch.update(e.heave_m),
+                        rate_m_s: cv.update(e.rate_m_s),
+                        accel_m_s2: ca.update(e.accel_m_s2),
+                    },
+                }
             }
             None => HeaveEstimate { heave_m: truth.z_m, rate_m_s: truth.v_m_s, accel_m_s2: accel },
         };
@@ -207,6 +255,8 @@ mod tests {
             accel_bias_m_s2: 0.0,
             filter_order: 2,
             filter_period_s: 20.0,
+            correction_sections: 0,
+            correction_period_s: 8.0,
             angle_noise_rad: 0.0,
             angle_noise_correlation_s: 0.0,
             lever_arm_m: [0.0; 3],

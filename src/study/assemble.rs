@@ -12,7 +12,7 @@ use crate::control::{Controller, InverseValve, TensionFeedback};
 use crate::crane::tip_table::TipTable;
 use crate::gas::GasModel;
 use crate::hydraulics::accumulator::PassiveUnit;
-use crate::hydraulics::{Actuator, Cylinder, Motor};
+use crate::hydraulics::{Actuator, Cylinder, Motor, PowerUnit};
 use crate::system::heave::Passive;
 use crate::system::{HeaveSystem, SystemKind};
 use std::f64::consts::PI;
@@ -108,7 +108,10 @@ fn assemble<A: Actuator>(
     HeaveSystem {
         kind,
         actuator,
-        power: power_unit(&d.supply, &d.fluid, &d.valve),
+        power: PowerUnit {
+            makeup: d.makeup.as_ref().map(super::build::makeup),
+            ..power_unit(&d.supply, &d.fluid, &d.valve)
+        },
         controller: controller(&d.controller),
         inverse: view.0,
         model_inertia: view.1,
@@ -191,7 +194,7 @@ pub fn sampled_loop_with(study: &Study, sensors: &SensorSpec, d: &Design, c: &Ca
             computation_delay: d.controller.computation_delay,
             derivative_filter_s: d.controller.derivative_filter_time_s,
         },
-        sensors: sensors.values().sensors(ct, rotational),
+        sensors: sensors.values().sensors_on(ct, rotational, study.sea.as_ref().and_then(|s| s.tp_s)),
         noise_seed: study.simulation.seed ^ salt,
         tip_in_base_m: crane(&study.crane).tip_in_base_m(),
     })

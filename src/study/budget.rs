@@ -221,12 +221,18 @@ pub fn study_work(study: &Study) -> StudyWork {
     if has(Task::Operability)
         && let Some(o) = &study.operability
     {
-        let per_design = o.cases.len() as f64 * o.cells.len() as f64 * o.spec.seeds.len() as f64;
+        let per_design =
+            o.cases.len() as f64 * o.cells.len() as f64 * o.headings.len() as f64 * o.spec.seeds.len() as f64;
         let steps: f64 =
             o.designs.iter().map(|d| per_design * run_steps(study, study.design(d), o.spec.duration_s)).sum();
+        let headings = if o.spec.wave_headings_deg.is_some() {
+            format!(" × {} headings", o.headings.len())
+        } else {
+            String::new()
+        };
         parts.push((
             format!(
-                "operability: {} designs × {} cases × {} cells × {} seeds",
+                "operability: {} designs × {} cases × {} cells{headings} × {} seeds",
                 o.designs.len(),
                 o.cases.len(),
                 o.cells.len(),

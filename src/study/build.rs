@@ -88,6 +88,18 @@ pub fn power_unit(supply: &SupplySpec, f: &FluidSpec, v: &ValveSpec) -> PowerUni
         pump_efficiency: supply.pump_efficiency,
         relief: relief(supply),
         source: crate::hydraulics::supply::Supply::Ideal,
+        makeup: None,
+    }
+}
+
+/// The make-up check valves and their boost line.
+pub fn makeup(m: &MakeUpSpec) -> crate::hydraulics::MakeUp {
+    crate::hydraulics::MakeUp {
+        boost_pa: m.boost_pressure_bar * 1e5,
+        cracking_pa: m.cracking_pressure_bar * 1e5,
+        gradient_m3_s_per_pa: m.rated_flow_lpm / 6e4 / (m.rated_pressure_drop_bar * 1e5),
+        charge_flow_m3_s: m.charge_flow_lpm / 6e4,
+        charge_pump_efficiency: m.charge_pump_efficiency,
     }
 }
 

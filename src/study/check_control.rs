@@ -7,8 +7,15 @@ use super::schema::*;
 
 /// The sensors against the controllers and the integrator: non-ideal sensors need a digital
 /// controller, every sample period must be one the integration can stop at (a whole number of
-/// RK4 steps, never shorter than `step_s`), and a heave filter needs order 2 or more.
-pub fn check_sensors(sensors: &SensorSpec, sim: &Simulation, designs: &[Design], errs: &mut Vec<KeyError>) {
+/// RK4 steps, never shorter than `step_s`), a heave filter needs order 2 or more, and a heave
+/// correction a filter to correct and a period (its own, or the sea's `sea_period_s`).
+pub fn check_sensors(
+    sensors: &SensorSpec,
+    sim: &Simulation,
+    designs: &[Design],
+    sea_period_s: Option<f64>,
+    errs: &mut Vec<KeyError>,
+) {
     if sensors.mru_heave_filter_order == Some(1) {
         errs.push(KeyError::value(
             "sensors.mru_heave_filter_order",
@@ -21,6 +28,20 @@ pub fn check_sensors(sensors: &SensorSpec, sim: &Simulation, designs: &[Design],
         errs.push(KeyError::value("sensors.mru_lever_arm_m", format!("{} values; give [x, y, z]", a.len())));
     }
     let values = sensors.values();
+    if values.mru_heave_correction_sections > 0 {
+        if values.mru_heave_filter_order == 0 {
+            errs.push(KeyError::new(
+                "sensors.mru_heave_correction_sections",
+                "corrects the heave filter's phase, and the MRU has no heave filter (`mru_heave_filter_order` 0): set an order, or remove it",
+            ));
+        }
+        if values.mru_heave_correction_period_s.is_none() && sea_period_s.is_none() {
+            errs.push(KeyError::new(
+                "sensors.mru_heave_correction_period_s",
+                "missing value: the sea gives no peak period to tune the heave correction to; give the heave period",
+            ));
+        }
+    }
     let honour = |key: &str, period_s: f64, errs: &mut Vec<KeyError>| {
         if period_s < sim.step_s * (1.0 - 1e-9) {
             errs.push(KeyError::value(

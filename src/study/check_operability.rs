@@ -170,6 +170,7 @@ pub fn resolve(
     if cells.is_empty() {
         errs.push(KeyError::value("operability", "the scatter table has no occupied cell"));
     }
+    let headings = spec.wave_headings_deg.clone().map_or(vec![None], |v| v.into_iter().map(Some).collect());
     (errs.len() == n0).then_some(OperabilityDef {
         spec,
         criteria,
@@ -177,6 +178,7 @@ pub fn resolve(
         cells,
         hourly,
         record_digest,
+        headings,
         designs: design_names,
         cases: case_names,
         tz_over_tp,

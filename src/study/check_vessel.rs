@@ -237,12 +237,17 @@ fn hull(spec: &VesselSpec, sea: Option<&Sea>, errs: &mut Vec<KeyError>) -> Optio
     Some(hull)
 }
 
-/// `[scatter] wave_headings_deg`: only for a vessel with RAOs, each inside its table.
-pub fn check_headings(scatter: Option<&Scatter>, vessel: Option<&VesselDef>, errs: &mut Vec<KeyError>) {
-    let Some(headings) = scatter.and_then(|s| s.wave_headings_deg.as_ref()) else { return };
-    let key = "scatter.wave_headings_deg";
+/// A heading list (`[scatter]` or `[operability]` `wave_headings_deg`, at `key`): only for a vessel
+/// with RAOs, each inside its table, none twice.
+pub fn check_headings(key: &str, headings: Option<&Vec<f64>>, vessel: Option<&VesselDef>, errs: &mut Vec<KeyError>) {
+    let Some(headings) = headings else { return };
     if headings.is_empty() {
         errs.push(KeyError::value(key, "is empty: give at least one heading, or leave it out"));
+    }
+    for (i, h) in headings.iter().enumerate() {
+        if headings[..i].contains(h) {
+            errs.push(KeyError::value(format!("{key}[{i}]"), format!("{h}° is given twice")));
+        }
     }
     let Some(v) = vessel else {
         errs.push(KeyError::new(key, "needs a `[vessel]` with RAOs (`rao-table` or `hull`): a vessel that follows the waves meets them at no heading"));

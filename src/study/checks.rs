@@ -21,6 +21,29 @@ pub fn check_supply(p: &str, s: &SupplySpec, errs: &mut Vec<KeyError>) {
     }
 }
 
+/// The make-up circuit `m` (at key path `p`) against the design's supply `s`: the boost line
+/// sits between the tank and the supply, and its check valves open above the tank pressure.
+pub fn check_makeup(p: &str, m: &MakeUpSpec, s: &SupplySpec, errs: &mut Vec<KeyError>) {
+    if m.boost_pressure_bar >= s.supply_pressure_bar {
+        errs.push(KeyError::new(
+            format!("{p}.boost_pressure_bar"),
+            format!(
+                "{} bar is not below the supply pressure {} bar: the boost line would feed the actuator instead of the valve",
+                m.boost_pressure_bar, s.supply_pressure_bar
+            ),
+        ));
+    }
+    if m.boost_pressure_bar - m.cracking_pressure_bar <= s.tank_pressure_bar {
+        errs.push(KeyError::new(
+            format!("{p}.boost_pressure_bar"),
+            format!(
+                "{} bar less the cracking pressure {} bar does not rise above the tank pressure {} bar: the check valves would never open before the chamber drains to tank",
+                m.boost_pressure_bar, m.cracking_pressure_bar, s.tank_pressure_bar
+            ),
+        ));
+    }
+}
+
 /// A count that must be a whole number.
 pub fn check_whole(key: &str, v: f64, errs: &mut Vec<KeyError>) {
     if v.fract() != 0.0 {

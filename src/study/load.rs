@@ -290,6 +290,10 @@ fn resolve(path: &Path, raw: &RawStudy, errs: &mut Vec<KeyError>) -> Option<Stud
                 warn_small_gas(&p, a, c.stroke_m);
             }
         }
+        let makeup = optional(&d.makeup, &format!("{p}.makeup"), errs);
+        if let (Some(m), Some(s)) = (&makeup, &h.supply) {
+            check_makeup(&format!("{p}.makeup"), m, s, errs);
+        }
         let sizing = optional(&d.sizing, &format!("{p}.sizing"), errs);
         if let Some(s) = &sizing {
             check_sizing(&format!("{p}.sizing"), s, errs);
@@ -322,6 +326,7 @@ fn resolve(path: &Path, raw: &RawStudy, errs: &mut Vec<KeyError>) -> Option<Stud
                 controller_model,
                 pump,
                 hpu_accumulator,
+                makeup,
                 sizing,
             });
         }
@@ -537,7 +542,12 @@ fn resolve(path: &Path, raw: &RawStudy, errs: &mut Vec<KeyError>) -> Option<Stud
         mru = check_sea(path, sea, sim, errs);
     }
     let vessel = super::check_vessel::resolve(path, &raw.vessel, sea.as_ref(), errs);
-    super::check_vessel::check_headings(scatter.as_ref(), vessel.as_ref(), errs);
+    super::check_vessel::check_headings(
+        "scatter.wave_headings_deg",
+        scatter.as_ref().and_then(|s| s.wave_headings_deg.as_ref()),
+        vessel.as_ref(),
+        errs,
+    );
     if let Some(sim) = &simulation {
         if sim.output_interval_s < sim.step_s {
             errs.push(KeyError::new(
@@ -559,7 +569,7 @@ fn resolve(path: &Path, raw: &RawStudy, errs: &mut Vec<KeyError>) -> Option<Stud
         }
     }
     if let (Some(se), Some(sim)) = (&sensors, &simulation) {
-        check_sensors(se, sim, &designs, errs);
+        check_sensors(se, sim, &designs, sea.as_ref().and_then(|s| s.tp_s), errs);
     }
     let sweeps: Vec<SweepSpec> = raw
         .sweep
@@ -576,6 +586,16 @@ fn resolve(path: &Path, raw: &RawStudy, errs: &mut Vec<KeyError>) -> Option<Stud
         let dt = simulation.as_ref().map_or(f64::INFINITY, |s| s.output_interval_s);
         crate::study::check_operability::resolve(path, r, sea.as_ref(), dt, &designs, &cases, errs)
     });
+    if let Some(r) = &raw.operability {
+        let headings = r.wave_headings_deg.as_ref().and_then(Option::as_ref);
+        super::check_vessel::check_headings("operability.wave_headings_deg", headings, vessel.as_ref(), errs);
+        if r.heading_rule.is_some() && headings.is_none() {
+            errs.push(KeyError::new(
+                "operability.heading_rule",
+                "says how the cells' headings combine, and `operability.wave_headings_deg` gives none: give the headings, or remove it",
+            ));
+        }
+    }
     if let (true, Some(sim)) = (errs.is_empty(), &simulation) {
         for (ci, c) in cases.iter().enumerate() {
             super::check_operation::check_operation(ci, c, &designs, sim, sea.as_ref(), errs);

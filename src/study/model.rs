@@ -26,6 +26,8 @@ pub struct Design {
     pub pump: Option<PumpSpec>,
     /// The accumulator bank on the power unit's pressure line.
     pub hpu_accumulator: Option<HpuAccumulatorSpec>,
+    /// Anti-cavitation make-up check valves from a boost line.
+    pub makeup: Option<MakeUpSpec>,
     /// How the design is sized (`heavecomp size`).
     pub sizing: Option<SizingSpec>,
 }
@@ -165,11 +167,16 @@ impl Study {
         }
     }
 
-    /// The headings the study's vessel meets the seas at, deg: those of `[scatter]`, or the
-    /// vessel's own; none for a vessel that follows the waves.
+    /// The headings the study's vessel meets the seas at, deg: those of `[scatter]`, or of
+    /// `[operability]`, or the vessel's own; none for a vessel that follows the waves.
     pub fn vessel_headings_deg(&self) -> Vec<f64> {
         let Some(v) = &self.vessel else { return Vec::new() };
-        self.scatter.as_ref().and_then(|s| s.wave_headings_deg.clone()).unwrap_or_else(|| vec![v.spec.wave_heading_deg])
+        let operability = self.operability.as_ref().and_then(|o| o.spec.wave_headings_deg.clone());
+        self.scatter
+            .as_ref()
+            .and_then(|s| s.wave_headings_deg.clone())
+            .or(operability)
+            .unwrap_or_else(|| vec![v.spec.wave_heading_deg])
     }
 
     /// The warnings as `key: message` lines, for the outputs.
@@ -218,6 +225,9 @@ pub struct OperabilityDef {
     pub hourly: Option<Hourly>,
     /// The FNV-1a digest of the record file's bytes (a record table).
     pub record_digest: Option<String>,
+    /// The wave headings every cell runs at, deg (`operability.wave_headings_deg`); one `None`
+    /// without them: the vessel's own heading, or none for a wave-following vessel.
+    pub headings: Vec<Option<f64>>,
     /// Designs and cases assessed, in study order.
     pub designs: Vec<String>,
     pub cases: Vec<String>,

@@ -128,6 +128,8 @@ pub struct HeaveProbe {
     pub oil_heat_w: f64,
     /// A lowering or hoisting operation at this point.
     pub operation: OperationProbe,
+    /// Flow through the make-up check valves into both lines, m³/s.
+    pub makeup_m3_s: f64,
 }
 
 impl<A: Actuator> HeaveSystem<A> {
@@ -503,8 +505,10 @@ impl<A: Actuator> OdeSystem for HeaveSystem<A> {
                     + motion.rates.leakage_j
                     + drive.relief_power_w
                     + pr.rates.line_loss_j
-                    + supply.oil_heat_w,
+                    + supply.oil_heat_w
+                    + if self.power.makeup.is_some() { drive.makeup.check_valve_w } else { 0.0 },
                 operation: operation_probe,
+                makeup_m3_s: drive.makeup.q1_m3_s + drive.makeup.q2_m3_s,
             };
         }
     }

@@ -3,7 +3,8 @@
 use super::heave::{HeaveProbe, HeaveState, HeaveSystem, N};
 use super::stats::{Extremes, MeanStd, MinMax, MinMaxRms};
 use super::summary::{
-    BankFigures, Compensation, EndStopFigures, HeaveFigures, PlantFigures, PowerUnitFigures, SystemKind, Travel,
+    BankFigures, Compensation, EndStopFigures, HeaveFigures, MakeUpFigures, PlantFigures, PowerUnitFigures, SystemKind,
+    Travel,
 };
 use crate::gas::GasModel;
 use crate::hydraulics::Actuator;
@@ -36,7 +37,18 @@ pub struct HeaveStats {
     gas_out_of_range_s: f64,
     gas_range_message: Option<String>,
     supply: SupplyStats,
+    makeup: MakeUpStats,
     pub(super) operation: super::operation::OperationStats,
+}
+
+/// Step statistics of the make-up check valves.
+#[derive(Debug, Clone, Default)]
+struct MakeUpStats {
+    events: u64,
+    flowing: bool,
+    open_s: f64,
+    volume_m3: f64,
+    peak_m3_s: f64,
 }
 
 /// Step statistics of a power unit.
@@ -81,6 +93,17 @@ impl<A: Actuator> HeaveSystem<A> {
             }
         }
         st.in_contact = p.end_stop_contact;
+        if self.power.makeup.is_some() {
+            let m = &mut st.makeup;
+            let flowing = p.makeup_m3_s > 0.0;
+            if flowing {
+                m.open_s += dt;
+                m.events += u64::from(!m.flowing);
+            }
+            m.flowing = flowing;
+            m.volume_m3 += p.makeup_m3_s * dt;
+            m.peak_m3_s = m.peak_m3_s.max(p.makeup_m3_s);
+        }
         if p.slack {
             st.slack_s += dt;
         }
@@ -150,6 +173,24 @@ impl<A: Actuator> HeaveSystem<A> {
         if let Some(msg) = &st.gas_range_message {
             warnings.push(format!("gas model outside its range for {:.2} s: {msg}", st.gas_out_of_range_s));
         }
+        let makeup = self.power.makeup.map(|mk| {
+            let m = &st.makeup;
+            if m.peak_m3_s > mk.charge_flow_m3_s {
+                warnings.push(format!(
+                    "make-up flow peaked at {:.0} L/min, over the charge pump's {:.0} L/min: the boost line would need an accumulator to hold its pressure",
+                    m.peak_m3_s * 6e4,
+                    mk.charge_flow_m3_s * 6e4
+                ));
+            }
+            MakeUpFigures {
+                events: m.events,
+                open_s: m.open_s,
+                volume_l: m.volume_m3 * 1e3,
+                peak_flow_lpm: m.peak_m3_s * 6e4,
+                opening_pressure_bar: mk.opening_pa() * 1e-5,
+                charge_pump_energy_kwh: mk.charge_shaft_power_w(self.power.tank_pa) * st.duration_s / 3.6e6,
+            }
+        });
         let operation = self.operation.as_ref().map(|op| st.operation.figures(op, &mut warnings));
         let power_unit = self.pumped().map(|pu| self.power_unit_figures(pu, &st.supply, st.duration_s, &mut warnings));
         let (gas_pressure_bar, gas_temperature_k) = if self.passive.is_some() {
@@ -179,6 +220,7 @@ impl<A: Actuator> HeaveSystem<A> {
             gas_temperature_k,
             power_unit,
             operation,
+            makeup,
             warnings,
         })
     }

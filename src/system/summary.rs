@@ -72,7 +72,28 @@ pub struct HeaveFigures {
     /// A lowering or hoisting operation's figures per phase (absent at a fixed depth).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub operation: Option<super::operation::OperationFigures>,
+    /// The make-up check valves (absent without them).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub makeup: Option<MakeUpFigures>,
     pub warnings: Vec<String>,
+}
+
+/// What the anti-cavitation make-up check valves did over a run.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct MakeUpFigures {
+    /// Times a check valve opened (both lines together).
+    pub events: u64,
+    /// Time with a check valve open, s.
+    pub open_s: f64,
+    /// Oil the boost line delivered, L.
+    pub volume_l: f64,
+    pub peak_flow_lpm: f64,
+    /// Chamber pressure (absolute) below which a check valve opens: the boost less the
+    /// cracking pressure, bar.
+    pub opening_pressure_bar: f64,
+    /// Shaft energy of the charge pump over the run (it runs whether the valves take its flow
+    /// or its relief does), kWh.
+    pub charge_pump_energy_kwh: f64,
 }
 
 /// Figures of a hydraulic power unit over a run.
@@ -211,6 +232,18 @@ pub struct EnergyKwh {
     /// A lowering or hoisting operation's entries.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub operation: Option<OperationKwh>,
+    /// The make-up check valves' entries.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub makeup: Option<MakeUpKwh>,
+}
+
+/// Energy through the make-up check valves, kWh ([`crate::energy::MakeUpEnergy`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct MakeUpKwh {
+    /// Hydraulic energy the boost line delivered (an input of the balance).
+    pub delivered: f64,
+    /// Lost across the check valves.
+    pub check_valves: f64,
 }
 
 /// Energy through a lowering or hoisting operation, kWh ([`crate::energy::OperationEnergy`]).
@@ -269,6 +302,7 @@ impl EnergyKwh {
             gas_heat_loss: kwh(e.gas_heat_loss_j),
             accumulator_line: kwh(e.line_loss_j),
             gas_stored_change: kwh(e.gas_stored_change_j),
+            makeup: e.makeup.map(|m| MakeUpKwh { delivered: kwh(m.delivered_j), check_valves: kwh(m.check_valve_j) }),
             operation: e.operation.map(|o| OperationKwh {
                 winch_work: kwh(o.winch_work_j),
                 water_work: kwh(o.water_work_j),
@@ -395,6 +429,7 @@ impl RunSummary {
             gas_temperature_k: passive.then_some(mm),
             power_unit: None,
             operation: None,
+            makeup: None,
             warnings: Vec::new(),
         });
         RunSummary {

@@ -129,10 +129,13 @@ fn opt(v: Option<f64>) -> String {
 fn runs_csv(def: &OperabilityDef, results: &[UnitResult]) -> Vec<u8> {
     let mut w = csv::Writer::from_writer(Vec::new());
     let labels: Vec<String> = def.criteria.iter().map(|c| c.label()).collect();
-    let mut head: Vec<String> = ["design", "case", "hs_bin", "period_bin", "hs_m", "tp_s", "seed", "stable", "reason"]
-        .iter()
-        .map(|s| s.to_string())
-        .collect();
+    let several = def.spec.wave_headings_deg.is_some();
+    let mut head: Vec<String> =
+        ["design", "case", "hs_bin", "period_bin", "hs_m", "tp_s"].iter().map(|s| s.to_string()).collect();
+    if several {
+        head.push("heading_deg".into());
+    }
+    head.extend(["seed", "stable", "reason"].iter().map(|s| s.to_string()));
     head.extend(labels);
     w.write_record(&head).expect("in-memory");
     for r in results {
@@ -144,10 +147,11 @@ fn runs_csv(def: &OperabilityDef, results: &[UnitResult]) -> Vec<u8> {
             r.period_bin.to_string(),
             cell.map_or(String::new(), |c| format_number(c.hs_m)),
             cell.map_or(String::new(), |c| format_number(c.tp_s)),
-            r.seed.to_string(),
-            r.stable.to_string(),
-            r.reason.clone().unwrap_or_default(),
         ];
+        if several {
+            row.push(opt(r.heading_deg));
+        }
+        row.extend([r.seed.to_string(), r.stable.to_string(), r.reason.clone().unwrap_or_default()]);
         row.extend(r.figures.iter().map(|f| opt(*f)));
         w.write_record(&row).expect("in-memory");
     }
@@ -173,6 +177,12 @@ fn cells_csv(def: &OperabilityDef, all: &[Assessment]) -> Vec<u8> {
         "utilisation".into(),
         "limiting".into(),
     ];
+    // the deciding heading and the pass at each heading alone
+    let several = def.spec.wave_headings_deg.is_some();
+    if several {
+        head.push("heading_deg".into());
+        head.extend(def.headings.iter().flatten().map(|h| format!("pass at {}°", format_number(*h))));
+    }
     head.extend(def.criteria.iter().map(|c| format!("worst {}", c.label())));
     w.write_record(&head).expect("in-memory");
     for a in all {
@@ -191,6 +201,10 @@ fn cells_csv(def: &OperabilityDef, all: &[Assessment]) -> Vec<u8> {
                 format_number(c.utilisation),
                 c.limiting.clone(),
             ];
+            if several {
+                row.push(opt(c.heading_deg));
+                row.extend(c.pass_by_heading.iter().map(ToString::to_string));
+            }
             row.extend(c.worst.iter().map(|f| opt(*f)));
             w.write_record(&row).expect("in-memory");
         }
@@ -204,7 +218,7 @@ fn summary_json(def: &OperabilityDef, all: &[Assessment]) -> serde_json::Value {
     let per: Vec<serde_json::Value> = all
         .iter()
         .map(|a| {
-            serde_json::json!({
+            let mut v = serde_json::json!({
                 "design": a.design,
                 "case": a.case,
                 "operability": a.operability,
@@ -214,10 +228,14 @@ fn summary_json(def: &OperabilityDef, all: &[Assessment]) -> serde_json::Value {
                 "cells_failed": a.cells_failed,
                 "curve": a.curve,
                 "windows": a.windows,
-            })
+            });
+            if !a.by_heading.is_empty() {
+                v["by_heading"] = serde_json::json!(a.by_heading);
+            }
+            v
         })
         .collect();
-    serde_json::json!({
+    let mut out = serde_json::json!({
         "table": {
             "period": def.table.period,
             "hs_edges_m": def.table.bins.hs_edges_m,
@@ -238,11 +256,21 @@ fn summary_json(def: &OperabilityDef, all: &[Assessment]) -> serde_json::Value {
         "duration_s": def.spec.duration_s,
         "runs": units(def).len(),
         "assessments": per,
-    })
+    });
+    if let Some(h) = &def.spec.wave_headings_deg {
+        out["wave_headings_deg"] = serde_json::json!(h);
+        out["heading_rule"] = serde_json::json!(def.spec.heading_rule.name());
+    }
+    out
+}
+
+/// ", heading H°" for a run at a heading of `wave_headings_deg`.
+fn at_heading(h: Option<f64>) -> String {
+    h.map(|h| format!(", heading {}°", format_number(h))).unwrap_or_default()
 }
 
 /// The version of the part format this heavecomp writes and reads.
-pub const PART_FORMAT: u32 = 2;
+pub const PART_FORMAT: u32 = 3;
 
 /// A shard's partial result: the study it belongs to (its text and where it was), what it
 /// was run on (the record's digest and the digest of the work the study describes), which
@@ -405,22 +433,25 @@ pub fn read_parts(paths: &[PathBuf]) -> crate::Result<(Study, Vec<UnitResult>)> 
                 && r.design == def.designs[u.design]
                 && r.case == def.cases[u.case]
                 && (r.hs_bin, r.period_bin) == cell.cell
+                && r.heading_deg == def.headings[u.heading]
                 && r.seed == u.seed;
             if !same_unit {
                 return Err(bad(
                     p,
                     format!(
-                        "result {} ({} on {}, cell ({}, {}), seed {}) is not the run this shard holds there ({} on {}, cell ({}, {}), seed {})",
+                        "result {} ({} on {}, cell ({}, {}){}, seed {}) is not the run this shard holds there ({} on {}, cell ({}, {}){}, seed {})",
                         r.index,
                         r.design,
                         r.case,
                         r.hs_bin,
                         r.period_bin,
+                        at_heading(r.heading_deg),
                         r.seed,
                         def.designs[u.design],
                         def.cases[u.case],
                         cell.cell.0,
                         cell.cell.1,
+                        at_heading(def.headings[u.heading]),
                         u.seed
                     ),
                 ));

@@ -30,6 +30,13 @@ params! {
         mru_heave_filter_order: Option<u64> ["-"] = None, check Range(0.0, 4.0);
         /// Heave filter corner period (a real unit's "heave period"); unset: the preset's.
         mru_heave_filter_period_s: Option<f64> ["s"] = None, check Range(1.0, 1e4);
+        /// Phase-corrected heave: all-pass sections after the heave filter that cancel its phase
+        /// lead at the heave period, with the gain there restored (Godhavn, OCEANS '98); 0 for
+        /// the raw filter; unset: the preset's (0).
+        mru_heave_correction_sections: Option<u64> ["-"] = None, check Range(0.0, 3.0);
+        /// Heave period the correction is tuned to; unset: the sea's peak period (a unit that
+        /// tracks the measured heave period).
+        mru_heave_correction_period_s: Option<f64> ["s"] = None, check Range(1.0, 100.0);
         /// RMS noise of each roll and pitch sample; unset: the preset's.
         mru_angle_noise_deg: Option<f64> ["deg"] = None, check Range(0.0, 10.0);
         /// Correlation time of the roll and pitch errors (first-order Gauss–Markov; 0: white);
@@ -64,6 +71,7 @@ impl SensorSpec {
             mru_accel_bias_ug,
             mru_heave_filter_order,
             mru_heave_filter_period_s,
+            mru_heave_correction_sections,
             mru_angle_noise_deg,
             mru_angle_noise_correlation_s,
             load_cell_noise_kn,
@@ -73,6 +81,9 @@ impl SensorSpec {
         );
         if self.mru_sample_rate_hz.is_some() {
             v.mru_sample_rate_hz = self.mru_sample_rate_hz;
+        }
+        if self.mru_heave_correction_period_s.is_some() {
+            v.mru_heave_correction_period_s = self.mru_heave_correction_period_s;
         }
         if self.load_cell_sample_rate_hz.is_some() {
             v.load_cell_sample_rate_hz = self.load_cell_sample_rate_hz;

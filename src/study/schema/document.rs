@@ -34,6 +34,7 @@ pub struct RawDesign {
     pub controller_model: Option<RawControllerModel>,
     pub pump: Option<RawPump>,
     pub hpu_accumulator: Option<RawHpuAccumulator>,
+    pub makeup: Option<RawMakeUp>,
     pub sizing: Option<RawSizing>,
 }
 
@@ -120,6 +121,7 @@ pub fn all_tables() -> Vec<TableDoc> {
         OperationSpec::DOC,
         DesignHead::DOC,
         SupplySpec::DOC,
+        MakeUpSpec::DOC,
         PumpSpec::DOC,
         HpuAccumulatorSpec::DOC,
         FluidSpec::DOC,

@@ -36,6 +36,28 @@ pub enum HsAt {
     Upper,
 }
 
+/// How a cell run at several wave headings passes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum HeadingRule {
+    /// At every heading: the vessel may meet the seas anywhere in the set (a heading sector the
+    /// lift plan allows, or a vessel that cannot turn).
+    #[default]
+    Every,
+    /// At one heading at least: the vessel turns to its best heading for each sea state.
+    Best,
+}
+
+impl HeadingRule {
+    /// The name in the study file.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Every => "every",
+            Self::Best => "best",
+        }
+    }
+}
+
 /// What a criterion limits.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
 #[serde(rename_all = "kebab-case")]
@@ -108,6 +130,13 @@ params! {
         designs: Option<Vec<String>> ["-"] = None;
         /// Load cases to assess (default: all).
         cases: Option<Vec<String>> ["-"] = None;
+        /// Wave headings every cell runs at, on a `[vessel]` with RAOs (180 head seas, 90 beam
+        /// seas), instead of `vessel.wave_heading_deg` alone; `heading_rule` says how they
+        /// combine.
+        wave_headings_deg: Option<Vec<f64>> ["deg"] = None, check Range(-360.0, 360.0);
+        /// How a cell run at several headings passes: `every` (at each of them) or `best` (at
+        /// one at least: the vessel turns to its best heading for each sea state).
+        heading_rule: HeadingRule ["-"] = HeadingRule::Every;
         /// Least lengths of the workable weather windows counted in the hourly record (needs
         /// its `time_utc` column).
         window_hours: Vec<f64> ["h"] = vec![6.0, 12.0, 24.0], check AboveUpTo(0.0, 87600.0);

@@ -242,6 +242,31 @@ params! {
     }
 }
 
+params! {
+    /// Anti-cavitation make-up circuit: a boost (charge) line held at `boost_pressure_bar` by a
+    /// charge pump and its relief, feeding each actuator line through a check valve, so that a
+    /// chamber the load drives to suction bottoms at the boost pressure less the cracking
+    /// pressure instead of going to vacuum. Absent: the report's circuit, without one.
+    pub struct MakeUpSpec / RawMakeUp ("design.makeup") {
+        /// Boost pressure (absolute). Default 21 bar (20 bar gauge): closed-circuit charge
+        /// pumps hold 15–21 bar gauge (Cross Company, "Hydraulic charge pumps": 222–300 psi
+        /// back pressure), winch circuits 20–30 bar.
+        boost_pressure_bar: f64 ["bar"] = 21.0, check Range(1.0, 1000.0), typical Range(5.0, 50.0);
+        /// Cracking pressure of each check valve (a soft-spring cartridge check valve: 0.3–1
+        /// bar).
+        cracking_pressure_bar: f64 ["bar"] = 0.5, check Range(0.0, 20.0);
+        /// Flow of an open check valve at `rated_pressure_drop_bar` beyond cracking.
+        rated_flow_lpm: f64 ["L/min"] = 1000.0, check Range(1.0, 1e5);
+        /// Pressure drop beyond cracking at which `rated_flow_lpm` passes (linear between).
+        rated_pressure_drop_bar: f64 ["bar"] = 5.0, check Range(0.1, 50.0);
+        /// Flow of the charge pump holding the boost line (its relief returns what the check
+        /// valves do not take); a run warns when the make-up flow exceeds it.
+        charge_flow_lpm: f64 ["L/min"] = 100.0, check Range(0.1, 1e5);
+        /// Overall efficiency of the charge pump (a gear pump: 0.8–0.9).
+        charge_pump_efficiency: f64 ["-"] = 0.85, check Range(0.3, 1.0);
+    }
+}
+
 /// Relief cracking pressure over the supply pressure when the study gives none.
 pub const RELIEF_OVER_SUPPLY: f64 = 1.15;
 
