@@ -147,3 +147,22 @@ fn on_the_shipped_sea_the_corrected_heave_and_the_load_error_beat_the_raw_filter
         );
     }
 }
+
+#[test]
+fn a_correction_without_a_heave_filter_is_refused() {
+    let text = std::fs::read_to_string(common::root().join("studies/tms_sensors.toml"))
+        .unwrap()
+        .replace("data/", &format!("{}/studies/data/", common::root().display()));
+    let bad = common::Edit::edit(
+        &text,
+        "[sensors]\npreset = \"typical\"",
+        "[sensors]\npreset = \"typical\"\nmru_heave_filter_order = 0\nmru_heave_correction_sections = 1",
+    );
+    common::refused("no_filter", &bad, &["sensors.mru_heave_correction_sections", "no heave filter"]);
+    let bad = common::Edit::edit(
+        &text,
+        "[sensors]\npreset = \"typical\"",
+        "[sensors]\npreset = \"typical\"\nmru_heave_correction_sections = 4",
+    );
+    common::refused("too_many", &bad, &["sensors.mru_heave_correction_sections", "0 … 3"]);
+}
