@@ -19,6 +19,22 @@ fn bin() -> Command {
     Command::new(env!("CARGO_BIN_EXE_heavecomp"))
 }
 
+/// Runs every shard of `count` of `study` one after the other into `parts`.
+fn run_shards(study: &std::path::Path, parts: &std::path::Path, count: usize) {
+    for k in 1..=count {
+        let o = bin()
+            .arg("run")
+            .arg(study)
+            .arg("--shard")
+            .arg(format!("{k}/{count}"))
+            .arg("--out")
+            .arg(parts)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+}
+
 #[test]
 fn three_shards_in_separate_processes_merge_into_the_unsharded_files() {
     let dir = tempfile::tempdir().unwrap();
@@ -117,18 +133,7 @@ fn merge_refuses_parts_it_cannot_trust_naming_the_part() {
     let record = dir.path().join("sea_states_A_first2000h.csv");
     std::fs::copy(root().join("tests/data/sea_states_A_first2000h.csv"), &record).unwrap();
     let parts = dir.path().join("parts");
-    for k in 1..=2 {
-        let o = bin()
-            .arg("run")
-            .arg(&study)
-            .arg("--shard")
-            .arg(format!("{k}/2"))
-            .arg("--out")
-            .arg(&parts)
-            .output()
-            .unwrap();
-        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    }
+    run_shards(&study, &parts, 2);
     let part = |k: usize| parts.join(format!("part-{k}-of-2.json"));
     let read =
         |k: usize| -> serde_json::Value { serde_json::from_str(&std::fs::read_to_string(part(k)).unwrap()).unwrap() };
@@ -624,18 +629,7 @@ fn a_study_at_several_headings_shards_and_merges_into_the_unsharded_files() {
     let (whole, parts, merged) = (dir.path().join("whole"), dir.path().join("parts"), dir.path().join("merged"));
     let o = bin().arg("run").arg(&study).arg("--out").arg(&whole).output().unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    for k in 1..=2 {
-        let o = bin()
-            .arg("run")
-            .arg(&study)
-            .arg("--shard")
-            .arg(format!("{k}/2"))
-            .arg("--out")
-            .arg(&parts)
-            .output()
-            .unwrap();
-        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    }
+    run_shards(&study, &parts, 2);
     let o = bin()
         .arg("merge")
         .arg(&merged)
