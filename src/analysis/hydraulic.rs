@@ -2,71 +2,11 @@
 //! (3.19, 3.29), and the (5.4) stability limit of the valve–actuator loop.
 
 use crate::hydraulics::Actuator;
-use crate::hydraulics::actuator::hydraulic_stiffness;
+pub use crate::hydraulics::mode::{HydraulicMode, mode};
 use crate::system::HeaveSystem;
-use crate::system::Plant;
-use crate::system::heave::HeaveState;
-
-/// Linearised hydraulic mode of an actuator at its operating point (3.19, 3.29).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct HydraulicMode {
-    /// Oil-column stiffness k_h = β(A₁²/V₁ + A₂²/V₂), N/m or N·m/rad.
-    pub stiffness: f64,
-    /// Moving inertia, kg or kg·m².
-    pub inertia: f64,
-    /// ω_h = √(k_h/m), rad/s. For a symmetric actuator this is (3.19) with V_t the volume of one
-    /// chamber over two, V_t = A²/(A₁²/V₁ + A₂²/V₂).
-    pub omega_rad_s: f64,
-    /// ζ_h from 2ζ_hω_h = B/m + Σᵢ (kᵢ/k_h) β Gᵢ/Vᵢ, Gᵢ the chamber's flow–pressure
-    /// conductance (valve K_c at centre, leakage).
-    pub damping_ratio: f64,
-}
 
 /// The hydraulic mode of `sys` at its initial state (valve centred, cable and load excluded:
 /// they form a much softer spring).
 pub fn hydraulic_mode<A: Actuator>(sys: &HeaveSystem<A>) -> HydraulicMode {
-    let a0 = HeaveState::read(&sys.initial_state()).actuator;
-    let (q, p1, p2) = (a0.q, a0.p1_pa, a0.p2_pa);
-    let a = &sys.actuator;
-    mode(
-        a,
-        &sys.power.fluid,
-        &sys.power.valve,
-        sys.power.supply_pa,
-        sys.power.tank_pa,
-        q,
-        p1,
-        p2,
-        sys.effective_inertia(),
-        a.friction(1.0) - a.friction(0.0),
-    )
-}
-
-/// Hydraulic mode of actuator `a` at (q, p1, p2) with inertia `inertia` and viscous damping `b`.
-#[allow(clippy::too_many_arguments)]
-pub fn mode<A: Actuator + ?Sized>(
-    a: &A,
-    fluid: &crate::hydraulics::Fluid,
-    valve: &crate::hydraulics::Valve,
-    ps: f64,
-    pt: f64,
-    q: f64,
-    p1: f64,
-    p2: f64,
-    inertia: f64,
-    b: f64,
-) -> HydraulicMode {
-    let kh = hydraulic_stiffness(a, fluid, q, p1, p2);
-    let (v1, v2) = a.volumes_m3(q);
-    let k1 = fluid.bulk_modulus_at(p1) * a.displacement_1().powi(2) / v1;
-    let k2 = fluid.bulk_modulus_at(p2) * a.displacement_2().powi(2) / v2;
-    let dp = 1.0;
-    let kc1 = -(valve.flows(0.0, ps, pt, p1 + dp, p2).q_a - valve.flows(0.0, ps, pt, p1 - dp, p2).q_a) / (2.0 * dp);
-    let kc2 = -(valve.flows(0.0, ps, pt, p1, p2 + dp).q_b - valve.flows(0.0, ps, pt, p1, p2 - dp).q_b) / (2.0 * dp);
-    let g1 = kc1 + a.external_leakage() + 2.0 * a.internal_leakage();
-    let g2 = kc2 + a.external_leakage() + 2.0 * a.internal_leakage();
-    let omega = (kh / inertia).sqrt();
-    let two_zeta_omega =
-        b / inertia + k1 / kh * fluid.bulk_modulus_at(p1) * g1 / v1 + k2 / kh * fluid.bulk_modulus_at(p2) * g2 / v2;
-    HydraulicMode { stiffness: kh, inertia, omega_rad_s: omega, damping_ratio: two_zeta_omega / (2.0 * omega) }
+    sys.hydraulic_mode()
 }

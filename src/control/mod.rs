@@ -2,6 +2,7 @@
 //! (5.1), velocity feedforward from the motion reference unit through an inverse valve model
 //! (5.5–5.7), and cable-tension feedback (5.8–5.9). Each part can be switched off.
 
+pub mod filters;
 pub mod inverse_valve;
 pub mod sampled;
 

@@ -4,6 +4,7 @@
 //! velocity integrator (5.9) is discretised exactly for a held input:
 //! w ← e^{−T/τ} w − (1 − e^{−T/τ}) τ g i ΔF/J.
 
+use super::filters::{ControllerFilters, through};
 use super::{Controller, InverseValve, Measurements};
 use crate::crane::tip_table::TipTable;
 use crate::sensors::{LoadCell, Mru, Sensors};
@@ -20,6 +21,8 @@ pub struct Timing {
     pub computation_delay: bool,
     /// Time constant τ_d of the derivative's filter, s (0: the plain difference quotient).
     pub derivative_filter_s: f64,
+    /// The low-passes on the force and the acceleration and the notch on the command.
+    pub filters: ControllerFilters,
 }
 
 /// The controller's memory between cycles.
@@ -30,6 +33,8 @@ pub struct Memory {
     previous_error_m: Option<f64>,
     filtered_rate_m_s: f64,
     pending_v: Option<f64>,
+    /// The filters' memories, from the timing's at the first cycle.
+    filters: Option<ControllerFilters>,
 }
 
 /// What the controller reads at one cycle.
@@ -59,6 +64,9 @@ impl Controller {
         inv: &InverseValve,
     ) -> f64 {
         let t = timing.cycle_s;
+        let mut filters = mem.filters.unwrap_or(timing.filters);
+        let force_n = through(&mut filters.force_low_pass, r.dynamic_force_n);
+        let accel_m_s2 = through(&mut filters.acceleration_low_pass, r.tip_acceleration_m_s2);
         let rate = match mem.previous_error_m {
             None => 0.0,
             Some(e0) => (r.tip_error_m - e0) / t,
@@ -70,20 +78,23 @@ impl Controller {
             rate
         };
         mem.previous_error_m = Some(r.tip_error_m);
-        let dw = self.tension_rate(mem.w, r.dynamic_force_n, ratio, inertia);
+        let dw = self.tension_rate(mem.w, force_n, ratio, inertia);
         let m = Measurements {
             tip_error_m: r.tip_error_m,
             tip_error_rate_m_s: mem.filtered_rate_m_s,
             tip_velocity_m_s: r.tip_velocity_m_s,
             tension_velocity: mem.w,
-            tip_acceleration_m_s2: r.tip_acceleration_m_s2,
+            tip_acceleration_m_s2: accel_m_s2,
             tension_acceleration: dw,
             extra_force: r.extra_force,
         };
-        let u = self.command(&m, ratio, inv).valve_v;
+        let u = through(&mut filters.command_notch, self.command(&m, ratio, inv).valve_v);
+        if timing.filters.any() {
+            mem.filters = Some(filters);
+        }
         if let Some(tf) = self.tension {
             let decay = (-t / tf.leak_time_s).exp();
-            mem.w = decay * mem.w - (1.0 - decay) * tf.leak_time_s * tf.gain * ratio * r.dynamic_force_n / inertia;
+            mem.w = decay * mem.w - (1.0 - decay) * tf.leak_time_s * tf.gain * ratio * force_n / inertia;
         }
         if timing.computation_delay {
             let out = mem.pending_v.unwrap_or(u);
@@ -170,7 +181,8 @@ mod tests {
     #[test]
     fn a_pd_cycle_is_the_continuous_law_on_the_difference_quotient() {
         let c = Controller { kp_v_per_m: 20.0, kd_v_s_per_m: 0.5, feedforward: false, tension: None };
-        let timing = Timing { cycle_s: 0.01, computation_delay: false, derivative_filter_s: 0.0 };
+        let timing =
+            Timing { cycle_s: 0.01, computation_delay: false, derivative_filter_s: 0.0, filters: Default::default() };
         let mut mem = Memory::default();
         let inv = inverse();
         let r = |e: f64| Readings { tip_error_m: e, ..Default::default() };
@@ -195,7 +207,8 @@ mod tests {
             feedforward: false,
             tension: Some(TensionFeedback { gain: 1.0, leak_time_s: 2.0 }),
         };
-        let timing = Timing { cycle_s: 0.05, computation_delay: false, derivative_filter_s: 0.0 };
+        let timing =
+            Timing { cycle_s: 0.05, computation_delay: false, derivative_filter_s: 0.0, filters: Default::default() };
         let mut mem = Memory::default();
         let r = Readings { dynamic_force_n: 1000.0, ..Default::default() };
         for k in 1..=100 {
@@ -209,7 +222,8 @@ mod tests {
     #[test]
     fn the_derivative_filter_is_a_first_order_lag_on_the_rate() {
         let c = Controller { kp_v_per_m: 0.0, kd_v_s_per_m: 1.0, feedforward: false, tension: None };
-        let timing = Timing { cycle_s: 0.01, computation_delay: false, derivative_filter_s: 0.1 };
+        let timing =
+            Timing { cycle_s: 0.01, computation_delay: false, derivative_filter_s: 0.1, filters: Default::default() };
         let mut mem = Memory::default();
         // a ramp e = t (ė = 1): the filtered rate rises as 1 − e^{−(k−1)T/τ} after the first cycle
         for k in 0..50 {

@@ -6,6 +6,7 @@ pub mod actuator;
 pub mod cylinder;
 pub mod fluid;
 pub mod makeup;
+pub mod mode;
 pub mod motor;
 pub mod orifice;
 pub mod power;

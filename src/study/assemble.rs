@@ -6,6 +6,7 @@ use super::build::*;
 use super::model::{Case, Design, Study};
 use super::schema::*;
 use super::statics::{OperatingPoint, operating_point};
+use crate::control::filters::{Biquad, ControllerFilters};
 use crate::control::sampled::SampledLoop;
 use crate::control::sampled::Timing;
 use crate::control::{Controller, InverseValve, TensionFeedback};
@@ -173,6 +174,16 @@ pub fn passive_unit(d: &Design, a: &AccumulatorSpec, op: &OperatingPoint) -> Res
     Ok(Passive { unit, initial_pressure_pa: p_mid, initial_gas_volume_m3: v })
 }
 
+/// The filters of a digital controller `c`.
+pub fn controller_filters(c: &ControllerSpec) -> ControllerFilters {
+    let t = c.cycle_time_s;
+    ControllerFilters {
+        force_low_pass: c.force_low_pass_hz.map(|f| Biquad::low_pass(f, t)),
+        acceleration_low_pass: c.acceleration_low_pass_hz.map(|f| Biquad::low_pass(f, t)),
+        command_notch: c.notch_hz.map(|f| Biquad::notch(f, c.notch_width_hz, t)),
+    }
+}
+
 /// The digital controller of design `d` with the study's sensors, on case `c` of `study` (its
 /// seed sets the sensor noise, the same for every design); `None` for a continuous controller.
 pub fn sampled_loop(study: &Study, d: &Design, c: &Case) -> Option<SampledLoop> {
@@ -193,6 +204,7 @@ pub fn sampled_loop_with(study: &Study, sensors: &SensorSpec, d: &Design, c: &Ca
             cycle_s: ct,
             computation_delay: d.controller.computation_delay,
             derivative_filter_s: d.controller.derivative_filter_time_s,
+            filters: controller_filters(&d.controller),
         },
         sensors: sensors.values().sensors_on(ct, rotational, study.sea.as_ref().and_then(|s| s.tp_s)),
         noise_seed: study.simulation.seed ^ salt,
@@ -234,6 +246,9 @@ pub fn system_as_built(
             sys.operation = operation;
             sys.power.source = super::build_power::supply(d, 0.0)?;
             sys.settle_supply()?;
+            if nominal.0.controller.notch_at_hydraulic_mode {
+                sys.notch_at_hydraulic_mode(nominal.0.controller.notch_width_hz);
+            }
             AnySystem::Translational(sys)
         }
         DesignKind::Rotational => {
@@ -254,6 +269,9 @@ pub fn system_as_built(
             sys.operation = operation;
             sys.power.source = super::build_power::supply(d, 0.0)?;
             sys.settle_supply()?;
+            if nominal.0.controller.notch_at_hydraulic_mode {
+                sys.notch_at_hydraulic_mode(nominal.0.controller.notch_width_hz);
+            }
             AnySystem::Rotational(sys)
         }
     })

@@ -44,6 +44,57 @@ pub fn check_makeup(p: &str, m: &MakeUpSpec, s: &SupplySpec, errs: &mut Vec<KeyE
     }
 }
 
+/// The filters of controller `c` (at key path `p`): only a digital controller has them, and
+/// each frequency lies below its Nyquist frequency 1/(2T).
+pub fn check_controller_filters(p: &str, c: &ControllerSpec, errs: &mut Vec<KeyError>) {
+    let keys = [
+        ("force_low_pass_hz", c.force_low_pass_hz),
+        ("acceleration_low_pass_hz", c.acceleration_low_pass_hz),
+        ("notch_hz", c.notch_hz),
+    ];
+    for (key, f) in keys {
+        let Some(f) = f else { continue };
+        if c.cycle_time_s <= 0.0 {
+            errs.push(KeyError::new(
+                format!("{p}.{key}"),
+                "a filter of the digital controller, and `cycle_time_s` is 0 (the continuous controller on exact signals): set a cycle time, or remove it",
+            ));
+        } else if f >= 0.5 / c.cycle_time_s {
+            errs.push(KeyError::value(
+                format!("{p}.{key}"),
+                format!(
+                    "{f} Hz is not below the controller's Nyquist frequency, {} Hz (a cycle of {} s): a sampled filter cannot act there",
+                    super::params::number(0.5 / c.cycle_time_s),
+                    super::params::number(c.cycle_time_s)
+                ),
+            ));
+        }
+    }
+    if c.notch_at_hydraulic_mode && c.notch_hz.is_some() {
+        errs.push(KeyError::new(
+            format!("{p}.notch_at_hydraulic_mode"),
+            "and `notch_hz` both place the notch: keep one",
+        ));
+    }
+    if c.notch_at_hydraulic_mode && c.cycle_time_s <= 0.0 {
+        errs.push(KeyError::new(
+            format!("{p}.notch_at_hydraulic_mode"),
+            "a filter of the digital controller, and `cycle_time_s` is 0: set a cycle time, or remove it",
+        ));
+    }
+    if let Some(f) = c.notch_hz
+        && c.notch_width_hz >= 2.0 * f
+    {
+        errs.push(KeyError::value(
+            format!("{p}.notch_width_hz"),
+            format!(
+                "{} Hz is not below twice the notch's centre {f} Hz: it would notch the wave band",
+                c.notch_width_hz
+            ),
+        ));
+    }
+}
+
 /// A count that must be a whole number.
 pub fn check_whole(key: &str, v: f64, errs: &mut Vec<KeyError>) {
     if v.fract() != 0.0 {

@@ -277,6 +277,9 @@ fn resolve(path: &Path, raw: &RawStudy, errs: &mut Vec<KeyError>) -> Option<Stud
         let head = RawDesignHead { name: d.name.clone(), kind: d.kind }.resolve(&p).map_err(|e| errs.push(e)).ok();
         let h = hydraulics(&p, (&d.supply, &d.fluid, &d.valve), (&d.cylinder, &d.motor), errs);
         let controller = required(&d.controller, &format!("{p}.controller"), errs);
+        if let Some(c) = &controller {
+            check_controller_filters(&format!("{p}.controller"), c, errs);
+        }
         let controller_model = defaulted(&d.controller_model, &format!("{p}.controller_model"), errs);
         if let Some(m) = &controller_model {
             check_controller_model(&p, m, (d.cylinder.is_some(), d.motor.is_some()), d.valve.as_ref(), errs);

@@ -11,6 +11,7 @@ use crate::control::sampled::LoopState;
 use crate::energy::{EnergyAccount, OperationEnergy};
 use crate::hydraulics::Actuator;
 use crate::hydraulics::actuator::ActuatorState;
+use crate::hydraulics::mode::{HydraulicMode, mode};
 
 impl<A: Actuator> Plant for HeaveSystem<A> {
     type Stats = HeaveStats;
@@ -221,5 +222,37 @@ impl<A: Actuator> Plant for HeaveSystem<A> {
 
     fn state_names(&self) -> Vec<String> {
         HeaveState::names()
+    }
+}
+
+impl<A: Actuator> HeaveSystem<A> {
+    /// The hydraulic mode (3.19, 3.29) at the initial state (valve centred, cable and load
+    /// excluded: they form a much softer spring).
+    pub fn hydraulic_mode(&self) -> HydraulicMode {
+        let a0 = HeaveState::read(&self.initial_state()).actuator;
+        let a = &self.actuator;
+        mode(
+            a,
+            &self.power.fluid,
+            &self.power.valve,
+            self.power.supply_pa,
+            self.power.tank_pa,
+            a0.q,
+            a0.p1_pa,
+            a0.p2_pa,
+            self.effective_inertia(),
+            a.friction(1.0) - a.friction(0.0),
+        )
+    }
+
+    /// Puts the digital controller's notch at the hydraulic mode (3.19, 3.29) of this plant
+    /// (a controller with `notch_at_hydraulic_mode` and no `notch_hz`); a mode at or above
+    /// 0.9 of the controller's Nyquist frequency gets none (the sampled notch cannot reach it).
+    pub fn notch_at_hydraulic_mode(&mut self, width_hz: f64) {
+        let f = self.hydraulic_mode().omega_rad_s / std::f64::consts::TAU;
+        if let Some(s) = self.sampled.as_mut().filter(|s| f < 0.45 / s.timing.cycle_s) {
+            s.timing.filters.command_notch =
+                Some(crate::control::filters::Biquad::notch(f, width_hz, s.timing.cycle_s));
+        }
     }
 }

@@ -481,6 +481,20 @@ params! {
         /// Time constant of the first-order filter on the error's difference quotient (the
         /// derivative of a digital controller); 0: no filter.
         derivative_filter_time_s: f64 ["s"] = 0.01, check Range(0.0, 10.0);
+        /// Corner of a second-order Butterworth low-pass on the measured cable force the
+        /// tension feedback reads (a digital controller); unset: none.
+        force_low_pass_hz: Option<f64> ["Hz"] = None, check Positive;
+        /// Corner of a second-order Butterworth low-pass on the crane-tip acceleration the
+        /// feedforward reads; unset: none.
+        acceleration_low_pass_hz: Option<f64> ["Hz"] = None, check Positive;
+        /// Centre of a notch on the valve command, at the actuator's hydraulic mode (`inspect`
+        /// gives it); unset: none.
+        notch_hz: Option<f64> ["Hz"] = None, check Positive;
+        /// Put the notch at the hydraulic mode ω_h/2π of (3.19, 3.29) of the design on each
+        /// case (what `inspect` reports), instead of at `notch_hz`.
+        notch_at_hydraulic_mode: bool ["-"] = false;
+        /// Width of the notch between its −3 dB points.
+        notch_width_hz: f64 ["Hz"] = 2.0, check Positive;
     }
 }
 
