@@ -9,6 +9,7 @@ pub mod heave_filter;
 pub mod load_cell;
 pub mod mru;
 pub mod phase_correction;
+pub mod predictor;
 
 pub use heave_filter::HeaveFilter;
 pub use load_cell::{Encoder, LoadCell, LoadCellSpec};
