@@ -206,6 +206,19 @@ fn the_operability_doc_quotes_the_site_operability() {
         format!("{} runs of 1200 s", o["runs"]),
     ];
     assert_quoted(&r, &quotes);
+    // the notch and the make-up valves
+    let f = json("operability_site_A_fitted/operability.json");
+    let fa = |d: &str, c: &str| {
+        let a = f["assessments"].as_array().unwrap().iter().find(|a| a["design"] == d && a["case"] == c).unwrap();
+        pct(&a["operability"])
+    };
+    assert_quoted(
+        &r,
+        &[
+            format!("| both | **{}** | **{}** |", fa("motor", lc1), fa("motor", lc2)),
+            format!("The table 6 cylinder stays at {} / {}", fa("cylinder", lc1), fa("cylinder", lc2)),
+        ],
+    );
 }
 
 #[test]
