@@ -67,13 +67,13 @@ impl HeavePredictor {
             }
             let denom = self.forgetting + (0..p).map(|i| phi[i] * pphi[i]).sum::<f64>();
             let err = x - (0..p).map(|i| self.coefficients[i] * phi[i]).sum::<f64>();
-            for i in 0..p {
-                self.coefficients[i] += pphi[i] / denom * err;
+            for (a, k) in self.coefficients.iter_mut().zip(&pphi).take(p) {
+                *a += k / denom * err;
             }
             // P ← (P − Pφ φᵀP / denom)/λ (P symmetric: φᵀP = (Pφ)ᵀ)
-            for i in 0..p {
-                for j in 0..p {
-                    self.covariance[i][j] = (self.covariance[i][j] - pphi[i] * pphi[j] / denom) / self.forgetting;
+            for (row, ki) in self.covariance.iter_mut().zip(&pphi).take(p) {
+                for (c, kj) in row.iter_mut().zip(&pphi).take(p) {
+                    *c = (*c - ki * kj / denom) / self.forgetting;
                 }
             }
         }
