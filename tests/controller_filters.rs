@@ -5,17 +5,9 @@
 mod common;
 use common::{Edit, heave, refused, run_design};
 
-/// Site A's study (typical sensors, the 10 ms controller) as a 200 s `simulate` in a calm sea
-/// (H_s 0.5 m, T_p 6 s), where the sensors' noise rings the table 6 motor's 8.8 Hz motor–drum
-/// mode (docs/operability.md); `keys` go into the motor's `[design.controller]`.
+/// [`common::site_a_calm`] with `keys` in the table 6 motor's `[design.controller]`.
 fn calm(keys: &str) -> String {
-    let text = std::fs::read_to_string(common::root().join("studies/operability_site_A.toml")).unwrap();
-    let (i, j) = (text.find("[operability]").unwrap(), text.find("[cable]").unwrap());
-    let text = format!("{}{}", &text[..i], &text[j..])
-        .edit("tasks = [\"operability\"]", "tasks = [\"simulate\"]")
-        .edit("hs_m = 1.5", "hs_m = 0.5")
-        .edit("tp_s = 8.0", "tp_s = 6.0")
-        .edit_once("duration_s = 1200.0", "duration_s = 200.0");
+    let text = common::site_a_calm();
     let motor = text.find("name = \"motor\"").unwrap();
     let at = motor + text[motor..].find("[design.controller]\n").unwrap() + "[design.controller]\n".len();
     format!("{}{keys}\n{}", &text[..at], &text[at..])

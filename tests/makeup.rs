@@ -5,18 +5,10 @@
 mod common;
 use common::{Edit, MAX_CLOSURE, heave, refused, run_design};
 
-/// Site A's study (typical sensors, the 10 ms controller) as a 200 s `simulate` in a calm sea
-/// (H_s 0.5 m, T_p 6 s), where the table 7 variable motor's low chamber empties when the drum
-/// reverses (docs/operability.md); `makeup` is put into the table 6 motor, which the variable
-/// motor is based on.
+/// [`common::site_a_calm`] with `makeup` put into the table 6 motor, which the variable motor
+/// is based on.
 fn calm(makeup: Option<&str>) -> String {
-    let text = std::fs::read_to_string(common::root().join("studies/operability_site_A.toml")).unwrap();
-    let (i, j) = (text.find("[operability]").unwrap(), text.find("[cable]").unwrap());
-    let mut text = format!("{}{}", &text[..i], &text[j..])
-        .edit("tasks = [\"operability\"]", "tasks = [\"simulate\"]")
-        .edit("hs_m = 1.5", "hs_m = 0.5")
-        .edit("tp_s = 8.0", "tp_s = 6.0")
-        .edit_once("duration_s = 1200.0", "duration_s = 200.0");
+    let mut text = common::site_a_calm();
     if let Some(m) = makeup {
         text = text.edit_once("[design.drum]", &format!("[design.makeup]\n{m}\n\n[design.drum]"));
     }

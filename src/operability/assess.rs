@@ -265,7 +265,7 @@ pub fn assess(def: &OperabilityDef, results: &[UnitResult]) -> Vec<Assessment> {
     }
     let ns = def.spec.seeds.len();
     let nh = def.headings.len();
-    let several = def.spec.wave_headings_deg.is_some();
+    let several = def.at_headings();
     let labels: Vec<String> = def.criteria.iter().map(|c| c.label()).collect();
     let total = def.table.total().max(1) as f64;
     let (nhs, np) = def.table.bins.shape();

@@ -106,7 +106,7 @@ pub fn figures(out: &Path, def: &OperabilityDef, o: &Outcome) -> Result<Vec<Figu
         &[Panel::bars("Operability at the site", "operability (%)", def.cases.clone(), groups)],
     )?;
     figs.push(Figure { stem: "operability_bars".into(), caption: "Operability of every design on every case".into() });
-    if def.spec.wave_headings_deg.is_some() {
+    if def.at_headings() {
         let panels: Vec<Panel> = def
             .cases
             .iter()

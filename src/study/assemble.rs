@@ -184,6 +184,26 @@ pub fn controller_filters(c: &ControllerSpec) -> ControllerFilters {
     }
 }
 
+/// What both kinds of system take last: the digital controller `sampled`, the operation, the
+/// supply of `d` settled on the start, and the notch at the plant's hydraulic mode when the
+/// controller `c` asks for it (it needs the settled plant).
+fn complete<A: Actuator>(
+    sys: &mut HeaveSystem<A>,
+    d: &Design,
+    c: &ControllerSpec,
+    sampled: Option<SampledLoop>,
+    operation: Option<Arc<crate::operations::Lowering>>,
+) -> Result<(), BuildError> {
+    sys.sampled = sampled;
+    sys.operation = operation;
+    sys.power.source = super::build_power::supply(d, 0.0)?;
+    sys.settle_supply()?;
+    if c.notch_at_hydraulic_mode {
+        sys.notch_at_hydraulic_mode(c.notch_width_hz);
+    }
+    Ok(())
+}
+
 /// The digital controller of design `d` with the study's sensors, on case `c` of `study` (its
 /// seed sets the sensor noise, the same for every design); `None` for a continuous controller.
 pub fn sampled_loop(study: &Study, d: &Design, c: &Case) -> Option<SampledLoop> {
@@ -242,13 +262,7 @@ pub fn system_as_built(
             let act = cylinder(d.cylinder.as_ref().unwrap(), 0.0);
             let mut sys = assemble(SystemKind::Translational, act, d, &op, tip, extra, view);
             sys.passive = passive;
-            sys.sampled = sampled;
-            sys.operation = operation;
-            sys.power.source = super::build_power::supply(d, 0.0)?;
-            sys.settle_supply()?;
-            if nominal.0.controller.notch_at_hydraulic_mode {
-                sys.notch_at_hydraulic_mode(nominal.0.controller.notch_width_hz);
-            }
+            complete(&mut sys, d, &nominal.0.controller, sampled, operation)?;
             AnySystem::Translational(sys)
         }
         DesignKind::Rotational => {
@@ -265,13 +279,7 @@ pub fn system_as_built(
             let drum_inertia = op.drum.map_or(0.0, |s| s.inertia_kg_m2);
             let mut sys = assemble(SystemKind::Rotational, motor_on(d, &op), d, &op, tip, drum_inertia, view);
             sys.ratio_belief = nominal.0.controller_model.drum_radius_factor;
-            sys.sampled = sampled;
-            sys.operation = operation;
-            sys.power.source = super::build_power::supply(d, 0.0)?;
-            sys.settle_supply()?;
-            if nominal.0.controller.notch_at_hydraulic_mode {
-                sys.notch_at_hydraulic_mode(nominal.0.controller.notch_width_hz);
-            }
+            complete(&mut sys, d, &nominal.0.controller, sampled, operation)?;
             AnySystem::Rotational(sys)
         }
     })

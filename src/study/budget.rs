@@ -225,11 +225,7 @@ pub fn study_work(study: &Study) -> StudyWork {
             o.cases.len() as f64 * o.cells.len() as f64 * o.headings.len() as f64 * o.spec.seeds.len() as f64;
         let steps: f64 =
             o.designs.iter().map(|d| per_design * run_steps(study, study.design(d), o.spec.duration_s)).sum();
-        let headings = if o.spec.wave_headings_deg.is_some() {
-            format!(" × {} headings", o.headings.len())
-        } else {
-            String::new()
-        };
+        let headings = if o.at_headings() { format!(" × {} headings", o.headings.len()) } else { String::new() };
         parts.push((
             format!(
                 "operability: {} designs × {} cases × {} cells{headings} × {} seeds",

@@ -234,3 +234,11 @@ pub struct OperabilityDef {
     /// T_z/T_p of the study's spectrum (1 for a T_p table).
     pub tz_over_tp: f64,
 }
+
+impl OperabilityDef {
+    /// Whether every cell runs at the list of `wave_headings_deg` (the outputs then gain the
+    /// heading columns).
+    pub fn at_headings(&self) -> bool {
+        self.spec.wave_headings_deg.is_some()
+    }
+}

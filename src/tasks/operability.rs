@@ -129,7 +129,7 @@ fn opt(v: Option<f64>) -> String {
 fn runs_csv(def: &OperabilityDef, results: &[UnitResult]) -> Vec<u8> {
     let mut w = csv::Writer::from_writer(Vec::new());
     let labels: Vec<String> = def.criteria.iter().map(|c| c.label()).collect();
-    let several = def.spec.wave_headings_deg.is_some();
+    let several = def.at_headings();
     let mut head: Vec<String> =
         ["design", "case", "hs_bin", "period_bin", "hs_m", "tp_s"].iter().map(|s| s.to_string()).collect();
     if several {
@@ -178,7 +178,7 @@ fn cells_csv(def: &OperabilityDef, all: &[Assessment]) -> Vec<u8> {
         "limiting".into(),
     ];
     // the deciding heading and the pass at each heading alone
-    let several = def.spec.wave_headings_deg.is_some();
+    let several = def.at_headings();
     if several {
         head.push("heading_deg".into());
         head.extend(def.headings.iter().flatten().map(|h| format!("pass at {}°", format_number(*h))));

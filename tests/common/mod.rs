@@ -179,3 +179,16 @@ pub fn frequency_hz(t: &[f64], x: &[f64]) -> f64 {
     assert!(crossings.len() >= 4, "too few oscillations");
     (crossings.len() - 1) as f64 / (crossings.last().unwrap() - crossings[0])
 }
+
+/// Site A's study (typical sensors, the 10 ms controller) as a 200 s `simulate` in a calm sea
+/// (H_s 0.5 m, T_p 6 s): where the table 6 motor's sensors' noise rings its motor–drum mode
+/// and the table 7 variable motor's low chamber empties (docs/operability.md).
+pub fn site_a_calm() -> String {
+    let text = std::fs::read_to_string(root().join("studies/operability_site_A.toml")).unwrap();
+    let (i, j) = (text.find("[operability]").unwrap(), text.find("[cable]").unwrap());
+    format!("{}{}", &text[..i], &text[j..])
+        .edit("tasks = [\"operability\"]", "tasks = [\"simulate\"]")
+        .edit("hs_m = 1.5", "hs_m = 0.5")
+        .edit("tp_s = 8.0", "tp_s = 6.0")
+        .edit_once("duration_s = 1200.0", "duration_s = 200.0")
+}
