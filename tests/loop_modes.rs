@@ -139,36 +139,83 @@ fn the_linearised_loop_has_the_modes_of_the_hand_derived_model() {
 /// The least-damped mode's decay rate and frequency in the nonlinear simulation (a small kick
 /// from the equilibrium, RK4), against the analysis, with `leakage` L/min/bar across the piston.
 fn kicked(leakage: f64) -> (f64, f64, f64, f64) {
-    let s = study_leaking(8.0, 1.0, 1000.0, leakage);
-    let tip = build::tip_table(&s, 2.0);
-    let AnySystem::Translational(sys) = assemble::system(&s, &s.designs[0], &s.cases[0], tip).unwrap() else {
-        panic!()
+    kicked_study(&study_leaking(8.0, 1.0, 1000.0, leakage), 1e-5)
+}
+
+/// As [`kicked`] for any study of one design on one case: its digital controller's modes when
+/// it has one (the sampled analysis), else the continuous ones; RK4 at `step_s`. The two fit
+/// windows of eight periods lie about one decay time apart (at most 0.7 s).
+fn kicked_study(s: &heavecomp::study::Study, step_s: f64) -> (f64, f64, f64, f64) {
+    let tip = build::tip_table(s, 2.0);
+    match assemble::system(s, &s.designs[0], &s.cases[0], tip).unwrap() {
+        AnySystem::Translational(sys) => kick(s, &sys, step_s, "piston_velocity_m_s"),
+        AnySystem::Rotational(sys) => kick(s, &sys, step_s, "drum_speed_rad_s"),
+    }
+}
+
+fn kick<A: heavecomp::hydraulics::Actuator + Clone>(
+    s: &heavecomp::study::Study,
+    sys: &heavecomp::system::HeaveSystem<A>,
+    step_s: f64,
+    column: &str,
+) -> (f64, f64, f64, f64) {
+    let modes = match heavecomp::analysis::sampled_modes::sampled_heave_modes(sys).unwrap() {
+        Some(m) => m,
+        None => heave_modes(sys).unwrap(),
     };
-    let mode = heave_modes(&sys).unwrap().least_damped().unwrap().clone();
-    assert_eq!(mode.dominant_states[0].state, "actuator.q_dot");
-    let mut settings = build::run_settings(&s, 1.5);
+    // the least-damped mode the actuator leads (under a digital controller the cable–load mode
+    // can be lighter still, and the actuator hardly moves in it)
+    let mode = modes.modes.iter().find(|m| m.dominant_states[0].state == "actuator.q_dot").unwrap().clone();
+    let period = 1.0 / mode.frequency_hz;
+    let (t0, width) = (0.1, 8.0 * period);
+    let gap = (1.0 / mode.real_per_s.abs()).clamp(width, 0.7);
+    let mut settings = build::run_settings(s, t0 + gap + width + 0.05);
     settings.integrator = heavecomp::system::Integrator::Rk4;
-    settings.step_s = 1e-5;
+    settings.step_s = step_s;
     settings.output_interval_s = 1e-4;
-    let y0 = heavecomp::analysis::modes::equilibrium(&sys.with_still_tip(), 0.0, &sys.initial_state()).unwrap();
+    let y0 =
+        heavecomp::analysis::modes::equilibrium(&sys.with_still_tip().continuous(), 0.0, &sys.initial_state()).unwrap();
     let mut st = HeaveState::read(&y0);
-    st.actuator.q_dot = 1e-8;
+    // a fast-decaying mode of a sampled loop needs a larger kick to stay above the rounding of
+    // the late window (still microscopic: a micrometre per second)
+    st.actuator.q_dot = if sys.sampled.is_some() { 1e-6 } else { 1e-8 };
     let mut y = y0;
     st.write(&mut y);
-    let r = heavecomp::system::run_from(&sys, &settings, y);
-    let (t, v) = (r.column("time_s"), r.column("piston_velocity_m_s"));
+    let r = heavecomp::system::run_from(sys, &settings, y);
+    let (mut t, mut v) = (r.column("time_s"), r.column(column));
+    // a sampled loop's response between its instants holds images of each mode at ω ± 2πk/T
+    // (the held command's steps), which a fit window leaks; at the instants they all alias onto
+    // ω, and the response is the map's μᵏ exactly
+    if let Some(lp) = &sys.sampled {
+        let cycle = lp.timing.cycle_s;
+        let on: Vec<usize> = (0..t.len()).filter(|&i| ((t[i] / cycle) - (t[i] / cycle).round()).abs() < 1e-6).collect();
+        t = on.iter().map(|&i| t[i]).collect();
+        v = on.iter().map(|&i| v[i]).collect();
+    }
+    let sampled = sys.sampled.is_some();
     let fit = |a: f64, b: f64| {
         let (i0, i1) = (t.iter().position(|&x| x >= a).unwrap(), t.iter().position(|&x| x >= b).unwrap());
-        heavecomp::analysis::frequency::harmonic(&t[i0..i1], &v[i0..i1], mode.imag_rad_s).unwrap()
+        if !sampled {
+            return heavecomp::analysis::frequency::harmonic(&t[i0..i1], &v[i0..i1], mode.imag_rad_s).unwrap();
+        }
+        // cos, sin and a quadratic that takes up the slow cable–load mode the kick also starts
+        let w = mode.imag_rad_s;
+        let m = DMatrix::from_fn(i1 - i0, 5, |r, c| {
+            let x = t[i0 + r] - a;
+            [(w * t[i0 + r]).cos(), (w * t[i0 + r]).sin(), 1.0, x, x * x][c]
+        });
+        let rhs = nalgebra::DVector::from_fn(i1 - i0, |r, _| v[i0 + r]);
+        let c = m.svd(true, true).solve(&rhs, 1e-14).unwrap();
+        (c[0], c[1])
     };
     let amp = |z: (f64, f64)| (z.0 * z.0 + z.1 * z.1).sqrt();
-    let (early, late) = (fit(0.2, 0.5), fit(0.9, 1.2));
-    let rate = (amp(late) / amp(early)).ln() / 0.7;
+    let (early, late) = (fit(t0, t0 + width), fit(t0 + gap, t0 + gap + width));
+    let rate = (amp(late) / amp(early)).ln() / gap;
     // a fit at the right frequency keeps its phase from one window to the next
     let dphi = (late.1.atan2(late.0) - early.1.atan2(early.0)).rem_euclid(std::f64::consts::TAU);
-    let drift = dphi.min(std::f64::consts::TAU - dphi) / (0.7 * mode.imag_rad_s);
+    let drift = dphi.min(std::f64::consts::TAU - dphi) / (gap * mode.imag_rad_s);
     eprintln!(
-        "leakage {leakage} L/min/bar: {:.4} Hz ζ {:.5}: decay {rate:.4} 1/s simulated, {:.4} 1/s linear; frequency off by {drift:.1e}",
+        "{:.4} Hz ζ {:.5}: decay {rate:.4} 1/s simulated, {:.4} 1/s linear; frequency off by {drift:.1e}",
         mode.frequency_hz, mode.damping_ratio, mode.real_per_s
     );
     (rate, mode.real_per_s, drift, mode.damping_ratio)
@@ -190,4 +237,107 @@ fn a_kicked_loop_rings_down_at_the_rate_the_analysis_gives() {
 fn without_leakage_the_analysis_is_conservative() {
     let (rate, linear, _, zeta) = kicked(0.0);
     assert!(zeta > 0.0 && rate < linear && rate > 2.0 * linear, "{rate} vs {linear}");
+}
+
+/// The hand-derived loop with leakage under a digital controller at 10 ms: the sampled analysis
+/// (the one-cycle map) gives the kicked run's decay rate and frequency; the continuous analysis,
+/// which leaves out the sampling and the hold, gives a third of that decay.
+#[test]
+fn a_kicked_digital_loop_rings_down_at_the_rate_the_sampled_analysis_gives() {
+    let continuous = kicked(0.5);
+    let s = digital("cycle_time_s = 0.01\n");
+    let (rate, linear, drift, zeta) = kicked_study(&s, 1e-5);
+    assert!((rate - linear).abs() < 0.01 * linear.abs(), "{rate} vs {linear}");
+    assert!(drift < 2e-3, "{drift}");
+    assert!(zeta > 0.0);
+    // the hold changes this loop's hydraulic mode beyond what the continuous law shows
+    assert!(linear < 2.0 * continuous.1, "{linear} against the continuous {}", continuous.1);
+}
+
+/// The hand-derived loop with leakage with a digital controller's settings `extra`.
+fn digital(extra: &str) -> heavecomp::study::Study {
+    let base = study_leaking(8.0, 1.0, 1000.0, 0.5);
+    // a `[sensors]` line goes before the designs, the rest into the controller
+    let (sensors, controller): (Vec<&str>, Vec<&str>) = extra.lines().partition(|l| l.starts_with("load_cell"));
+    let mut t =
+        base.source.replace("[design.controller]\n", &format!("[design.controller]\n{}\n", controller.join("\n")));
+    if !sensors.is_empty() {
+        t = t.replace("[[design]]\n", &format!("[sensors]\n{}\n[[design]]\n", sensors.join("\n")));
+    }
+    common::study("hand_digital.toml", &t)
+}
+
+/// With the notch at the hydraulic mode two modes lie 0.2 Hz apart near 35 Hz (the notch's own
+/// poles and the actuator's), which no fit window of a ringing-down run separates. Instead the
+/// linearised one-cycle map is iterated from a kick and compared with the nonlinear run at the
+/// controller's instants over 60 cycles: it must give the run's piston velocity to a small part
+/// of its largest swing, for the plain loop, with the notch, with the computation delay, with
+/// the feedforward, and with a tension loop with and without a load-cell low-pass. The kick is
+/// to the piston-side pressure, which no sensor reads at once (a velocity kick would reach the
+/// cable force through its damping before the first sample, where the map starts after it).
+#[test]
+fn the_linearised_cycle_map_follows_a_kicked_digital_run() {
+    for (what, extra) in [
+        ("10 ms", "cycle_time_s = 0.01\n"),
+        ("10 ms, notch", "cycle_time_s = 0.01\nnotch_at_hydraulic_mode = true\n"),
+        ("10 ms, delay", "cycle_time_s = 0.01\ncomputation_delay = true\n"),
+        ("10 ms, feedforward", "cycle_time_s = 0.01\nfeedforward = true\n"),
+        ("10 ms, tension loop", "cycle_time_s = 0.01\ntension_feedback = true\ntension_gain = 0.5\n"),
+        (
+            "10 ms, tension loop, force low-pass",
+            "cycle_time_s = 0.01\ntension_feedback = true\ntension_gain = 0.5\nforce_low_pass_hz = 5.0\n",
+        ),
+        (
+            "10 ms, tension loop, a 1 kHz load cell with its filter",
+            "cycle_time_s = 0.01\ntension_feedback = true\ntension_gain = 0.5\nload_cell_sample_rate_hz = 1000.0\nload_cell_filter_time_s = 0.005\n",
+        ),
+    ] {
+        let s = digital(extra);
+        assert_eq!(s.sensors.load_cell_sample_rate_hz.is_some(), what.contains("load cell"));
+        let tip = build::tip_table(&s, 2.0);
+        let AnySystem::Translational(sys) = assemble::system(&s, &s.designs[0], &s.cases[0], tip).unwrap() else {
+            panic!()
+        };
+        let map = heavecomp::analysis::sampled_modes::cycle_map(&sys).unwrap().unwrap();
+        let at = |name: &str| map.names.iter().position(|n| n == name).unwrap();
+        let (kp, kv) = (at("actuator.p1_pa"), at("actuator.q_dot"));
+        let kick = 1e3;
+        // the linear prediction at the instants
+        let mut dz = nalgebra::DVector::zeros(map.names.len());
+        dz[kp] = kick / map.sizes[kp];
+        let mut linear = vec![0.0];
+        for _ in 0..60 {
+            dz = &map.jacobian * dz;
+            linear.push(dz[kv] * map.sizes[kv]);
+        }
+        // the run kicked less the run not kicked: what the kick alone does (the digital loop's
+        // rest differs from the continuous law's equilibrium by its tension loop's leak)
+        let mut settings = build::run_settings(&s, 0.61);
+        settings.integrator = heavecomp::system::Integrator::Rk4;
+        settings.step_s = 1e-5;
+        settings.output_interval_s = 1e-3;
+        let y0 = heavecomp::analysis::modes::equilibrium(&sys.with_still_tip().continuous(), 0.0, &sys.initial_state())
+            .unwrap();
+        let velocity = |kick: f64| {
+            let mut st = HeaveState::read(&y0);
+            st.actuator.p1_pa += kick;
+            let mut y = y0;
+            st.write(&mut y);
+            let r = heavecomp::system::run_from(&sys, &settings, y);
+            let (t, v) = (r.column("time_s"), r.column("piston_velocity_m_s"));
+            (0..=60)
+                .map(|j| v[t.iter().position(|&x| (x - j as f64 * 0.01).abs() < 1e-9).unwrap()])
+                .collect::<Vec<f64>>()
+        };
+        let (kicked, rest) = (velocity(kick), velocity(0.0));
+        let swing = linear.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let worst = (0..=60).map(|j| (kicked[j] - rest[j] - linear[j]).abs()).fold(0.0, f64::max);
+        eprintln!(
+            "{what}: largest difference {:.2e} of the largest swing {swing:.3e} m/s over 60 cycles",
+            worst / swing
+        );
+        assert!(swing > 1e-7 && worst < 3e-5 * swing, "{what}: {worst} of {swing}");
+        let modes = heavecomp::analysis::sampled_modes::discrete_modes(&map.jacobian, map.cycle_s, &map.names);
+        assert!(modes.stable, "{what}");
+    }
 }

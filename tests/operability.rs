@@ -258,6 +258,23 @@ fn the_table_and_the_operability_recomputed_from_the_outputs() {
     }
     // the criteria split the table: neither design passes everything nor nothing
     assert!(ops.iter().all(|&o| o > 0.0 && o < 1.0), "{ops:?}");
+    // the answer at the top of the report: the kind of the more operable design, both
+    // operabilities as the assessments give them, and what would change it
+    let report = std::fs::read_to_string(dir.path().join("report.md")).unwrap();
+    let answer = report.split("## The answer\n\n").nth(1).and_then(|t| t.split("\n\n").next()).expect("an answer");
+    let by: BTreeMap<String, f64> = json["assessments"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|a| (a["design"].as_str().unwrap().to_string(), a["operability"].as_f64().unwrap()))
+        .collect();
+    let (win, lose) = if by["motor"] >= by["cylinder"] { ("motor", "cylinder") } else { ("cylinder", "motor") };
+    let kind = if win == "motor" { "rotational" } else { "translational" };
+    assert!(answer.starts_with(&format!("**{kind} — `{win}`.**")), "{answer}");
+    for d in [win, lose] {
+        assert!(answer.contains(&format!("{:.1} %", 100.0 * by[d])), "{d}: {answer}");
+    }
+    assert!(answer.contains("What would change it:") && answer.contains("Why:"), "{answer}");
 }
 
 #[test]

@@ -4,6 +4,7 @@
 use super::error::AnalysisError;
 use super::hydraulic::hydraulic_mode;
 use super::modes::{LoopModes, heave_modes};
+use super::sampled_modes::sampled_heave_modes;
 use crate::hydraulics::Actuator;
 use crate::study::assemble::AnySystem;
 use crate::study::build;
@@ -74,8 +75,13 @@ pub struct InspectFigures {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub drum_inertia_kg_m2: Option<f64>,
     /// The modes of the whole closed loop (controller, valve, actuator, cable, load,
-    /// accumulator) linearised at the static operating point, least damped first.
+    /// accumulator) linearised at the static operating point, least damped first; with a
+    /// digital controller the sampled loop's (sampling, hold, filters, notch, delay).
     pub loop_modes: LoopModes,
+    /// With a digital controller, the modes of its continuous law on exact signals (what the
+    /// loop would be without the sampling, the hold and the filters).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub continuous_loop_modes: Option<LoopModes>,
 }
 
 impl InspectFigures {
@@ -104,11 +110,16 @@ fn figures<A: Actuator + Clone>(
     let vpo = sys.inverse.velocity_per_opening();
     let rot = d.head.kind == DesignKind::Rotational;
     let drum = if rot { op.drum } else { None };
-    let loop_modes = heave_modes(sys).map_err(|e| AnalysisError::At {
+    let at = |e: AnalysisError| AnalysisError::At {
         design: d.head.name.clone(),
         case: c.spec.name.clone(),
         source: Box::new(e),
-    })?;
+    };
+    let continuous = heave_modes(sys).map_err(at)?;
+    let (loop_modes, continuous_loop_modes) = match sampled_heave_modes(sys).map_err(at)? {
+        Some(m) => (m, Some(continuous)),
+        None => (continuous, None),
+    };
     Ok(InspectFigures {
         design: d.head.name.clone(),
         case: c.spec.name.clone(),
@@ -143,6 +154,7 @@ fn figures<A: Actuator + Clone>(
         drum_wound_length_m: drum.map(|s| s.wound_length_m),
         drum_inertia_kg_m2: drum.map(|s| s.inertia_kg_m2),
         loop_modes,
+        continuous_loop_modes,
     })
 }
 
@@ -189,7 +201,11 @@ pub fn text(figures: &[InspectFigures]) -> String {
         let loop_state = if e.loop_modes.stable { "linearly stable" } else { "LINEARLY UNSTABLE" };
         row(
             &mut s,
-            "whole closed loop at rest",
+            if e.continuous_loop_modes.is_some() {
+                "whole closed loop at rest (digital controller)"
+            } else {
+                "whole closed loop at rest"
+            },
             format!("{loop_state}, {} neutral mode(s)", e.loop_modes.neutral_modes),
         );
         for m in e.loop_modes.modes.iter().take(3) {
@@ -199,6 +215,13 @@ pub fn text(figures: &[InspectFigures]) -> String {
                 &mut s,
                 &format!("  mode {:.3} Hz", m.frequency_hz),
                 format!("damping ratio {:.4}: {}", m.damping_ratio, states.join(", ")),
+            );
+        }
+        if let Some(c) = e.continuous_loop_modes.as_ref().and_then(|c| c.least_damped()) {
+            row(
+                &mut s,
+                "  its continuous law's least-damped mode",
+                format!("{:.3} Hz, damping ratio {:.4}", c.frequency_hz, c.damping_ratio),
             );
         }
         s.push('\n');

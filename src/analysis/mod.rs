@@ -1,7 +1,7 @@
 //! Linear analysis of assembled systems, below the tasks: the hydraulic mode and the (5.4)
 //! stability limit ([`hydraulic`]), the static and linear figures of every design × case
 //! ([`inspect`]), and frequency responses with harmonic fits and the transfer functions
-//! (3.18)/(3.28) ([`frequency`]), the modes of the whole closed loop ([`modes`]), what a run shows of them
+//! (3.18)/(3.28) ([`frequency`]), the modes of the whole closed loop ([`modes`]; with a digital controller [`sampled_modes`]), what a run shows of them
 //! ([`oscillation`]), and figures over as-built samples ([`spread`]).
 
 pub mod error;
@@ -10,6 +10,7 @@ pub mod hydraulic;
 pub mod inspect;
 pub mod modes;
 pub mod oscillation;
+pub mod sampled_modes;
 pub mod spread;
 
 pub use error::AnalysisError;

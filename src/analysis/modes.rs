@@ -159,7 +159,7 @@ pub fn loop_modes<S: OdeSystem>(sys: &S, t: f64, y: &S::State, names: &[String])
 /// Balances `a` by a diagonal similarity of powers of two, so that each state's row and column
 /// have the same norm (Parlett and Reinsch 1969): the eigenvalues are unchanged and computed to
 /// an accuracy relative to the balanced norm.
-fn balance(a: &mut DMatrix<f64>) {
+pub(super) fn balance(a: &mut DMatrix<f64>) {
     let n = a.nrows();
     for _ in 0..100 {
         let mut converged = true;
@@ -248,6 +248,11 @@ pub fn modes_of(a: &DMatrix<f64>, names: &[String]) -> LoopModes {
     });
     let stable = modes.iter().all(|m| m.damping_ratio > 0.0);
     LoopModes { modes, neutral_modes: neutral, stable }
+}
+
+/// Participation factors of eigenvalue `lam` of `a` (see [`Participation`]).
+pub(super) fn participation_of(a: &DMatrix<f64>, lam: Complex<f64>, names: &[String]) -> Vec<Participation> {
+    participation(a, lam, names)
 }
 
 /// Participation factors of eigenvalue `lam`: right and left eigenvectors by inverse iteration

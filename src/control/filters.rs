@@ -67,6 +67,18 @@ impl Biquad {
         y
     }
 
+    /// Its memory (the last two inputs and outputs), for the linear analysis of the loop.
+    pub fn memory(&self) -> [f64; 4] {
+        [self.x[0], self.x[1], self.y[0], self.y[1]]
+    }
+
+    /// Sets its memory (a started filter), for the linear analysis of the loop.
+    pub fn set_memory(&mut self, m: [f64; 4]) {
+        self.x = [m[0], m[1]];
+        self.y = [m[2], m[3]];
+        self.started = true;
+    }
+
     /// The discrete response at `omega_rad_s` for sample period `t_s`.
     pub fn response(&self, omega_rad_s: f64, t_s: f64) -> Complex<f64> {
         let z1 = Complex::from_polar(1.0, -omega_rad_s * t_s);
@@ -90,6 +102,26 @@ impl ControllerFilters {
     /// Whether any filter is set.
     pub fn any(&self) -> bool {
         self.force_low_pass.is_some() || self.acceleration_low_pass.is_some() || self.command_notch.is_some()
+    }
+
+    /// The memories of the filters present, in order (force, acceleration, command).
+    pub fn memory(&self) -> Vec<f64> {
+        [&self.force_low_pass, &self.acceleration_low_pass, &self.command_notch]
+            .into_iter()
+            .flatten()
+            .flat_map(|b| b.memory())
+            .collect()
+    }
+
+    /// Sets the memories of the filters present from `m` (as [`Self::memory`] gives them).
+    pub fn set_memory(&mut self, m: &[f64]) {
+        let mut k = 0;
+        for b in
+            [&mut self.force_low_pass, &mut self.acceleration_low_pass, &mut self.command_notch].into_iter().flatten()
+        {
+            b.set_memory([m[k], m[k + 1], m[k + 2], m[k + 3]]);
+            k += 4;
+        }
     }
 }
 

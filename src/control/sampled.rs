@@ -37,6 +37,37 @@ pub struct Memory {
     filters: Option<ControllerFilters>,
 }
 
+impl Memory {
+    /// The memory as numbers, for the linear analysis of the loop: the tension loop's w, the
+    /// previous error, the filtered rate, the pending command, then the filters' memories.
+    /// A value not yet set (before the first cycle) reads as 0.
+    pub fn values(&self, timing: &Timing) -> Vec<f64> {
+        let mut v = vec![self.w, self.previous_error_m.unwrap_or(0.0), self.filtered_rate_m_s];
+        if timing.computation_delay {
+            v.push(self.pending_v.unwrap_or(0.0));
+        }
+        v.extend(self.filters.unwrap_or(timing.filters).memory());
+        v
+    }
+
+    /// Sets the memory from `v` (as [`Self::values`] gives it): a controller past its first cycle.
+    pub fn set_values(&mut self, timing: &Timing, v: &[f64]) {
+        self.w = v[0];
+        self.previous_error_m = Some(v[1]);
+        self.filtered_rate_m_s = v[2];
+        let mut k = 3;
+        if timing.computation_delay {
+            self.pending_v = Some(v[3]);
+            k = 4;
+        }
+        if timing.filters.any() {
+            let mut f = self.filters.unwrap_or(timing.filters);
+            f.set_memory(&v[k..]);
+            self.filters = Some(f);
+        }
+    }
+}
+
 /// What the controller reads at one cycle.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Readings {
@@ -161,6 +192,61 @@ impl SampledLoop {
     pub fn instant(&self, st: &LoopState, k: usize) -> f64 {
         let p = self.periods()[k];
         if p.is_finite() { st.next[k] as f64 * p } else { f64::INFINITY }
+    }
+
+    /// The memory of the loop that feeds back, as numbers (the controller's memory, then the
+    /// load cell's reading), for the linear analysis; the MRU reads the vessel, not the plant.
+    pub fn feedback_values(&self, st: &LoopState) -> Vec<f64> {
+        let mut v = st.memory.values(&self.timing);
+        if let Some(c) = &st.load_cell {
+            v.push(c.reading_n().unwrap_or(0.0));
+        }
+        v
+    }
+
+    /// The natural size of each of [`Self::feedback_values`] (what a perturbation is scaled
+    /// by): metres, volts, newtons and m/s² as each entry is.
+    pub fn feedback_scales(&self, st: &LoopState) -> Vec<f64> {
+        let f = &self.timing.filters;
+        let mut v = vec![1e-3, 1e-3, 1e-3];
+        if self.timing.computation_delay {
+            v.push(1e-2);
+        }
+        for (filter, size) in [
+            (f.force_low_pass.is_some(), 1.0),
+            (f.acceleration_low_pass.is_some(), 1e-2),
+            (f.command_notch.is_some(), 1e-2),
+        ] {
+            if filter {
+                v.extend([size; 4]);
+            }
+        }
+        if st.load_cell.is_some() {
+            v.push(1.0);
+        }
+        v
+    }
+
+    /// Sets what [`Self::feedback_values`] gives.
+    pub fn set_feedback_values(&self, st: &mut LoopState, v: &[f64]) {
+        let n = v.len() - usize::from(st.load_cell.is_some());
+        st.memory.set_values(&self.timing, &v[..n]);
+        if let Some(c) = &mut st.load_cell {
+            c.set_reading_n(v[n]);
+        }
+    }
+
+    /// The loop as its linear analysis at rest sees it: no noise on the load cell, an encoder
+    /// that reads exactly, and no MRU (on a still vessel it reads nothing, and it reads the
+    /// vessel, not the plant: it does not feed back).
+    pub fn for_linear_analysis(&self) -> SampledLoop {
+        let mut s = *self;
+        s.sensors.mru = None;
+        if let Some(c) = &mut s.sensors.load_cell {
+            c.noise_n = 0.0;
+        }
+        s.sensors.encoder.resolution = 0.0;
+        s
     }
 
     /// The next instant not yet taken, s.

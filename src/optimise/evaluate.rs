@@ -288,9 +288,11 @@ impl Evaluator {
                 reason: r.reason.as_ref().map_or_else(|| "unstable".into(), ToString::to_string),
             });
         }
-        // the as-built plant's own closed-loop modes (the nominal design's come from `inspect`)
+        // the as-built plant's own closed-loop modes (the nominal design's come from `inspect`),
+        // linearised at rest: the same on every sea, so taken on the first only
         let damping = match (&sample, &sys) {
             (None, _) => f64::NAN,
+            (Some(_), _) if si > 0 => f64::NAN,
             (Some(_), assemble::AnySystem::Translational(p)) => loop_damping(p),
             (Some(_), assemble::AnySystem::Rotational(p)) => loop_damping(p),
         };
@@ -348,7 +350,8 @@ impl Evaluator {
         let loop_damping = if self.draws.is_empty() {
             nominal_damping
         } else {
-            runs.iter().map(|r| r.damping).fold(f64::INFINITY, f64::min)
+            // the as-built plants' damping, taken on each case's first sea
+            runs.iter().step_by(ns).map(|r| r.damping).fold(f64::INFINITY, f64::min)
         };
         let m = Metrics {
             load_error_m: match self.spec.load_error {
@@ -474,9 +477,10 @@ impl Run {
     }
 }
 
-/// Least damping ratio of the closed loop of `sys` linearised at rest (−∞ when it cannot be).
+/// Least damping ratio of the closed loop of `sys` as it runs (a digital controller's sampled
+/// loop), linearised at rest (−∞ when it cannot be).
 fn loop_damping<A: crate::hydraulics::Actuator + Clone>(sys: &crate::system::HeaveSystem<A>) -> f64 {
-    crate::analysis::modes::heave_modes(sys).map_or(f64::NEG_INFINITY, |m| m.least_damping_ratio())
+    crate::analysis::sampled_modes::running_loop_modes(sys).map_or(f64::NEG_INFINITY, |m| m.least_damping_ratio())
 }
 
 /// Smallest 2ζ_hω_h/K_v (5.4) and smallest closed-loop damping ratio of the design over the

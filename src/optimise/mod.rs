@@ -9,6 +9,7 @@
 pub mod error;
 pub mod evaluate;
 pub mod search;
+pub mod tune;
 pub mod variables;
 
 use crate::study::Study;
@@ -177,6 +178,7 @@ pub fn prepare(study: &Study) -> Result<Evaluator, OptimiseError> {
         designs.retain(|e| e.get("name").and_then(|n| n.as_str()) == Some(&spec.design));
     }
     doc.remove("optimise");
+    doc.remove("tune");
     doc.remove("variable");
     doc.remove("reference"); // they name designs the candidate no longer has
     if let Some(toml::Value::Table(meta)) = doc.get_mut("study") {
@@ -192,7 +194,7 @@ pub fn prepare(study: &Study) -> Result<Evaluator, OptimiseError> {
     ev.fingerprint = fingerprint(study);
     // every key must be set, and both corners of the box must be valid studies
     for (i, v) in ev.variables.iter().enumerate() {
-        if v.get(&ev.doc, &ev.design).is_none() {
+        if v.get_or_default(&ev.doc, &ev.design).is_none() {
             return Err(OptimiseError::Setting {
                 file: study.path.clone(),
                 key: format!("variable[{i}].key"),
@@ -254,7 +256,7 @@ fn fingerprint(study: &Study) -> serde_json::Value {
 
 /// The start point: the design's own values, snapped.
 pub fn start_point(ev: &Evaluator) -> Vec<f64> {
-    ev.variables.iter().map(|v| v.snap(v.get(&ev.doc, &ev.design).expect("checked in prepare"))).collect()
+    ev.variables.iter().map(|v| v.snap(v.get_or_default(&ev.doc, &ev.design).expect("checked in prepare"))).collect()
 }
 
 /// Runs the optimisation of a prepared study.

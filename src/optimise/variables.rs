@@ -57,6 +57,25 @@ impl Variable {
     pub fn get(&self, doc: &toml::Table, design: &str) -> Option<f64> {
         self.path.get(doc, design)
     }
+
+    /// The value in the study document, or the key's declared default when it is not set (a
+    /// key whose default is "unset", such as a filter that is off, has none).
+    pub fn get_or_default(&self, doc: &toml::Table, design: &str) -> Option<f64> {
+        self.get(doc, design).or_else(|| declared_default(&self.spec.key))
+    }
+}
+
+/// The declared numeric default of a design key (`controller.tension_gain` → 1.0) or a study
+/// key (`sensors.mru_latency_s`), from the parameter declarations.
+pub fn declared_default(key: &str) -> Option<f64> {
+    let (table, name) = key.rsplit_once('.')?;
+    let tables = crate::study::schema::all_tables();
+    let doc = tables
+        .iter()
+        .find(|t| t.table == format!("design.{table}"))
+        .or_else(|| tables.iter().find(|t| t.table == table))?;
+    let p = doc.params.iter().find(|p| p.key == name)?;
+    p.default?.trim().trim_end_matches("u64").replace('_', "").parse::<f64>().ok()
 }
 
 /// Checks every decision variable's bounds before any work: the study with the key set to the
@@ -67,21 +86,40 @@ impl Variable {
 /// of the search.
 pub fn check_bounds(study: &crate::study::Study) -> Result<(), crate::study::StudyError> {
     use crate::study::params::KeyError;
-    let Some(o) = &study.optimise else { return Ok(()) };
+    use crate::study::schema::Task;
+    let designs: Vec<String> = match (&study.optimise, &study.tune) {
+        (Some(o), _) if study.meta.tasks.contains(&Task::Optimise) => vec![o.design.clone()],
+        (_, Some(t)) if study.meta.tasks.contains(&Task::Tune) => {
+            crate::study::check_tune::tuned_designs(t, &study.designs)
+        }
+        (Some(o), _) => vec![o.design.clone()],
+        _ => return Ok(()),
+    };
     let mut errors = Vec::new();
     for (i, spec) in study.variables.iter().enumerate() {
         let Ok(v) = Variable::new(spec) else { continue };
-        for (bound, x) in [("min", v.snap(spec.min)), ("max", v.snap(spec.max))] {
-            let mut doc = study.document.clone();
-            let loaded = v.set(&mut doc, &o.design, x).map_err(|e| e.to_string()).and_then(|()| {
-                crate::study::from_document(&study.path, doc).map(|_| ()).or_else(|e| e.own_value_errors())
-            });
-            if let Err(e) = loaded {
+        'designs: for design in &designs {
+            // a key left at its default starts there
+            if v.get_or_default(&study.document, design).is_none() && !v.moves_the_sea() {
                 errors.push(KeyError::value(
-                    format!("variable[{i}].{bound}"),
-                    format!("{x} set into `{}` is refused: {e}", spec.key),
+                    format!("variable[{i}].key"),
+                    format!("`{}` is not set in design `{design}`; give it a starting value", spec.key),
                 ));
-                break;
+                continue;
+            }
+            for (bound, x) in [("min", v.snap(spec.min)), ("max", v.snap(spec.max))] {
+                let mut doc = study.document.clone();
+                let loaded = v.set(&mut doc, design, x).map_err(|e| e.to_string()).and_then(|()| {
+                    crate::study::from_document(&study.path, doc).map(|_| ()).or_else(|e| e.own_value_errors())
+                });
+                if let Err(e) = loaded {
+                    let of = if designs.len() > 1 { format!(" of design `{design}`") } else { String::new() };
+                    errors.push(KeyError::value(
+                        format!("variable[{i}].{bound}"),
+                        format!("{x} set into `{}`{of} is refused: {e}", spec.key),
+                    ));
+                    break 'designs;
+                }
             }
         }
     }
@@ -120,5 +158,11 @@ mod tests {
         v.set(&mut doc, "a", 12.0).unwrap();
         assert_eq!(v.get(&doc, "a"), Some(12.0));
         assert_eq!(b.to_unit(b.from_unit(0.3)), 0.3);
+        // a key left at its declared default starts there; a filter that is off has none
+        let g = Variable::new(&spec("controller.tension_gain", 0.0, 3.0)).unwrap();
+        assert_eq!(g.get(&doc, "a"), None);
+        assert_eq!(g.get_or_default(&doc, "a"), Some(1.0));
+        assert_eq!(declared_default("controller.tension_leak_time_s"), Some(20.0));
+        assert_eq!(declared_default("controller.force_low_pass_hz"), None);
     }
 }

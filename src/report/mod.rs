@@ -3,6 +3,7 @@
 //! study file, the version and the seed) and a self-contained `report.html` (the SVG figures
 //! inlined).
 
+mod decision;
 pub mod error;
 pub mod figures;
 mod legend;
@@ -12,6 +13,7 @@ pub mod operation;
 pub mod plot;
 mod plot_heatmap;
 pub mod power_unit;
+pub mod tune;
 pub mod uncertainty;
 pub mod vessel;
 
@@ -42,6 +44,10 @@ pub struct Parts<'a> {
     pub sweeps: Option<&'a [crate::runs::sweep::Sweep]>,
     /// The `operability` task's section.
     pub operability: Option<String>,
+    /// The `operability` task's outcome (for the answer of a study with both kinds of design).
+    pub operability_outcome: Option<&'a crate::operability::assess::Outcome>,
+    /// The `tune` task's designs, with the study as given.
+    pub tuned: Option<(&'a Study, &'a [crate::optimise::tune::TunedDesign])>,
     pub figures: Vec<Figure>,
 }
 
@@ -199,14 +205,24 @@ fn optimise_section(o: &Outcome) -> String {
 
 /// The closed-loop modes of every design × case: the least-damped mode and the (5.4) margin.
 fn modes_section(inspected: &[crate::analysis::InspectFigures]) -> String {
+    let digital = inspected.iter().any(|e| e.continuous_loop_modes.is_some());
     let mut s = String::from(
-        "## Closed-loop modes\n\nThe whole loop (controller, valve, actuator, cable, load, accumulator) linearised at rest, against the valve–actuator criterion (5.4) alone; every mode is in `inspect.json`.\n\n| design | case | least-damped mode (Hz) | damping ratio | dominant states | linearly stable | (5.4) margin 2ζ_hω_h/K_v |\n| --- | --- | --- | --- | --- | --- | --- |\n",
+        "## Closed-loop modes\n\nThe whole loop (controller, valve, actuator, cable, load, accumulator) linearised at rest, against the valve–actuator criterion (5.4) alone; every mode is in `inspect.json`.",
     );
+    if digital {
+        s.push_str(" A digital controller's loop is the one-cycle map (the sampling, the hold, the filters, the notch and the computation delay; its modes s = ln μ / T), beside the modes of its law run continuously on exact signals.");
+    }
+    s.push_str("\n\n| design | case | least-damped mode (Hz) | damping ratio | dominant states | linearly stable | (5.4) margin 2ζ_hω_h/K_v |");
+    s.push_str(if digital {
+        " continuous law: least-damped mode (Hz), damping ratio |\n| --- | --- | --- | --- | --- | --- | --- | --- |\n"
+    } else {
+        "\n| --- | --- | --- | --- | --- | --- | --- |\n"
+    });
     for e in inspected {
         let Some(m) = e.loop_modes.least_damped() else { continue };
         let states: Vec<String> =
             m.dominant_states.iter().map(|p| format!("{} ({:.0} %)", p.state, 100.0 * p.share)).collect();
-        let _ = writeln!(
+        let _ = write!(
             s,
             "| {} | {} | {} | {} | {} | {} | {} |",
             e.design,
@@ -217,6 +233,15 @@ fn modes_section(inspected: &[crate::analysis::InspectFigures]) -> String {
             if e.loop_modes.stable { "yes" } else { "**no**" },
             sig(e.stability_margin(), 3)
         );
+        if digital {
+            match e.continuous_loop_modes.as_ref().and_then(|c| c.least_damped()) {
+                Some(c) => {
+                    let _ = write!(s, " {}, {} |", sig(c.frequency_hz, 3), sig(c.damping_ratio, 3));
+                }
+                None => s.push_str(" – |"),
+            }
+        }
+        s.push('\n');
     }
     s.push('\n');
     s
@@ -282,6 +307,9 @@ pub fn write(out: &Path, study: &Study, p: &Parts) -> Result<Vec<String>, Report
         }
         md.push('\n');
     }
+    if let Some(answer) = p.operability_outcome.and_then(|o| decision::paragraph(study, o, p.runs)) {
+        md.push_str(&answer);
+    }
     md.push_str(&references(study, p));
     if let Some(runs) = p.runs {
         md.push_str(&runs_table(runs));
@@ -301,6 +329,9 @@ pub fn write(out: &Path, study: &Study, p: &Parts) -> Result<Vec<String>, Report
         md.push_str("## Sizing\n\nThe classical dimensioning with each quantity's equation, the convex sizing with its active constraints and sensitivities (`sizing.json`, `sized_study.toml`).\n\n```text\n");
         md.push_str(t);
         md.push_str("```\n\n");
+    }
+    if let Some((given, t)) = p.tuned {
+        md.push_str(&tune::section(given, t));
     }
     if let Some(o) = p.optimised {
         md.push_str(&optimise_section(o));

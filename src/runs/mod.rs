@@ -346,9 +346,9 @@ fn run_heave<A: crate::hydraulics::Actuator + Clone>(
     sea_band_hz: Option<(f64, f64)>,
     tick: &(dyn Fn(f64) + Sync),
 ) -> RunResult {
-    use crate::analysis::{modes, oscillation::oscillation_warnings};
+    use crate::analysis::oscillation::oscillation_warnings;
     let mut r = run_observed(sys, settings, sys.initial_state(), tick);
-    let extra = match modes::heave_modes(sys) {
+    let extra = match crate::analysis::sampled_modes::running_loop_modes(sys) {
         Err(e) => vec![format!("linear analysis: {e}")],
         Ok(m) => {
             let velocity = r.columns[8];

@@ -44,6 +44,11 @@ impl LoadCell {
     pub fn reading_n(&self) -> Option<f64> {
         self.value_n
     }
+
+    /// Sets the filtered reading, N (the linear analysis of the loop perturbs it).
+    pub fn set_reading_n(&mut self, value_n: f64) {
+        self.value_n = Some(value_n);
+    }
 }
 
 /// Position encoder of the actuator: the reading is the position rounded to whole counts.

@@ -241,25 +241,15 @@ pub fn study_work(study: &Study) -> StudyWork {
     if has(Task::Optimise)
         && let Some(o) = &study.optimise
     {
-        let d = o.duration_s.unwrap_or(duration);
-        let cases = o.cases.as_ref().map_or(study.cases.len(), Vec::len) as f64;
-        let per_evaluation = cases * o.seeds.len() as f64 * seas * if o.robust { plants - 1.0 } else { 1.0 };
-        let levels = o.error_limits_m.as_ref().map_or(o.error_levels.len(), Vec::len) as f64;
-        let vars = study.variables.len() as f64;
-        // the swarm, then Nelder–Mead (a shrink evaluates every vertex), per level and search
-        let per_search =
-            o.swarm_size as f64 * (o.swarm_iterations as f64 + 1.0) + o.polish_iterations as f64 * (vars + 1.0);
-        let searches = levels * (1.0 + o.restarts as f64) * if o.robust && o.compare_nominal { 2.0 } else { 1.0 };
-        let evaluations = per_search * searches;
-        let validation = o.validation_samples as f64 * 3.0 * cases * o.seeds.len() as f64 * seas;
-        let runs = evaluations * per_evaluation + validation;
-        parts.push((
-            format!(
-                "optimise: at most {evaluations} evaluations × {per_evaluation} runs, {validation} validation runs"
-            ),
-            runs,
-            runs * run_steps(study, study.design(&o.design), d),
-        ));
+        parts.push(optimise_part(study, o, "optimise"));
+    }
+    if has(Task::Tune)
+        && let Some(t) = &study.tune
+    {
+        let robust = super::check_tune::is_robust(t, study.uncertainty.as_ref());
+        for d in super::check_tune::tuned_designs(t, &study.designs) {
+            parts.push(optimise_part(study, &t.optimise_spec(&d, robust), &format!("tune {d}")));
+        }
     }
     if has(Task::Simulate) && !study.rigs.is_empty() {
         let steps = study.rigs.iter().map(|r| run_steps(study, None, r.head.duration_s.unwrap_or(duration))).sum();
@@ -268,6 +258,31 @@ pub fn study_work(study: &Study) -> StudyWork {
     let runs = parts.iter().fold(0.0, |a, p| a + p.1);
     let steps = parts.iter().fold(0.0, |a, p| a + p.2);
     StudyWork { runs, steps, parts }
+}
+
+/// The most runs (and steps) an optimisation `o` of the study can make: its evaluations times
+/// the runs of each, plus the validation draws; `what` names it.
+fn optimise_part(study: &Study, o: &super::schema::OptimiseSpec, what: &str) -> (String, f64, f64) {
+    let seas = study.seas().len() as f64;
+    let plants = 1.0 + study.uncertainty.as_ref().map_or(0.0, |u| u.samples as f64);
+    let duration = study.simulation.duration_s;
+    let d = o.duration_s.unwrap_or(duration);
+    let cases = o.cases.as_ref().map_or(study.cases.len(), Vec::len) as f64;
+    let per_evaluation = cases * o.seeds.len() as f64 * seas * if o.robust { plants - 1.0 } else { 1.0 };
+    let levels = o.error_limits_m.as_ref().map_or(o.error_levels.len(), Vec::len) as f64;
+    let vars = study.variables.len() as f64;
+    // the swarm, then Nelder–Mead (a shrink evaluates every vertex), per level and search
+    let per_search =
+        o.swarm_size as f64 * (o.swarm_iterations as f64 + 1.0) + o.polish_iterations as f64 * (vars + 1.0);
+    let searches = levels * (1.0 + o.restarts as f64) * if o.robust && o.compare_nominal { 2.0 } else { 1.0 };
+    let evaluations = per_search * searches;
+    let validation = o.validation_samples as f64 * 3.0 * cases * o.seeds.len() as f64 * seas;
+    let runs = evaluations * per_evaluation + validation;
+    (
+        format!("{what}: at most {evaluations} evaluations × {per_evaluation} runs, {validation} validation runs"),
+        runs,
+        runs * run_steps(study, study.design(&o.design), d),
+    )
 }
 
 /// The message of `e` without the file it starts with.
@@ -324,6 +339,11 @@ pub fn check_study(study: &Study, limits: &Limits) -> Result<(), OverBudget> {
     }
     if let Some(o) = &study.optimise
         && let Some(d) = o.duration_s
+    {
+        Budget::of(study, d).check(limits, study)?;
+    }
+    if let Some(t) = &study.tune
+        && let Some(d) = t.duration_s
     {
         Budget::of(study, d).check(limits, study)?;
     }

@@ -444,7 +444,7 @@ pub fn check_tasks(tasks: &[Task], has: impl Fn(Task) -> bool, errs: &mut Vec<Ke
     if tasks.is_empty() {
         errs.push(KeyError::value(
             "study.tasks",
-            "is empty: give at least one of `simulate`, `inspect`, `size`, `optimise`, `bode`, `sweep`, `operability`",
+            "is empty: give at least one of `simulate`, `inspect`, `size`, `optimise`, `tune`, `bode`, `sweep`, `operability`",
         ));
     }
     unique("study.tasks", tasks, errs);
@@ -452,6 +452,7 @@ pub fn check_tasks(tasks: &[Task], has: impl Fn(Task) -> bool, errs: &mut Vec<Ke
         if !has(*t) {
             let need = match t {
                 Task::Optimise => "an [optimise] table and [[variable]]s",
+                Task::Tune => "a [tune] table and [[variable]]s of the controller",
                 Task::Bode => "a [bode] table and a [[rig]]",
                 Task::Size => "a [design.sizing] table in some design",
                 Task::Simulate | Task::Inspect => "a [[design]] (or a [[rig]] for simulate)",

@@ -131,6 +131,7 @@ fn unused_tables(s: &Study) {
         ("sweep", !s.sweeps.is_empty(), Task::Sweep),
         ("operability", s.operability.is_some(), Task::Operability),
         ("optimise", s.optimise.is_some(), Task::Optimise),
+        ("tune", s.tune.is_some(), Task::Tune),
         ("bode", s.bode.is_some(), Task::Bode),
     ];
     for (table, present, task) in unused {
@@ -481,8 +482,20 @@ fn resolve(path: &Path, raw: &RawStudy, errs: &mut Vec<KeyError>) -> Option<Stud
             },
         }
     }
-    if let Some(o) = &optimise {
+    let tune = optional(&raw.tune, "tune", errs);
+    if let Some(o) = optimise.as_ref().filter(|_| !meta.as_ref().is_some_and(|m| m.tasks.contains(&Task::Tune))) {
         check_optimise(o, &variables, errs);
+    }
+    if let (Some(t), Some(m), true) = (&tune, &meta, resolved) {
+        let inputs = super::check_tune::TuneInputs {
+            tune: t,
+            variables: &variables,
+            designs: &designs,
+            cases: &cases,
+            tasks: &m.tasks,
+            uncertainty: uncertainty.as_ref(),
+        };
+        super::check_tune::check_tune(&inputs, errs);
     }
     if let Some(o) = optimise.as_ref().filter(|_| resolved) {
         for (i, c) in o.cases.iter().flatten().enumerate() {
@@ -533,6 +546,7 @@ fn resolve(path: &Path, raw: &RawStudy, errs: &mut Vec<KeyError>) -> Option<Stud
             Task::Sweep => !raw.sweep.is_empty(),
             Task::Operability => raw.operability.is_some(),
             Task::Optimise => optimise.is_some(),
+            Task::Tune => tune.is_some(),
             Task::Bode => raw.bode.is_some() && !raw.rig.is_empty(),
             Task::Size => designs.iter().any(|d| d.sizing.is_some()),
             Task::Inspect => !raw.design.is_empty(),
@@ -629,6 +643,7 @@ fn resolve(path: &Path, raw: &RawStudy, errs: &mut Vec<KeyError>) -> Option<Stud
         uncertainty,
         requirements: requirements?,
         optimise,
+        tune,
         variables,
         references,
         bode: optional(&raw.bode, "bode", errs),

@@ -8,6 +8,7 @@ pub mod build_power;
 mod check_control;
 pub mod check_operability;
 mod check_operation;
+pub mod check_tune;
 pub mod check_vessel;
 mod checks;
 mod design_tables;

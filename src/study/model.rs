@@ -95,6 +95,8 @@ pub struct Study {
     pub requirements: Requirements,
     /// The optimiser's settings and variables.
     pub optimise: Option<OptimiseSpec>,
+    /// The `tune` task's settings (its variables are `variables`).
+    pub tune: Option<TuneSpec>,
     pub variables: Vec<VariableSpec>,
     /// Figures of the specification to compare against in the report.
     pub references: Vec<ReferenceSpec>,

@@ -5,6 +5,7 @@ pub mod operability;
 pub mod optimise;
 pub mod simulate;
 pub mod size;
+pub mod tune;
 
 use crate::Error;
 use crate::output::{json_bytes, write_atomic};
@@ -15,7 +16,7 @@ use std::path::Path;
 /// Runs every task of the study into `out`, then writes the figures and the report. Returns
 /// the lines to print. `opts` carries the progress display and, for the optimiser, the stop flag
 /// and whether to resume from its checkpoint; a set stop flag ends the run between tasks.
-pub fn run_all(study: &Study, out: &Path, opts: &crate::optimise::RunOptions) -> crate::Result<Vec<String>> {
+pub fn run_all(given: &Study, out: &Path, opts: &crate::optimise::RunOptions) -> crate::Result<Vec<String>> {
     let progress = opts.progress;
     let stopped = || {
         opts.stop.as_ref().is_some_and(|s| s.load(std::sync::atomic::Ordering::SeqCst)) || crate::interrupt::requested()
@@ -30,8 +31,11 @@ pub fn run_all(study: &Study, out: &Path, opts: &crate::optimise::RunOptions) ->
     let mut lines = Vec::new();
     let (mut runs, mut sized, mut sizing_text, mut optimised) = (None, None, None, None);
     let (mut bode_sweeps, mut inspected, mut swept, mut operated) = (None, None, None, None);
-    crate::report::check_references(study)?;
-    for task in &study.meta.tasks {
+    crate::report::check_references(given)?;
+    // the tasks after `tune` run the tuned study
+    let mut tuned: Option<tune::Tuned> = None;
+    for task in &given.meta.tasks {
+        let study = tuned.as_ref().map_or(given, |t| &t.study);
         if stopped() {
             return Err(Error::Interrupted(format!("before the `{}` task", task.name())));
         }
@@ -43,6 +47,11 @@ pub fn run_all(study: &Study, out: &Path, opts: &crate::optimise::RunOptions) ->
                 write_atomic(&out.join("inspect.json"), &json_bytes(&v))?;
                 lines.push(format!("inspect: {}", out.join("inspect.json").display()));
                 inspected = Some(figures);
+            }
+            Task::Tune => {
+                let (t, l) = tune::tune_study(study, out, opts)?;
+                lines.extend(l);
+                tuned = Some(t);
             }
             Task::Optimise => {
                 let (o, l) = optimise::optimise_study(study, out, opts)?;
@@ -107,6 +116,7 @@ pub fn run_all(study: &Study, out: &Path, opts: &crate::optimise::RunOptions) ->
     if stopped() {
         return Err(Error::Interrupted("before the figures and the report".into()));
     }
+    let study = tuned.as_ref().map_or(given, |t| &t.study);
     let mut figures = Vec::new();
     if let Some(f) = crate::report::figures::spectrum_figure(out, study)? {
         figures.push(f);
@@ -145,6 +155,8 @@ pub fn run_all(study: &Study, out: &Path, opts: &crate::optimise::RunOptions) ->
         inspected: inspected.as_deref(),
         sweeps: swept.as_deref(),
         operability,
+        operability_outcome: operated.as_ref(),
+        tuned: tuned.as_ref().map(|t| (given, t.designs.as_slice())),
         figures,
     };
     lines.extend(crate::report::write(out, study, &parts)?);

@@ -305,8 +305,13 @@ const MERGE_RUNS: [Task; 3] = [Task::Operability, Task::Inspect, Task::Size];
 /// Runs shard `shard` of the study's operability units and writes its part into `out`.
 pub fn run_shard(study: &Study, out: &Path, shard: Shard, progress: bool) -> crate::Result<Vec<String>> {
     if let Some(t) = study.meta.tasks.iter().find(|t| !MERGE_RUNS.contains(t)) {
+        let advice = if *t == crate::study::schema::Task::Tune {
+            "; run the study without --shard up to its `tune` task, then shard the `tuned.toml` it writes"
+        } else {
+            ""
+        };
         return Err(Error::Invalid(format!(
-            "{}: --shard divides the `operability` runs; the `{}` task cannot be sharded (shardable studies hold only `operability`, `inspect` and `size`)",
+            "{}: --shard divides the `operability` runs; the `{}` task cannot be sharded (shardable studies hold only `operability`, `inspect` and `size`){advice}",
             study.path.display(),
             t.name()
         )));

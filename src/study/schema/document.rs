@@ -88,6 +88,7 @@ pub struct RawStudy {
     pub cable: Option<RawCable>,
     pub sizing: Option<RawRequirements>,
     pub optimise: Option<RawOptimise>,
+    pub tune: Option<RawTune>,
     #[serde(default)]
     pub variable: Vec<RawVariable>,
     #[serde(default)]
@@ -135,6 +136,7 @@ pub fn all_tables() -> Vec<TableDoc> {
         SizingSpec::DOC,
         Requirements::DOC,
         OptimiseSpec::DOC,
+        TuneSpec::DOC,
         VariableSpec::DOC,
         ReferenceSpec::DOC,
         BodeSpec::DOC,

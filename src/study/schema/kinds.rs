@@ -119,6 +119,9 @@ pub enum Task {
     Sweep,
     /// Operability over the scatter table of `[operability]`.
     Operability,
+    /// Each design's controller fitted by the optimiser (`[tune]`); later tasks run the tuned
+    /// designs.
+    Tune,
 }
 
 impl Task {
@@ -132,6 +135,7 @@ impl Task {
             Task::Bode => "bode",
             Task::Sweep => "sweep",
             Task::Operability => "operability",
+            Task::Tune => "tune",
         }
     }
 }

@@ -113,6 +113,105 @@ params! {
 }
 
 params! {
+    /// The `tune` task: each design's controller fitted by the optimiser, the hardware fixed.
+    /// The `[[variable]]`s must be controller keys (`controller.*`, `controller_model.*`), set in
+    /// every tuned design; the objective is the load error (the `[uncertainty]` statistic over the
+    /// as-built plants when `robust`), under the pressure, cavitation, stroke and whole-loop
+    /// damping constraints. Writes `tuned.toml`; the study's later tasks run the tuned designs.
+    pub struct TuneSpec / RawTune ("tune") {
+        /// Designs to tune (default: all).
+        designs: Option<Vec<String>> ["-"] = None;
+        /// Load cases to tune over (default: all).
+        cases: Option<Vec<String>> ["-"] = None;
+        /// Simulated time per run (default: `[simulation] duration_s`).
+        duration_s: Option<f64> ["s"] = None, check AboveUpTo(0.0, 1e7);
+        /// Random-phase seeds of the sea every candidate runs on.
+        seeds: Vec<u64> ["-"] = vec![1u64, 2u64, 3u64];
+        /// Scatter of H_s around `[sea] hs_m`, as factors.
+        hs_factors: Vec<f64> ["-"] = vec![1.0], check Positive;
+        /// Scatter of T_p around `[sea] tp_s`, as factors.
+        tp_factors: Vec<f64> ["-"] = vec![1.0], check Positive;
+        /// `rms` or `peak` load error of a run (mean over the seas of a case).
+        load_error: ErrorMeasure ["-"] = ErrorMeasure::Rms;
+        /// `worst` or `mean` over the cases.
+        aggregate: CaseAggregate ["-"] = CaseAggregate::Worst;
+        /// Judge every candidate on the as-built plants of `[uncertainty]` by its `statistic`
+        /// (default: when the study has an `[uncertainty]` table).
+        robust: Option<bool> ["-"] = None;
+        /// Largest chamber pressure (absolute); default the design's relief pressure.
+        max_pressure_bar: Option<f64> ["bar"] = None, check Positive;
+        /// Lowest chamber pressure (cavitation, absolute).
+        min_pressure_bar: f64 ["bar"] = 2.0, check NonNegative;
+        /// Largest stroke used as a fraction of the cylinder stroke.
+        max_stroke_fraction: f64 ["-"] = 0.95, check AboveUpTo(0.0, 1.0);
+        /// Smallest damping ratio of the least-damped mode of the whole closed loop linearised
+        /// at rest (controller, valve, actuator, cable, load); 0 admits any linearly stable loop.
+        min_loop_damping_ratio: f64 ["-"] = 0.02, check Range(-1.0, 1.0);
+        /// Smallest stability margin (5.4) of the valve–actuator loop, 2ζ_hω_h/K_v; 0: none.
+        min_stability_margin: f64 ["-"] = 0.0, check NonNegative;
+        /// Particles of the swarm.
+        swarm_size: u64 ["-"] = 10u64, check Range(2.0, 1000.0);
+        /// Swarm iterations.
+        swarm_iterations: u64 ["-"] = 8u64, check Range(0.0, 10000.0);
+        /// Nelder–Mead iterations polishing the swarm's best.
+        polish_iterations: u64 ["-"] = 20u64, check Range(0.0, 10000.0);
+        /// Seed of the search.
+        search_seed: u64 ["-"] = 1u64;
+        /// Further searches from other search seeds (the best is kept).
+        restarts: u64 ["-"] = 0u64, check Range(0.0, 100.0);
+        /// As-built plants drawn afresh (never seen by the search) on which each design's tuned
+        /// and given controllers are re-evaluated (robust tuning); 0: none.
+        validation_samples: u64 ["-"] = 0u64, check Range(0.0, 10000.0);
+        /// Seed of the validation draws (must differ from `[uncertainty] seed`).
+        validation_seed: u64 ["-"] = 1_000_003u64;
+        /// Keep each design with the controller it was given, as `<name>-as-given`, beside the
+        /// tuned one for the later tasks and `tuned.toml`.
+        keep_untuned: bool ["-"] = false;
+    }
+}
+
+impl TuneSpec {
+    /// The optimiser's settings that fit `design`'s controller (objective: the load error).
+    pub fn optimise_spec(&self, design: &str, robust: bool) -> OptimiseSpec {
+        OptimiseSpec {
+            design: design.to_string(),
+            cases: self.cases.clone(),
+            case_weights: None,
+            duration_s: self.duration_s,
+            seeds: self.seeds.clone(),
+            hs_factors: self.hs_factors.clone(),
+            tp_factors: self.tp_factors.clone(),
+            objective: OptimiseObjective::LoadError,
+            load_error: self.load_error,
+            aggregate: self.aggregate,
+            error_levels: vec![1.0],
+            error_limits_m: None,
+            max_pressure_bar: self.max_pressure_bar,
+            min_pressure_bar: self.min_pressure_bar,
+            max_stroke_fraction: self.max_stroke_fraction,
+            min_supply_pressure_bar: None,
+            max_pump_flow_lpm: None,
+            min_loop_damping_ratio: self.min_loop_damping_ratio,
+            min_stability_margin: self.min_stability_margin,
+            penalty: 10.0,
+            swarm_size: self.swarm_size,
+            swarm_iterations: self.swarm_iterations,
+            polish_iterations: self.polish_iterations,
+            search_seed: self.search_seed,
+            restarts: self.restarts,
+            start_from_sizing: false,
+            robust,
+            validation_samples: if robust { self.validation_samples } else { 0 },
+            validation_seed: self.validation_seed,
+            compare_nominal: false,
+        }
+    }
+}
+
+/// Key prefixes a `tune` variable may have: the controller's settings and its model of the plant.
+pub const TUNABLE_PREFIXES: [&str; 2] = ["controller.", "controller_model."];
+
+params! {
     /// A decision variable: a numeric key of the optimised design (`cylinder.bore_mm`,
     /// `controller.kp_v_per_m`, `accumulator.gas_volume_l`), of a case
     /// (`case.<name>.motor_displacement_l_per_rad`) or of the study (`sea.hs_m`).

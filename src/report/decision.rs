@@ -1,0 +1,182 @@
+//! The answer a decision study exists for, in one paragraph at the top of its report: which kind
+//! of design (translational or rotational) for the site, by how much, why, and what would change
+//! it. Written from the study's own results when it holds designs of both kinds, the
+//! `operability` task's assessments and the `simulate` task's runs at the site's common sea.
+
+use super::numbers::sig;
+use crate::operability::assess::{Assessment, Outcome};
+use crate::runs::Finished;
+use crate::study::Study;
+use crate::study::schema::DesignKind;
+use std::fmt::Write as _;
+
+/// A design's figures for the decision.
+struct Candidate<'a> {
+    design: &'a str,
+    kind: DesignKind,
+    /// Its assessments, one per case, in the study's case order.
+    cases: Vec<&'a Assessment>,
+    /// Operability, mean over the cases.
+    mean: f64,
+}
+
+fn kind_name(k: DesignKind) -> &'static str {
+    match k {
+        DesignKind::Translational => "translational",
+        DesignKind::Rotational => "rotational",
+    }
+}
+
+fn pct(x: f64) -> String {
+    format!("{:.1} %", 100.0 * x)
+}
+
+/// The operability of `a` had every criterion's limit been `factor` times as loose (utilisation
+/// up to `factor`), from the cells' largest utilisation over criteria and seeds.
+fn operability_at(a: &Assessment, factor: f64, total_hours: f64) -> f64 {
+    a.cells.iter().filter(|c| c.utilisation <= factor).map(|c| c.hours as f64).sum::<f64>() / total_hours
+}
+
+/// The smallest factor on every limit that lifts the mean operability of `c` over its cases to
+/// `target` (`None` when no factor does: runs that diverge fail at any limit).
+fn factor_to_reach(c: &Candidate, target: f64, total_hours: f64) -> Option<f64> {
+    let mut us: Vec<f64> =
+        c.cases.iter().flat_map(|a| a.cells.iter().map(|x| x.utilisation)).filter(|u| u.is_finite()).collect();
+    us.sort_by(f64::total_cmp);
+    us.dedup();
+    us.into_iter().map(|u| u.max(1.0)).find(|&u| {
+        c.cases.iter().map(|a| operability_at(a, u, total_hours)).sum::<f64>() / c.cases.len() as f64 >= target
+    })
+}
+
+/// What limits a design on its cases: its criteria by the share of the hours they fail.
+fn limits(c: &Candidate) -> String {
+    let mut shares: Vec<(String, f64)> = Vec::new();
+    for a in &c.cases {
+        for k in &a.by_criterion {
+            match shares.iter_mut().find(|(n, _)| *n == k.criterion) {
+                Some(s) => s.1 += k.limiting_fraction / c.cases.len() as f64,
+                None => shares.push((k.criterion.clone(), k.limiting_fraction / c.cases.len() as f64)),
+            }
+        }
+        let d = a.unstable_fraction / c.cases.len() as f64;
+        if d > 0.0 {
+            match shares.iter_mut().find(|(n, _)| n == "diverged runs") {
+                Some(s) => s.1 += d,
+                None => shares.push(("diverged runs".into(), d)),
+            }
+        }
+    }
+    shares.retain(|s| s.1 > 0.0);
+    shares.sort_by(|a, b| b.1.total_cmp(&a.1));
+    if shares.is_empty() {
+        return "nothing in the table".into();
+    }
+    shares.iter().take(2).map(|(n, s)| format!("{n} ({} of the hours)", pct(*s))).collect::<Vec<_>>().join(" and ")
+}
+
+/// Mean and range over the seeds of a figure of `design`'s runs, per operating hour when
+/// `per_hour`.
+fn over_seeds(runs: &[Finished], design: &str, f: impl Fn(&Finished) -> Option<f64>) -> Option<(f64, f64, f64)> {
+    let v: Vec<f64> = runs.iter().filter(|r| r.design == design && r.result.stable).filter_map(&f).collect();
+    if v.is_empty() {
+        return None;
+    }
+    let (lo, hi) = v.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
+    Some((v.iter().sum::<f64>() / v.len() as f64, lo, hi))
+}
+
+fn spread(x: Option<(f64, f64, f64)>, unit: &str) -> String {
+    match x {
+        Some((m, lo, hi)) => format!("{} {unit} ({}–{})", sig(m, 3), sig(lo, 3), sig(hi, 3)),
+        None => "–".into(),
+    }
+}
+
+/// The paragraph, when the study holds designs of both kinds assessed by `operability`.
+pub fn paragraph(study: &Study, o: &Outcome, runs: Option<&[Finished]>) -> Option<String> {
+    let total_hours = o.assessments.first().map(|a| a.cells.iter().map(|c| c.hours as f64).sum::<f64>())?;
+    let total_hours = total_hours.max(1.0);
+    let mut cands: Vec<Candidate> = Vec::new();
+    for d in &study.designs {
+        let cases: Vec<&Assessment> = o.assessments.iter().filter(|a| a.design == d.head.name).collect();
+        if cases.is_empty() {
+            continue;
+        }
+        let mean = cases.iter().map(|a| a.operability).sum::<f64>() / cases.len() as f64;
+        cands.push(Candidate { design: &d.head.name, kind: d.head.kind, cases, mean });
+    }
+    let best = |k: DesignKind| {
+        cands.iter().filter(|c| c.kind == k).max_by(|a, b| a.mean.total_cmp(&b.mean).then(b.design.cmp(a.design)))
+    };
+    let (t, r) = (best(DesignKind::Translational)?, best(DesignKind::Rotational)?);
+    let (win, lose) = if r.mean >= t.mean { (r, t) } else { (t, r) };
+    let by_case = |c: &Candidate| c.cases.iter().map(|a| pct(a.operability)).collect::<Vec<_>>().join(" / ");
+    let case_names = win.cases.iter().map(|a| a.case.as_str()).collect::<Vec<_>>().join(" / ");
+    let mut s = String::from("## The answer\n\n");
+    let _ = write!(
+        s,
+        "**{} — `{}`.** At this site the best {} design, `{}`, is operable {} of the hours ({}; mean {}), the best {} design, `{}`, {} (mean {}): {:.1} points more for the {} kind{}.",
+        kind_name(win.kind),
+        win.design,
+        kind_name(win.kind),
+        win.design,
+        by_case(win),
+        case_names,
+        pct(win.mean),
+        kind_name(lose.kind),
+        lose.design,
+        by_case(lose),
+        pct(lose.mean),
+        100.0 * (win.mean - lose.mean),
+        kind_name(win.kind),
+        if (win.mean - lose.mean).abs() < 0.02 { ", within what three seeds per cell resolve" } else { "" }
+    );
+    if let Some(runs) = runs {
+        let hours = study.simulation.duration_s / 3600.0;
+        let energy = |d: &str| over_seeds(runs, d, |r| Some(r.result.summary.pump_energy_kwh / hours));
+        let power = |d: &str| over_seeds(runs, d, |r| r.result.summary.heave().map(|h| h.peak_pump_power_kw));
+        let pressure = |d: &str| over_seeds(runs, d, |r| r.result.summary.heave().map(|h| h.peak_pressure_bar));
+        let makeup =
+            |d: &str| over_seeds(runs, d, |r| r.result.summary.heave().and_then(|h| h.makeup.map(|m| m.peak_flow_lpm)));
+        let _ = write!(
+            s,
+            " At the site's common sea (H_s {} m, T_p {} s; mean and range over the seeds and cases) `{}` draws {} against {} for `{}`, with an installed pump power of {} against {}, a peak pressure of {} against {} and a make-up flow of at most {} against {}.",
+            study.sea.as_ref().and_then(|x| x.hs_m).map_or("–".into(), |v| sig(v, 3)),
+            study.sea.as_ref().and_then(|x| x.tp_s).map_or("–".into(), |v| sig(v, 3)),
+            win.design,
+            spread(energy(win.design), "kWh per operating hour"),
+            spread(energy(lose.design), "kWh"),
+            lose.design,
+            spread(power(win.design), "kW"),
+            spread(power(lose.design), "kW"),
+            spread(pressure(win.design), "bar"),
+            spread(pressure(lose.design), "bar"),
+            spread(makeup(win.design), "L/min"),
+            spread(makeup(lose.design), "L/min"),
+        );
+    }
+    let _ = write!(s, " Why: `{}` is limited by {}; `{}` by {}.", lose.design, limits(lose), win.design, limits(win));
+    let tightened = win.cases.iter().map(|a| operability_at(a, 0.8, total_hours)).sum::<f64>() / win.cases.len() as f64;
+    let change = match factor_to_reach(lose, win.mean, total_hours) {
+        Some(f) => format!(
+            "every limit of the study {} times as loose would lift `{}` to `{}`'s operability",
+            sig(f, 3),
+            lose.design,
+            win.design
+        ),
+        None => format!(
+            "no loosening of the limits lifts `{}` to `{}`'s operability (some of its runs diverge)",
+            lose.design, win.design
+        ),
+    };
+    let _ = writeln!(
+        s,
+        " What would change it: {change}; with every limit 20 % tighter `{}` would keep {} (`{}` {}).\n",
+        win.design,
+        pct(tightened),
+        lose.design,
+        pct(lose.cases.iter().map(|a| operability_at(a, 0.8, total_hours)).sum::<f64>() / lose.cases.len() as f64)
+    );
+    Some(s)
+}

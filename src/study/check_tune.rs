@@ -1,0 +1,139 @@
+//! Checks of the `tune` task: its `[tune]` table and its controller `[[variable]]`s.
+
+use super::checks::unique;
+use super::model::{Case, Design};
+use super::params::KeyError;
+use super::schema::{TUNABLE_PREFIXES, Task, TuneSpec, UncertaintySpec, VariableSpec};
+
+/// What the tune task is given, checked before any work.
+pub struct TuneInputs<'a> {
+    pub tune: &'a TuneSpec,
+    pub variables: &'a [VariableSpec],
+    pub designs: &'a [Design],
+    pub cases: &'a [Case],
+    pub tasks: &'a [Task],
+    pub uncertainty: Option<&'a UncertaintySpec>,
+}
+
+/// The designs `tune` fits: `[tune] designs`, or every design.
+pub fn tuned_designs(t: &TuneSpec, designs: &[Design]) -> Vec<String> {
+    t.designs.clone().unwrap_or_else(|| designs.iter().map(|d| d.head.name.clone()).collect())
+}
+
+/// Refuses a `[tune]` that cannot fit a controller: no controller variable, a hardware key, a
+/// design or case that is not there, empty lists, robust tuning without as-built plants.
+pub fn check_tune(i: &TuneInputs, errs: &mut Vec<KeyError>) {
+    let t = i.tune;
+    if i.tasks.contains(&Task::Optimise) && i.tasks.contains(&Task::Tune) {
+        errs.push(KeyError::value(
+            "study.tasks",
+            "`optimise` and `tune` both read the [[variable]]s (hardware and controller, or the controller alone): run them as two studies",
+        ));
+    }
+    if i.variables.is_empty() {
+        errs.push(KeyError::value(
+            "variable",
+            "`tune` needs at least one [[variable]] of the controller (e.g. `controller.kp_v_per_m`, `controller.kd_v_s_per_m`, `controller.tension_gain`, `controller.acceleration_low_pass_hz`)",
+        ));
+    }
+    for (k, v) in i.variables.iter().enumerate() {
+        if !TUNABLE_PREFIXES.iter().any(|p| v.key.starts_with(p)) {
+            errs.push(KeyError::value(
+                format!("variable[{k}].key"),
+                format!(
+                    "`{}` is not a controller key: `tune` fits the controller only (keys {}), the hardware stays fixed; the `optimise` task changes hardware",
+                    v.key,
+                    TUNABLE_PREFIXES.iter().map(|p| format!("`{p}*`")).collect::<Vec<_>>().join(", ")
+                ),
+            ));
+        }
+    }
+    let keys: Vec<&str> = i.variables.iter().map(|v| v.key.as_str()).collect();
+    for (k, key) in keys.iter().enumerate() {
+        if keys[..k].contains(key) {
+            errs.push(KeyError::value(format!("variable[{k}].key"), format!("`{key}` is already a variable")));
+        }
+    }
+    for (key, n, what) in [
+        ("seeds", t.seeds.len(), "sea seed"),
+        ("hs_factors", t.hs_factors.len(), "H_s factor (1.0 for the study's sea)"),
+        ("tp_factors", t.tp_factors.len(), "T_p factor (1.0 for the study's sea)"),
+    ] {
+        if n == 0 {
+            errs.push(KeyError::value(format!("tune.{key}"), format!("is empty: give at least one {what}")));
+        }
+    }
+    unique("tune.seeds", &t.seeds, errs);
+    unique("tune.hs_factors", &t.hs_factors, errs);
+    unique("tune.tp_factors", &t.tp_factors, errs);
+    let names =
+        |what: &str, list: &[String]| list.iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", ") + what;
+    if let Some(ds) = &t.designs {
+        if ds.is_empty() {
+            errs.push(KeyError::value("tune.designs", "is empty: name a design, or leave `designs` out for all"));
+        }
+        unique("tune.designs", ds, errs);
+        let have: Vec<String> = i.designs.iter().map(|d| d.head.name.clone()).collect();
+        for (k, d) in ds.iter().enumerate() {
+            if !have.contains(d) {
+                errs.push(KeyError::value(
+                    format!("tune.designs[{k}]"),
+                    format!("no design named `{d}`; the study has {}", names("", &have)),
+                ));
+            }
+        }
+    }
+    if let Some(cs) = &t.cases {
+        if cs.is_empty() {
+            errs.push(KeyError::value("tune.cases", "is empty: name a case, or leave `cases` out for all"));
+        }
+        unique("tune.cases", cs, errs);
+        let have: Vec<String> = i.cases.iter().map(|c| c.spec.name.clone()).collect();
+        for (k, c) in cs.iter().enumerate() {
+            if !have.contains(c) {
+                errs.push(KeyError::value(
+                    format!("tune.cases[{k}]"),
+                    format!("no case named `{c}`; the study has {}", names("", &have)),
+                ));
+            }
+        }
+    }
+    if t.keep_untuned {
+        for d in tuned_designs(t, i.designs) {
+            let twin = untuned_name(&d);
+            if i.designs.iter().any(|x| x.head.name == twin) {
+                errs.push(KeyError::value(
+                    "tune.keep_untuned",
+                    format!("the design given to `{d}` would be kept as `{twin}`, a name the study already uses"),
+                ));
+            }
+        }
+    }
+    match (t.robust, i.uncertainty) {
+        (Some(true), None) => errs.push(KeyError::value(
+            "tune.robust",
+            "needs an [uncertainty] table: the as-built plants to judge each controller on",
+        )),
+        (_, Some(u)) if t.validation_samples > 0 && t.validation_seed == u.seed => errs.push(KeyError::value(
+            "tune.validation_seed",
+            format!("{} is `[uncertainty] seed`: the validation must draw plants the search never saw", u.seed),
+        )),
+        _ => {}
+    }
+    if t.validation_samples > 0 && (i.uncertainty.is_none() || t.robust == Some(false)) {
+        errs.push(KeyError::value(
+            "tune.validation_samples",
+            "re-evaluates a robust tuning on fresh as-built plants: it needs an [uncertainty] table and a robust tune",
+        ));
+    }
+}
+
+/// Whether the tuning judges candidates on the as-built plants.
+pub fn is_robust(t: &TuneSpec, uncertainty: Option<&UncertaintySpec>) -> bool {
+    t.robust.unwrap_or(uncertainty.is_some())
+}
+
+/// The name the design as given keeps beside its tuned copy (`keep_untuned`).
+pub fn untuned_name(design: &str) -> String {
+    format!("{design}-as-given")
+}
