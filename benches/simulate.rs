@@ -110,14 +110,38 @@ fn sensors(c: &mut Criterion) {
             d["sensors"]["preset"] = "ideal".into();
         })
         .unwrap();
+    // the phase-corrected heave and the controller's two low-passes and notch (issue 24's
+    // controller, studies/tms_tuned.toml) on the same run
+    let fitted = typical
+        .edited(|d| {
+            d["sensors"]["mru_heave_correction_sections"] = 1.into();
+            for e in d["design"].as_array_mut().unwrap() {
+                let c = e["controller"].as_table_mut().unwrap();
+                c.insert("acceleration_low_pass_hz".into(), 17.5.into());
+                c.insert("force_low_pass_hz".into(), 20.0.into());
+                c.insert("notch_at_hydraulic_mode".into(), true.into());
+            }
+        })
+        .unwrap();
     let mut g = c.benchmark_group("tms_sensors_600s");
     g.sample_size(10);
-    for (name, s) in [("typical_sensors_10ms", &typical), ("exact_signals_10ms", &exact)] {
+    for (name, s) in [
+        ("typical_sensors_10ms", &typical),
+        ("exact_signals_10ms", &exact),
+        ("typical_sensors_10ms_corrected_heave_filters_notch", &fitted),
+    ] {
         let d = s.designs.iter().find(|d| d.head.name == "pd-ff-tension").unwrap();
         let tip = build::tip_table(s, 600.0);
         let settings = build::run_settings(s, 600.0);
         let AnySystem::Rotational(p) = assemble::system(s, d, &s.cases[0], tip).unwrap() else { panic!() };
         g.bench_function(name, |b| b.iter(|| black_box(run(&p, &settings).steps)));
+        if name == "typical_sensors_10ms" {
+            // the sampled loop's modes (the one-cycle map), once per optimiser candidate, case
+            // and as-built plant
+            g.bench_function("sampled_loop_modes", |b| {
+                b.iter(|| black_box(heavecomp::analysis::sampled_modes::sampled_heave_modes(&p).unwrap().unwrap().modes.len()))
+            });
+        }
     }
     g.finish();
 }

@@ -201,7 +201,12 @@ fn merge_refuses_parts_it_cannot_trust_naming_the_part() {
 #[test]
 fn the_table_and_the_operability_recomputed_from_the_outputs() {
     let dir = tempfile::tempdir().unwrap();
-    let study = heavecomp::study::load(&small_path()).unwrap();
+    let study = heavecomp::study::load(&small_path())
+        .unwrap()
+        .edited(|d| {
+            d["operability"]["answer"] = true.into();
+        })
+        .unwrap();
     heavecomp::tasks::run_all(&study, dir.path(), &Default::default()).unwrap();
     // the cell counts, by the test's own binning of the record
     let hs_edges = [0.0, 1.0, 2.0, 3.0, 4.0, 6.0];
@@ -269,8 +274,8 @@ fn the_table_and_the_operability_recomputed_from_the_outputs() {
         .map(|a| (a["design"].as_str().unwrap().to_string(), a["operability"].as_f64().unwrap()))
         .collect();
     let (win, lose) = if by["motor"] >= by["cylinder"] { ("motor", "cylinder") } else { ("cylinder", "motor") };
-    let kind = if win == "motor" { "rotational" } else { "translational" };
-    assert!(answer.starts_with(&format!("**{kind} — `{win}`.**")), "{answer}");
+    let kind = if win == "motor" { "Rotational" } else { "Translational" };
+    assert!(answer.starts_with(&format!("**{kind}: `{win}`.**")), "{answer}");
     for d in [win, lose] {
         assert!(answer.contains(&format!("{:.1} %", 100.0 * by[d])), "{d}: {answer}");
     }

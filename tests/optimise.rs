@@ -266,3 +266,29 @@ fn a_checkpoint_of_another_study_is_refused_naming_what_changed() {
     assert_eq!(r.status.code(), Some(130));
     assert_eq!(std::fs::read_to_string(out.join("checkpoint.jsonl")).unwrap().lines().count(), 3);
 }
+
+/// The accumulator's compression-ratio constraint: the start of `optimise_accumulator.toml`
+/// (600 L precharged to 130 bar) has its highest gas pressure over its precharge as a figure,
+/// and a limit below that figure makes it a constraint row naming the ratio; above it, not.
+#[test]
+fn the_precharge_ratio_is_a_figure_and_a_constraint() {
+    let path = studies().join("optimise_accumulator.toml");
+    let text = std::fs::read_to_string(&path).unwrap().edit("seeds = [1, 2, 3]", "seeds = [1]").edit(
+        "duration_s = 300.0\nseeds",
+        "duration_s = 30.0\nseeds",
+    );
+    let ratio_of = |limit: f64| {
+        let t = text.edit("max_precharge_ratio = 4.0", &format!("max_precharge_ratio = {limit}"));
+        let s = study::parse(&path, &t).unwrap_or_else(|e| panic!("{e}"));
+        let ev = optimise::prepare(&s).unwrap();
+        let e = ev.evaluate_all(&[optimise::start_point(&ev)]).pop().flatten().unwrap();
+        (e.metrics.unwrap().precharge_ratio.unwrap(), e.reason)
+    };
+    let (r, reason) = ratio_of(50.0);
+    // the gas is precharged below the working pressure and compressed further by the stroke
+    assert!(r > 1.0 && r < 4.0, "{r}");
+    assert!(!reason.contains("precharge"), "{reason}");
+    let (r2, reason) = ratio_of(0.99 * r);
+    assert_eq!(r, r2);
+    assert!(reason.contains("× the precharge >"), "{reason}");
+}

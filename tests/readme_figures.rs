@@ -219,6 +219,19 @@ fn the_operability_doc_quotes_the_site_operability() {
             format!("The table 6 cylinder stays at {} / {}", fa("cylinder", lc1), fa("cylinder", lc2)),
         ],
     );
+    // the decision study: each tuned design's operability, and the answer it opens with
+    let d = json("decide_site_A/operability.json");
+    let da = |x: &str, c: &str| {
+        let a = d["assessments"].as_array().unwrap().iter().find(|a| a["design"] == x && a["case"] == c).unwrap();
+        pct(&a["operability"])
+    };
+    let mut quotes = Vec::new();
+    for x in ["cylinder", "motor", "improved-cylinder", "improved-motor"] {
+        quotes.push(format!("{} / {}", da(x, lc1), da(x, lc2)));
+    }
+    assert_quoted(&r, &quotes);
+    let report = std::fs::read_to_string(common::root().join("reports/decide_site_A/report.md")).unwrap();
+    assert!(report.contains("## The answer\n\n**Translational: `cylinder`.**"), "the decision changed: update docs/operability.md");
 }
 
 #[test]

@@ -63,6 +63,10 @@ pub struct Metrics {
     /// Lowest supply pressure of any run (a pumped supply), bar.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub min_supply_pressure_bar: Option<f64>,
+    /// Highest accumulator gas pressure of any run over the nameplate precharge (a design whose
+    /// accumulator is given by its precharge).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub precharge_ratio: Option<f64>,
 }
 
 /// Outcome of a candidate.
@@ -315,6 +319,7 @@ impl Evaluator {
             flow: h.peak_flow_lpm,
             damping,
             p_supply: h.power_unit.map_or(f64::INFINITY, |u| u.supply_pressure_bar.min),
+            p_gas: h.gas_pressure_bar.map_or(f64::NAN, |g| g.max),
         })
     }
 
@@ -371,8 +376,13 @@ impl Evaluator {
             loop_damping_ratio: loop_damping,
             min_supply_pressure_bar: Some(runs.iter().map(|r| r.p_supply).fold(f64::INFINITY, f64::min))
                 .filter(|p| p.is_finite()),
+            precharge_ratio: None,
         };
         let d = st.designs.iter().find(|d| d.head.name == self.design).expect("design present");
+        let mut m = m;
+        if let Some(p0) = d.accumulator.as_ref().and_then(|a| a.precharge_bar) {
+            m.precharge_ratio = Some(max_of(|r| r.p_gas) / p0).filter(|r| r.is_finite());
+        }
         let p_max = self.spec.max_pressure_bar.unwrap_or_else(|| d.supply.relief_set_bar());
         let mut v = Vec::new();
         let mut push = |name: &str, excess: f64, text: String| {
@@ -400,6 +410,13 @@ impl Evaluator {
         );
         if let (Some(lim), Some(p)) = (s.min_supply_pressure_bar, m.min_supply_pressure_bar) {
             push("supply", 1.0 - p / lim, format!("lowest supply pressure {p:.1} bar < {lim}"));
+        }
+        if let (Some(lim), Some(r)) = (s.max_precharge_ratio, m.precharge_ratio) {
+            push(
+                "precharge",
+                r / lim - 1.0,
+                format!("gas pressure {r:.2} × the precharge > {lim} (the accumulator's compression ratio)"),
+            );
         }
         if let Some(q) = s.max_pump_flow_lpm {
             push("flow", m.peak_pump_flow_lpm / q - 1.0, format!("pump flow {:.0} L/min > {q}", m.peak_pump_flow_lpm));
@@ -449,6 +466,8 @@ struct Run {
     damping: f64,
     /// Lowest supply pressure, bar (∞ for the ideal source).
     p_supply: f64,
+    /// Highest accumulator gas pressure, bar (NaN without an accumulator).
+    p_gas: f64,
 }
 
 impl Run {
@@ -473,6 +492,7 @@ impl Run {
             flow: s(|r| r.flow, true),
             damping: s(|r| r.damping, false),
             p_supply: s(|r| r.p_supply, false),
+            p_gas: s(|r| r.p_gas, true),
         }
     }
 }

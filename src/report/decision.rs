@@ -28,7 +28,7 @@ fn kind_name(k: DesignKind) -> &'static str {
 }
 
 fn pct(x: f64) -> String {
-    format!("{:.1} %", 100.0 * x)
+    format!("{:.1} %", (100.0 * x).max(0.0))
 }
 
 /// The operability of `a` had every criterion's limit been `factor` times as loose (utilisation
@@ -88,6 +88,7 @@ fn over_seeds(runs: &[Finished], design: &str, f: impl Fn(&Finished) -> Option<f
 
 fn spread(x: Option<(f64, f64, f64)>, unit: &str) -> String {
     match x {
+        Some((_, _, hi)) if hi == 0.0 => "none".into(),
         Some((m, lo, hi)) => format!("{} {unit} ({}–{})", sig(m, 3), sig(lo, 3), sig(hi, 3)),
         None => "–".into(),
     }
@@ -95,6 +96,9 @@ fn spread(x: Option<(f64, f64, f64)>, unit: &str) -> String {
 
 /// The paragraph, when the study holds designs of both kinds assessed by `operability`.
 pub fn paragraph(study: &Study, o: &Outcome, runs: Option<&[Finished]>) -> Option<String> {
+    if !study.operability.as_ref().is_some_and(|d| d.spec.answer) {
+        return None;
+    }
     let total_hours = o.assessments.first().map(|a| a.cells.iter().map(|c| c.hours as f64).sum::<f64>())?;
     let total_hours = total_hours.max(1.0);
     let mut cands: Vec<Candidate> = Vec::new();
@@ -116,8 +120,8 @@ pub fn paragraph(study: &Study, o: &Outcome, runs: Option<&[Finished]>) -> Optio
     let mut s = String::from("## The answer\n\n");
     let _ = write!(
         s,
-        "**{} — `{}`.** At this site the best {} design, `{}`, is operable {} of the hours ({}; mean {}), the best {} design, `{}`, {} (mean {}): {:.1} points more for the {} kind{}.",
-        kind_name(win.kind),
+        "**{}: `{}`.** At this site the best {} design, `{}`, is operable {} of the hours ({}; mean {}), the best {} design, `{}`, {} (mean {}): {:.1} points more for the {} kind{}.",
+        if win.kind == DesignKind::Translational { "Translational" } else { "Rotational" },
         win.design,
         kind_name(win.kind),
         win.design,
@@ -155,6 +159,23 @@ pub fn paragraph(study: &Study, o: &Outcome, runs: Option<&[Finished]>) -> Optio
             spread(makeup(win.design), "L/min"),
             spread(makeup(lose.design), "L/min"),
         );
+    }
+    if let Some(runs) = runs {
+        // the least energy of all the designs, when it is neither of the two compared
+        let hours = study.simulation.duration_s / 3600.0;
+        let least = cands
+            .iter()
+            .filter_map(|c| over_seeds(runs, c.design, |r| Some(r.result.summary.pump_energy_kwh / hours)).map(|e| (c, e.0)))
+            .min_by(|a, b| a.1.total_cmp(&b.1));
+        if let Some((c, e)) = least.filter(|(c, _)| c.design != win.design && c.design != lose.design) {
+            let _ = write!(
+                s,
+                " The least energy of all is `{}`'s ({} kWh per operating hour, operable {} on the mean of the cases).",
+                c.design,
+                sig(e, 3),
+                pct(c.mean)
+            );
+        }
     }
     let _ = write!(s, " Why: `{}` is limited by {}; `{}` by {}.", lose.design, limits(lose), win.design, limits(win));
     let tightened = win.cases.iter().map(|a| operability_at(a, 0.8, total_hours)).sum::<f64>() / win.cases.len() as f64;

@@ -30,13 +30,16 @@ pub fn check_tune(i: &TuneInputs, errs: &mut Vec<KeyError>) {
             "`optimise` and `tune` both read the [[variable]]s (hardware and controller, or the controller alone): run them as two studies",
         ));
     }
-    if i.variables.is_empty() {
+    // the variables are the tune task's only when it runs (a study may keep its [tune] table
+    // while it optimises hardware)
+    let runs = i.tasks.contains(&Task::Tune);
+    if runs && i.variables.is_empty() {
         errs.push(KeyError::value(
             "variable",
             "`tune` needs at least one [[variable]] of the controller (e.g. `controller.kp_v_per_m`, `controller.kd_v_s_per_m`, `controller.tension_gain`, `controller.acceleration_low_pass_hz`)",
         ));
     }
-    for (k, v) in i.variables.iter().enumerate() {
+    for (k, v) in i.variables.iter().enumerate().filter(|_| runs) {
         if !TUNABLE_PREFIXES.iter().any(|p| v.key.starts_with(p)) {
             errs.push(KeyError::value(
                 format!("variable[{k}].key"),

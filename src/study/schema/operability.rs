@@ -140,6 +140,10 @@ params! {
         /// Least lengths of the workable weather windows counted in the hourly record (needs
         /// its `time_utc` column).
         window_hours: Vec<f64> ["h"] = vec![6.0, 12.0, 24.0], check AboveUpTo(0.0, 87600.0);
+        /// Open the report with the answer for the site: which kind of design (translational or
+        /// rotational), by how much, why, and what would change it (needs designs of both kinds;
+        /// the `simulate` task's runs give the energy, power, pressure and make-up flow).
+        answer: bool ["-"] = false;
         /// The criteria (`[[operability.criterion]]`), at least one.
         criterion: Vec<RawCriterion> ["table"] = vec![];
     }

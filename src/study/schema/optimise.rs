@@ -72,6 +72,11 @@ params! {
         min_supply_pressure_bar: Option<f64> ["bar"] = None, check Positive;
         /// Largest pump flow (pump capacity); unset: no limit.
         max_pump_flow_lpm: Option<f64> ["L/min"] = None, check Positive;
+        /// Largest ratio of the accumulator's highest gas pressure to its nameplate precharge
+        /// (`accumulator.precharge_bar`), the compression ratio p₂/p₀ its type allows: 4 for a
+        /// bladder accumulator (HYDAC, bladder accumulators, catalogue 3.201: p₂ ≤ 4 p₀), more for
+        /// a piston accumulator; unset: no limit.
+        max_precharge_ratio: Option<f64> ["-"] = None, check AboveUpTo(1.0, 100.0);
         /// Smallest damping ratio of the least-damped mode of the whole closed loop (controller,
         /// valve, actuator, cable, load, accumulator) linearised at rest; 0 admits any design
         /// that is linearly stable.
@@ -191,6 +196,7 @@ impl TuneSpec {
             max_stroke_fraction: self.max_stroke_fraction,
             min_supply_pressure_bar: None,
             max_pump_flow_lpm: None,
+            max_precharge_ratio: None,
             min_loop_damping_ratio: self.min_loop_damping_ratio,
             min_stability_margin: self.min_stability_margin,
             penalty: 10.0,
