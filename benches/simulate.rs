@@ -139,7 +139,9 @@ fn sensors(c: &mut Criterion) {
             // the sampled loop's modes (the one-cycle map), once per optimiser candidate, case
             // and as-built plant
             g.bench_function("sampled_loop_modes", |b| {
-                b.iter(|| black_box(heavecomp::analysis::sampled_modes::sampled_heave_modes(&p).unwrap().unwrap().modes.len()))
+                b.iter(|| {
+                    black_box(heavecomp::analysis::sampled_modes::sampled_heave_modes(&p).unwrap().unwrap().modes.len())
+                })
             });
         }
     }

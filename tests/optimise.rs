@@ -273,10 +273,10 @@ fn a_checkpoint_of_another_study_is_refused_naming_what_changed() {
 #[test]
 fn the_precharge_ratio_is_a_figure_and_a_constraint() {
     let path = studies().join("optimise_accumulator.toml");
-    let text = std::fs::read_to_string(&path).unwrap().edit("seeds = [1, 2, 3]", "seeds = [1]").edit(
-        "duration_s = 300.0\nseeds",
-        "duration_s = 30.0\nseeds",
-    );
+    let text = std::fs::read_to_string(&path)
+        .unwrap()
+        .edit("seeds = [1, 2, 3]", "seeds = [1]")
+        .edit("duration_s = 300.0\nseeds", "duration_s = 30.0\nseeds");
     let ratio_of = |limit: f64| {
         let t = text.edit("max_precharge_ratio = 4.0", &format!("max_precharge_ratio = {limit}"));
         let s = study::parse(&path, &t).unwrap_or_else(|e| panic!("{e}"));

@@ -231,7 +231,10 @@ fn the_operability_doc_quotes_the_site_operability() {
     }
     assert_quoted(&r, &quotes);
     let report = std::fs::read_to_string(common::root().join("reports/decide_site_A/report.md")).unwrap();
-    assert!(report.contains("## The answer\n\n**Translational: `cylinder`.**"), "the decision changed: update docs/operability.md");
+    assert!(
+        report.contains("## The answer\n\n**Translational: `cylinder`.**"),
+        "the decision changed: update docs/operability.md"
+    );
 }
 
 #[test]

@@ -165,7 +165,9 @@ pub fn paragraph(study: &Study, o: &Outcome, runs: Option<&[Finished]>) -> Optio
         let hours = study.simulation.duration_s / 3600.0;
         let least = cands
             .iter()
-            .filter_map(|c| over_seeds(runs, c.design, |r| Some(r.result.summary.pump_energy_kwh / hours)).map(|e| (c, e.0)))
+            .filter_map(|c| {
+                over_seeds(runs, c.design, |r| Some(r.result.summary.pump_energy_kwh / hours)).map(|e| (c, e.0))
+            })
             .min_by(|a, b| a.1.total_cmp(&b.1));
         if let Some((c, e)) = least.filter(|(c, _)| c.design != win.design && c.design != lose.design) {
             let _ = write!(

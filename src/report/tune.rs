@@ -20,7 +20,11 @@ pub fn section(given: &Study, designs: &[TunedDesign]) -> String {
     for t in designs {
         for (what, e) in [("as given", t.start()), ("tuned", t.best())] {
             let Some(m) = e.and_then(|e| e.metrics) else { continue };
-            let what = if what == "tuned" && !t.feasible { "tuned (**no feasible controller: the least-violating one**)" } else { what };
+            let what = if what == "tuned" && !t.feasible {
+                "tuned (**no feasible controller: the least-violating one**)"
+            } else {
+                what
+            };
             let _ = writeln!(
                 s,
                 "| {} | {what} | {} | {} | {} | {} | {} | {} | {} |",
