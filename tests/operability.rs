@@ -204,7 +204,7 @@ fn the_table_and_the_operability_recomputed_from_the_outputs() {
     let study = heavecomp::study::load(&small_path())
         .unwrap()
         .edited(|d| {
-            d["operability"]["answer"] = true.into();
+            d["operability"].as_table_mut().unwrap().insert("answer".into(), true.into());
         })
         .unwrap();
     heavecomp::tasks::run_all(&study, dir.path(), &Default::default()).unwrap();
