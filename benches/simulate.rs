@@ -114,7 +114,7 @@ fn sensors(c: &mut Criterion) {
     // controller, studies/tms_tuned.toml) on the same run
     let fitted = typical
         .edited(|d| {
-            d["sensors"]["mru_heave_correction_sections"] = 1.into();
+            d["sensors"].as_table_mut().unwrap().insert("mru_heave_correction_sections".into(), 1.into());
             for e in d["design"].as_array_mut().unwrap() {
                 let c = e["controller"].as_table_mut().unwrap();
                 c.insert("acceleration_low_pass_hz".into(), 17.5.into());

@@ -88,7 +88,7 @@ fn over_seeds(runs: &[Finished], design: &str, f: impl Fn(&Finished) -> Option<f
 
 fn spread(x: Option<(f64, f64, f64)>, unit: &str) -> String {
     match x {
-        Some((_, _, hi)) if hi == 0.0 => "none".into(),
+        Some((_, _, 0.0)) => "none".into(),
         Some((m, lo, hi)) => format!("{} {unit} ({}–{})", sig(m, 3), sig(lo, 3), sig(hi, 3)),
         None => "–".into(),
     }
