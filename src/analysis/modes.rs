@@ -241,13 +241,18 @@ pub fn modes_of(a: &DMatrix<f64>, names: &[String]) -> LoopModes {
             dominant_states: participation(a, *lam, names),
         });
     }
+    ranked(modes, neutral)
+}
+
+/// The modes least damped first (then the slower first), stable when every one is damped.
+pub(super) fn ranked(mut modes: Vec<Mode>, neutral_modes: usize) -> LoopModes {
     modes.sort_by(|x, y| {
         x.damping_ratio
             .total_cmp(&y.damping_ratio)
             .then(x.natural_frequency_rad_s.total_cmp(&y.natural_frequency_rad_s))
     });
     let stable = modes.iter().all(|m| m.damping_ratio > 0.0);
-    LoopModes { modes, neutral_modes: neutral, stable }
+    LoopModes { modes, neutral_modes, stable }
 }
 
 /// Participation factors of eigenvalue `lam` of `a` (see [`Participation`]).

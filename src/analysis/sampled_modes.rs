@@ -188,13 +188,7 @@ pub fn discrete_modes(j: &DMatrix<f64>, t_s: f64, names: &[String]) -> LoopModes
             dominant_states: participation_of(j, *mu, names),
         });
     }
-    modes.sort_by(|x, y| {
-        x.damping_ratio
-            .total_cmp(&y.damping_ratio)
-            .then(x.natural_frequency_rad_s.total_cmp(&y.natural_frequency_rad_s))
-    });
-    let stable = modes.iter().all(|m| m.damping_ratio > 0.0);
-    LoopModes { modes, neutral_modes: neutral, stable }
+    super::modes::ranked(modes, neutral)
 }
 
 #[cfg(test)]

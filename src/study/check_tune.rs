@@ -69,36 +69,25 @@ pub fn check_tune(i: &TuneInputs, errs: &mut Vec<KeyError>) {
     unique("tune.seeds", &t.seeds, errs);
     unique("tune.hs_factors", &t.hs_factors, errs);
     unique("tune.tp_factors", &t.tp_factors, errs);
-    let names =
-        |what: &str, list: &[String]| list.iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", ") + what;
-    if let Some(ds) = &t.designs {
-        if ds.is_empty() {
-            errs.push(KeyError::value("tune.designs", "is empty: name a design, or leave `designs` out for all"));
+    let have_designs: Vec<String> = i.designs.iter().map(|d| d.head.name.clone()).collect();
+    let have_cases: Vec<String> = i.cases.iter().map(|c| c.spec.name.clone()).collect();
+    for (key, what, given, have) in
+        [("designs", "design", &t.designs, &have_designs), ("cases", "case", &t.cases, &have_cases)]
+    {
+        let Some(list) = given else { continue };
+        if list.is_empty() {
+            errs.push(KeyError::value(
+                format!("tune.{key}"),
+                format!("is empty: name a {what}, or leave `{key}` out for all"),
+            ));
         }
-        unique("tune.designs", ds, errs);
-        let have: Vec<String> = i.designs.iter().map(|d| d.head.name.clone()).collect();
-        for (k, d) in ds.iter().enumerate() {
-            if !have.contains(d) {
-                errs.push(KeyError::value(
-                    format!("tune.designs[{k}]"),
-                    format!("no design named `{d}`; the study has {}", names("", &have)),
-                ));
-            }
-        }
-    }
-    if let Some(cs) = &t.cases {
-        if cs.is_empty() {
-            errs.push(KeyError::value("tune.cases", "is empty: name a case, or leave `cases` out for all"));
-        }
-        unique("tune.cases", cs, errs);
-        let have: Vec<String> = i.cases.iter().map(|c| c.spec.name.clone()).collect();
-        for (k, c) in cs.iter().enumerate() {
-            if !have.contains(c) {
-                errs.push(KeyError::value(
-                    format!("tune.cases[{k}]"),
-                    format!("no case named `{c}`; the study has {}", names("", &have)),
-                ));
-            }
+        unique(&format!("tune.{key}"), list, errs);
+        for (k, n) in list.iter().enumerate().filter(|(_, n)| !have.contains(n)) {
+            let known = have.iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", ");
+            errs.push(KeyError::value(
+                format!("tune.{key}[{k}]"),
+                format!("no {what} named `{n}`; the study has {known}"),
+            ));
         }
     }
     if t.keep_untuned {
