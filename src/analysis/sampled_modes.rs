@@ -97,12 +97,11 @@ pub fn cycle_map<A: Actuator + Clone>(sys: &HeaveSystem<A>) -> Result<Option<Cyc
     scale[held] = 1e-2;
     let np = keep.len();
     let memory = |a: &At<A>| lp.feedback_values(a.d.as_ref().expect("a sampled loop"));
-    let m0 = memory(&at);
-    let m_scale = lp.feedback_scales(at.d.as_ref().expect("a sampled loop"));
+    let (m0, m_scale): (Vec<f64>, Vec<f64>) = memory(&at).into_iter().unzip();
     let n = np + m0.len();
     let read = |a: &At<A>| -> Vec<f64> {
         let mut z: Vec<f64> = keep.iter().map(|&i| a.y[i]).collect();
-        z.extend(memory(a));
+        z.extend(memory(a).into_iter().map(|(v, _)| v));
         z
     };
     let z0 = read(&at);

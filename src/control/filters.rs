@@ -104,12 +104,14 @@ impl ControllerFilters {
         self.force_low_pass.is_some() || self.acceleration_low_pass.is_some() || self.command_notch.is_some()
     }
 
-    /// The memories of the filters present, in order (force, acceleration, command).
-    pub fn memory(&self) -> Vec<f64> {
-        [&self.force_low_pass, &self.acceleration_low_pass, &self.command_notch]
+    /// The memories of the filters present, in order (force, acceleration, command), each
+    /// value with its natural size (N for the force, m/s² for the acceleration, V for the
+    /// command), for the linear analysis of the loop.
+    pub fn memory(&self) -> Vec<(f64, f64)> {
+        [(&self.force_low_pass, 1.0), (&self.acceleration_low_pass, 1e-2), (&self.command_notch, 1e-2)]
             .into_iter()
-            .flatten()
-            .flat_map(|b| b.memory())
+            .filter_map(|(b, size)| b.as_ref().map(|b| (b, size)))
+            .flat_map(|(b, size)| b.memory().map(|v| (v, size)))
             .collect()
     }
 

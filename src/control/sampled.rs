@@ -38,13 +38,13 @@ pub struct Memory {
 }
 
 impl Memory {
-    /// The memory as numbers, for the linear analysis of the loop: the tension loop's w, the
-    /// previous error, the filtered rate, the pending command, then the filters' memories.
-    /// A value not yet set (before the first cycle) reads as 0.
-    pub fn values(&self, timing: &Timing) -> Vec<f64> {
-        let mut v = vec![self.w, self.previous_error_m.unwrap_or(0.0), self.filtered_rate_m_s];
+    /// The memory as numbers with their natural sizes, for the linear analysis of the loop: the
+    /// tension loop's w, the previous error, the filtered rate (m, m/s), the pending command (V),
+    /// then the filters' memories. A value not yet set (before the first cycle) reads as 0.
+    pub fn values(&self, timing: &Timing) -> Vec<(f64, f64)> {
+        let mut v = vec![(self.w, 1e-3), (self.previous_error_m.unwrap_or(0.0), 1e-3), (self.filtered_rate_m_s, 1e-3)];
         if timing.computation_delay {
-            v.push(self.pending_v.unwrap_or(0.0));
+            v.push((self.pending_v.unwrap_or(0.0), 1e-2));
         }
         v.extend(self.filters.unwrap_or(timing.filters).memory());
         v
@@ -194,40 +194,18 @@ impl SampledLoop {
         if p.is_finite() { st.next[k] as f64 * p } else { f64::INFINITY }
     }
 
-    /// The memory of the loop that feeds back, as numbers (the controller's memory, then the
-    /// load cell's reading), for the linear analysis; the MRU reads the vessel, not the plant.
-    pub fn feedback_values(&self, st: &LoopState) -> Vec<f64> {
+    /// The memory of the loop that feeds back, as numbers with their natural sizes (the
+    /// controller's memory, then the load cell's reading in N), for the linear analysis; the
+    /// MRU reads the vessel, not the plant.
+    pub fn feedback_values(&self, st: &LoopState) -> Vec<(f64, f64)> {
         let mut v = st.memory.values(&self.timing);
         if let Some(c) = &st.load_cell {
-            v.push(c.reading_n().unwrap_or(0.0));
+            v.push((c.reading_n().unwrap_or(0.0), 1.0));
         }
         v
     }
 
-    /// The natural size of each of [`Self::feedback_values`] (what a perturbation is scaled
-    /// by): metres, volts, newtons and m/s² as each entry is.
-    pub fn feedback_scales(&self, st: &LoopState) -> Vec<f64> {
-        let f = &self.timing.filters;
-        let mut v = vec![1e-3, 1e-3, 1e-3];
-        if self.timing.computation_delay {
-            v.push(1e-2);
-        }
-        for (filter, size) in [
-            (f.force_low_pass.is_some(), 1.0),
-            (f.acceleration_low_pass.is_some(), 1e-2),
-            (f.command_notch.is_some(), 1e-2),
-        ] {
-            if filter {
-                v.extend([size; 4]);
-            }
-        }
-        if st.load_cell.is_some() {
-            v.push(1.0);
-        }
-        v
-    }
-
-    /// Sets what [`Self::feedback_values`] gives.
+    /// Sets the values [`Self::feedback_values`] gives.
     pub fn set_feedback_values(&self, st: &mut LoopState, v: &[f64]) {
         let n = v.len() - usize::from(st.load_cell.is_some());
         st.memory.set_values(&self.timing, &v[..n]);

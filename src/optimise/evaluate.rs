@@ -358,6 +358,7 @@ impl Evaluator {
             // the as-built plants' damping, taken on each case's first sea
             runs.iter().step_by(ns).map(|r| r.damping).fold(f64::INFINITY, f64::min)
         };
+        let d = st.designs.iter().find(|d| d.head.name == self.design).expect("design present");
         let m = Metrics {
             load_error_m: match self.spec.load_error {
                 ErrorMeasure::Rms => rms,
@@ -376,13 +377,13 @@ impl Evaluator {
             loop_damping_ratio: loop_damping,
             min_supply_pressure_bar: Some(runs.iter().map(|r| r.p_supply).fold(f64::INFINITY, f64::min))
                 .filter(|p| p.is_finite()),
-            precharge_ratio: None,
+            precharge_ratio: d
+                .accumulator
+                .as_ref()
+                .and_then(|a| a.precharge_bar)
+                .map(|p0| max_of(|r| r.p_gas) / p0)
+                .filter(|r| r.is_finite()),
         };
-        let d = st.designs.iter().find(|d| d.head.name == self.design).expect("design present");
-        let mut m = m;
-        if let Some(p0) = d.accumulator.as_ref().and_then(|a| a.precharge_bar) {
-            m.precharge_ratio = Some(max_of(|r| r.p_gas) / p0).filter(|r| r.is_finite());
-        }
         let p_max = self.spec.max_pressure_bar.unwrap_or_else(|| d.supply.relief_set_bar());
         let mut v = Vec::new();
         let mut push = |name: &str, excess: f64, text: String| {

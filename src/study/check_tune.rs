@@ -1,6 +1,6 @@
 //! Checks of the `tune` task: its `[tune]` table and its controller `[[variable]]`s.
 
-use super::checks::unique;
+use super::checks::{check_search_seas, check_variable_keys, unique};
 use super::model::{Case, Design};
 use super::params::KeyError;
 use super::schema::{TUNABLE_PREFIXES, Task, TuneSpec, UncertaintySpec, VariableSpec};
@@ -51,24 +51,8 @@ pub fn check_tune(i: &TuneInputs, errs: &mut Vec<KeyError>) {
             ));
         }
     }
-    let keys: Vec<&str> = i.variables.iter().map(|v| v.key.as_str()).collect();
-    for (k, key) in keys.iter().enumerate() {
-        if keys[..k].contains(key) {
-            errs.push(KeyError::value(format!("variable[{k}].key"), format!("`{key}` is already a variable")));
-        }
-    }
-    for (key, n, what) in [
-        ("seeds", t.seeds.len(), "sea seed"),
-        ("hs_factors", t.hs_factors.len(), "H_s factor (1.0 for the study's sea)"),
-        ("tp_factors", t.tp_factors.len(), "T_p factor (1.0 for the study's sea)"),
-    ] {
-        if n == 0 {
-            errs.push(KeyError::value(format!("tune.{key}"), format!("is empty: give at least one {what}")));
-        }
-    }
-    unique("tune.seeds", &t.seeds, errs);
-    unique("tune.hs_factors", &t.hs_factors, errs);
-    unique("tune.tp_factors", &t.tp_factors, errs);
+    check_variable_keys(i.variables, errs);
+    check_search_seas("tune", &t.seeds, &t.hs_factors, &t.tp_factors, errs);
     let have_designs: Vec<String> = i.designs.iter().map(|d| d.head.name.clone()).collect();
     let have_cases: Vec<String> = i.cases.iter().map(|c| c.spec.name.clone()).collect();
     for (key, what, given, have) in

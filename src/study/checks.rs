@@ -399,6 +399,32 @@ pub(crate) fn unique<T: PartialEq + std::fmt::Debug>(key: &str, values: &[T], er
     }
 }
 
+/// A search's seas (`<table>.seeds`, `hs_factors`, `tp_factors`): none empty, none twice.
+pub(crate) fn check_search_seas(table: &str, seeds: &[u64], hs: &[f64], tp: &[f64], errs: &mut Vec<KeyError>) {
+    for (key, n, what) in [
+        ("seeds", seeds.len(), "sea seed"),
+        ("hs_factors", hs.len(), "H_s factor (1.0 for the study's sea)"),
+        ("tp_factors", tp.len(), "T_p factor (1.0 for the study's sea)"),
+    ] {
+        if n == 0 {
+            errs.push(KeyError::value(format!("{table}.{key}"), format!("is empty: give at least one {what}")));
+        }
+    }
+    unique(&format!("{table}.seeds"), seeds, errs);
+    unique(&format!("{table}.hs_factors"), hs, errs);
+    unique(&format!("{table}.tp_factors"), tp, errs);
+}
+
+/// `[[variable]]` keys that must be distinct.
+pub(crate) fn check_variable_keys(variables: &[VariableSpec], errs: &mut Vec<KeyError>) {
+    let keys: Vec<&str> = variables.iter().map(|v| v.key.as_str()).collect();
+    for (i, k) in keys.iter().enumerate() {
+        if keys[..i].contains(k) {
+            errs.push(KeyError::value(format!("variable[{i}].key"), format!("`{k}` is already a variable")));
+        }
+    }
+}
+
 /// Lists of `[optimise]` that must not be empty or hold a value twice, and `[[variable]]` keys
 /// that must be distinct.
 pub fn check_optimise(o: &OptimiseSpec, variables: &[VariableSpec], errs: &mut Vec<KeyError>) {
@@ -407,13 +433,8 @@ pub fn check_optimise(o: &OptimiseSpec, variables: &[VariableSpec], errs: &mut V
             errs.push(KeyError::value(format!("optimise.{key}"), format!("is empty: give at least one {what}")));
         }
     };
-    nonempty("seeds", o.seeds.len(), "sea seed", errs);
-    nonempty("hs_factors", o.hs_factors.len(), "H_s factor (1.0 for the study's sea)", errs);
-    nonempty("tp_factors", o.tp_factors.len(), "T_p factor (1.0 for the study's sea)", errs);
+    check_search_seas("optimise", &o.seeds, &o.hs_factors, &o.tp_factors, errs);
     nonempty("error_levels", o.error_levels.len(), "load-error level (1.0: the start design's)", errs);
-    unique("optimise.seeds", &o.seeds, errs);
-    unique("optimise.hs_factors", &o.hs_factors, errs);
-    unique("optimise.tp_factors", &o.tp_factors, errs);
     unique("optimise.error_levels", &o.error_levels, errs);
     if let Some(c) = &o.cases {
         nonempty("cases", c.len(), "case (or leave `cases` out for all)", errs);
@@ -431,12 +452,7 @@ pub fn check_optimise(o: &OptimiseSpec, variables: &[VariableSpec], errs: &mut V
     if variables.is_empty() {
         errs.push(KeyError::value("variable", "no [[variable]] to optimise: give at least one"));
     }
-    let keys: Vec<&str> = variables.iter().map(|v| v.key.as_str()).collect();
-    for (i, k) in keys.iter().enumerate() {
-        if keys[..i].contains(k) {
-            errs.push(KeyError::value(format!("variable[{i}].key"), format!("`{k}` is already a variable")));
-        }
-    }
+    check_variable_keys(variables, errs);
 }
 
 /// The task list: not empty, no task twice, and each task's table present.
