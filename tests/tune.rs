@@ -85,7 +85,8 @@ fn tune_finds_the_gain_that_the_stability_criterion_gives() {
     assert!(derived > 1.5 && derived < 119.0, "{derived}");
     // the search ends just inside the limit
     assert!(found <= derived * (1.0 + 1e-12), "{found} beyond the limit {derived}");
-    assert!(found > derived * 0.997, "{found} against the derived {derived}");
+    // measured 9e-6 inside; the polish stops within 1e-4 of it
+    assert!(found > derived * (1.0 - 1e-4), "{found} against the derived {derived}");
     // the tuned study holds the tuned gain and is what the later task ran
     let text = std::fs::read_to_string(dir.path().join("tuned.toml")).unwrap();
     let back = heavecomp::study::parse(&dir.path().join("tuned.toml"), &text).unwrap();
