@@ -123,12 +123,25 @@ fn sensors(c: &mut Criterion) {
             }
         })
         .unwrap();
+    // and the heave predictor in the feedforward at the loop's latency
+    let predicted = fitted
+        .edited(|d| {
+            for e in
+                d["design"].as_array_mut().unwrap().iter_mut().filter(|e| e["name"].as_str() == Some("pd-ff-tension"))
+            {
+                let mut p = toml::Table::new();
+                p.insert("horizon_s".into(), 0.03.into());
+                e.as_table_mut().unwrap().insert("heave_predictor".into(), toml::Value::Table(p));
+            }
+        })
+        .unwrap();
     let mut g = c.benchmark_group("tms_sensors_600s");
     g.sample_size(10);
     for (name, s) in [
         ("typical_sensors_10ms", &typical),
         ("exact_signals_10ms", &exact),
         ("typical_sensors_10ms_corrected_heave_filters_notch", &fitted),
+        ("typical_sensors_10ms_corrected_heave_filters_notch_predictor", &predicted),
     ] {
         let d = s.designs.iter().find(|d| d.head.name == "pd-ff-tension").unwrap();
         let tip = build::tip_table(s, 600.0);

@@ -4,6 +4,7 @@
 
 pub mod filters;
 pub mod inverse_valve;
+pub mod prediction;
 pub mod sampled;
 
 pub use inverse_valve::InverseValve;

@@ -5,6 +5,7 @@
 //! w ← e^{−T/τ} w − (1 − e^{−T/τ}) τ g i ΔF/J.
 
 use super::filters::{ControllerFilters, through};
+use super::prediction::{Prediction, PredictionSpec};
 use super::{Controller, InverseValve, Measurements};
 use crate::crane::tip_table::TipTable;
 use crate::sensors::{LoadCell, Mru, Sensors};
@@ -147,6 +148,8 @@ pub struct SampledLoop {
     pub noise_seed: u64,
     /// The crane tip in the crane-base frame (the MRU's lever), m.
     pub tip_in_base_m: Vector3<f64>,
+    /// The feedforward's heave prediction, if any.
+    pub prediction: Option<PredictionSpec>,
 }
 
 /// The discrete part's memory during a run.
@@ -155,6 +158,8 @@ pub struct LoopState {
     pub mru: Option<Mru>,
     pub load_cell: Option<LoadCell>,
     pub memory: Memory,
+    /// The feedforward's prediction (boxed: its model is 8 kB).
+    pub prediction: Option<Box<Prediction>>,
     pub rng: ChaCha8Rng,
     /// Index of the next instant of the controller, the MRU and the load cell.
     pub next: [u64; 3],
@@ -171,9 +176,20 @@ impl SampledLoop {
         ]
     }
 
-    /// The memory at t = 0; the MRU settled on the sea of `tip` when it is spectral.
+    /// The memory at t = 0; the MRU settled and the prediction trained on the sea of `tip`
+    /// when it is spectral (over twice its memory: the controller has run before the lift).
     pub fn start(&self, tip: &TipTable) -> LoopState {
+        let prediction = self.prediction.map(|spec| {
+            let mut p = Box::new(Prediction::new(spec));
+            if let Some(h) = tip.tip_harmonics() {
+                // v = −Σ aω sin(ωt + φ) of z = Σ a cos(ωt + φ)
+                let span = 2.0 * spec.memory_s + spec.order as f64 * spec.spacing_s;
+                p.learn_before_start(span, |t| h.iter().map(|&(a, w, phi)| -a * w * (w * t + phi).sin()).sum());
+            }
+            p
+        });
         LoopState {
+            prediction,
             mru: self.sensors.mru.map(|m| {
                 let mut u = Mru::new(m, self.tip_in_base_m);
                 if let Some(h) = tip.mru_harmonics() {
@@ -216,10 +232,11 @@ impl SampledLoop {
 
     /// The loop as its linear analysis at rest sees it: no noise on the load cell, an encoder
     /// that reads exactly, and no MRU (on a still vessel it reads nothing, and it reads the
-    /// vessel, not the plant: it does not feed back).
+    /// vessel, not the plant: it does not feed back), so no prediction of what it reads.
     pub fn for_linear_analysis(&self) -> SampledLoop {
         let mut s = *self;
         s.sensors.mru = None;
+        s.prediction = None;
         if let Some(c) = &mut s.sensors.load_cell {
             c.noise_n = 0.0;
         }

@@ -44,6 +44,8 @@ pub struct TipTable {
     mru_at_m: Option<Vector3<f64>>,
     /// The vertical motion at the MRU as harmonics, when the sea is spectral.
     mru_harmonics: Option<Arc<Vec<(f64, f64, f64)>>>,
+    /// The vertical motion at the crane tip as harmonics, when the sea is spectral.
+    tip_harmonics: Option<Arc<Vec<(f64, f64, f64)>>>,
 }
 
 /// The largest table held whole, bytes (40 bytes a grid point: 4.7 h at the default 20 ms).
@@ -205,7 +207,7 @@ impl Clone for TipTable {
             Grid::Full(p) => Grid::Full(p.clone()),
             Grid::Streamed { source, .. } => Grid::Streamed { source: source.clone(), window: Mutex::default() },
         };
-        TipTable { grid, mru_harmonics: self.mru_harmonics.clone(), ..*self }
+        TipTable { grid, mru_harmonics: self.mru_harmonics.clone(), tip_harmonics: self.tip_harmonics.clone(), ..*self }
     }
 }
 
@@ -227,6 +229,8 @@ impl TipTable {
     ) -> Self {
         let per_point = BYTES_PER_POINT + if mru_at_m.is_some() { MRU_BYTES_PER_POINT } else { 0 };
         let mru_harmonics = mru_at_m.and_then(|r| motion.vertical_harmonics_at([r.x, r.y, r.z]).map(Arc::new));
+        let tip = crane.tip_in_base_m();
+        let tip_harmonics = motion.vertical_harmonics_at([tip.x, tip.y, tip.z]).map(Arc::new);
         let mut t = if Self::points_for(duration_s, dt_s) * per_point <= FULL_TABLE_LIMIT_BYTES {
             let points = Self::points_for(duration_s, dt_s);
             let z0_m = crane.tip_state(&motion.samples_from(dt_s, 0, 1)[0]).position_m.z;
@@ -239,6 +243,7 @@ impl TipTable {
                 z0_m,
                 mru_at_m,
                 mru_harmonics: None,
+                tip_harmonics: None,
             }
         } else {
             Self::streamed(crane, motion, duration_s, dt_s)
@@ -248,6 +253,7 @@ impl TipTable {
         }
         t.mru_at_m = mru_at_m;
         t.mru_harmonics = mru_harmonics;
+        t.tip_harmonics = tip_harmonics;
         t
     }
 
@@ -255,6 +261,13 @@ impl TipTable {
     /// table holds MRU channels of a spectral sea.
     pub fn mru_harmonics(&self) -> Option<&[(f64, f64, f64)]> {
         self.mru_harmonics.as_deref().map(|v| v.as_slice())
+    }
+
+    /// The vertical motion at the crane tip as harmonics (amplitude m, ω rad/s, phase rad;
+    /// cos(ωt + φ), linear in the angles), when the table was built by [`Self::with_mru`] on a
+    /// spectral sea.
+    pub fn tip_harmonics(&self) -> Option<&[(f64, f64, f64)]> {
+        self.tip_harmonics.as_deref().map(|v| v.as_slice())
     }
 
     /// Whether the table holds what an MRU sees.
@@ -291,6 +304,7 @@ impl TipTable {
             z0_m,
             mru_at_m: None,
             mru_harmonics: None,
+            tip_harmonics: None,
         }
     }
 
@@ -307,6 +321,7 @@ impl TipTable {
             z0_m,
             mru_at_m: None,
             mru_harmonics: None,
+            tip_harmonics: None,
         }
     }
 
@@ -341,6 +356,7 @@ impl TipTable {
             z0_m,
             mru_at_m: None,
             mru_harmonics: None,
+            tip_harmonics: None,
         }
     }
 
@@ -415,6 +431,26 @@ mod tests {
     }
 
     const CRANE: Crane = Crane { d1_m: 3.0, a2_m: 15.0, a3_m: 12.0, q1_rad: 1.57, q2_rad: 0.78, q3_rad: -1.0 };
+
+    #[test]
+    fn the_tip_harmonics_follow_the_table_at_small_angles() {
+        // the lever term linearised in the angles: its error is of order (angle)² × lever
+        let (sea, crane) = (sea(4), CRANE);
+        let tab = TipTable::with_mru(&crane, Arc::new(sea.clone()), 200.0, 0.01, Some(Vector3::zeros()));
+        let h = tab.tip_harmonics().expect("a spectral sea");
+        let (mut worst, mut sum2, mut n) = (0.0f64, 0.0, 0);
+        for k in 0..2000 {
+            let t = 0.0997 * k as f64;
+            let v: f64 = h.iter().map(|&(a, w, phi)| -a * w * (w * t + phi).sin()).sum();
+            worst = worst.max((v - tab.at(t).v_m_s).abs());
+            sum2 += tab.at(t).v_m_s.powi(2);
+            n += 1;
+        }
+        let rms = (sum2 / n as f64).sqrt();
+        // measured 0.96 % of the velocity's RMS at worst (roll 0.02, pitch 0.01 of the
+        // heave's scale, a 20 m lever)
+        assert!(worst < 0.015 * rms, "{worst} of {rms}");
+    }
 
     #[test]
     fn table_matches_exact_kinematics() {

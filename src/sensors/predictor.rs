@@ -92,6 +92,11 @@ impl HeavePredictor {
     /// The predicted heave at `t_s` (at or after the newest sample; a time before it gets the
     /// newest sample).
     pub fn predict(&self, t_s: f64) -> f64 {
+        self.predict_with_slope(t_s).0
+    }
+
+    /// The predicted heave at `t_s` and its time derivative there (the cubic's slope, per s).
+    pub fn predict_with_slope(&self, t_s: f64) -> (f64, f64) {
         let p = self.order;
         let ahead = ((t_s - self.last_s) / self.spacing_s).max(0.0);
         let n = ahead.floor() as isize;
@@ -113,10 +118,16 @@ impl HeavePredictor {
                 y[j] = v;
             }
         }
-        // the cubic (Catmull–Rom) through them at the fraction s of [n, n + 1]
+        // the cubic through the four (Lagrange, on the nodes −1, 0, 1, 2) at the fraction s of
+        // [n, n + 1]: value error (ωΔ)⁴·0.023, slope error (ωΔ)³/12 of the rate's amplitude
         let s = ahead - n as f64;
         let [y0, y1, y2, y3] = y;
-        y1 + 0.5 * s * (y2 - y0 + s * (2.0 * y0 - 5.0 * y1 + 4.0 * y2 - y3 + s * (3.0 * (y1 - y2) + y3 - y0)))
+        let a = -y0 / 3.0 - y1 / 2.0 + y2 - y3 / 6.0;
+        let b = 0.5 * (y0 + y2) - y1;
+        let c = (y3 - y0) / 6.0 + 0.5 * (y1 - y2);
+        let value = y1 + s * (a + s * (b + s * c));
+        let slope = (a + s * (2.0 * b + 3.0 * s * c)) / self.spacing_s;
+        (value, slope)
     }
 }
 
@@ -138,11 +149,25 @@ mod tests {
         let now = t - 0.25;
         for h in [0.05, 0.3, 1.0, 2.0] {
             let e = (p.predict(now + h) - z(now + h)).abs();
-            // the cubic between samples 0.25 s apart: (ωΔ)⁴/384 ≈ 5e-6 of 0.8 m at 5.3 s
+            // the cubic between samples 0.25 s apart: (ωΔ)⁴·0.023 ≈ 2e-4 of 0.3 m at 5.3 s
             eprintln!("{h} s ahead: {e:.2e} m");
             assert!(e < 1e-3, "{h} s ahead: {e}");
         }
         // at the newest sample itself: the sample
         assert!((p.predict(now) - z(now)).abs() < 1e-12);
+        // the slope is the cubic's: against the exact rate, and against the cubic's own
+        // difference quotient
+        let dz =
+            |t: f64| -0.8 * TAU / 8.0 * (TAU * t / 8.0 + 0.3).sin() - 0.3 * TAU / 5.3 * (TAU * t / 5.3 - 1.1).sin();
+        // (between samples: the cubics of neighbouring intervals meet with a step in slope)
+        for h in [0.05, 0.3, 1.1] {
+            let (_, slope) = p.predict_with_slope(now + h);
+            let quotient = (p.predict(now + h + 1e-6) - p.predict(now + h - 1e-6)) / 2e-6;
+            eprintln!("{h} s ahead: slope error {:.2e} m/s", (slope - dz(now + h)).abs());
+            assert!((slope - quotient).abs() < 1e-6, "{h}: {slope} vs {quotient}");
+            // the cubic's slope: (ωΔ)³/12 of the rate at the samples, 0.2 % at 5.3 s (measured
+            // 7.3e-4 m/s)
+            assert!((slope - dz(now + h)).abs() < 1.5e-3, "{h}: {slope} vs {}", dz(now + h));
+        }
     }
 }

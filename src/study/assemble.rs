@@ -7,6 +7,7 @@ use super::model::{Case, Design, Study};
 use super::schema::*;
 use super::statics::{OperatingPoint, operating_point};
 use crate::control::filters::{Biquad, ControllerFilters};
+use crate::control::prediction::PredictionSpec;
 use crate::control::sampled::SampledLoop;
 use crate::control::sampled::Timing;
 use crate::control::{Controller, InverseValve, TensionFeedback};
@@ -229,6 +230,12 @@ pub fn sampled_loop_with(study: &Study, sensors: &SensorSpec, d: &Design, c: &Ca
         sensors: sensors.values().sensors_on(ct, rotational, study.sea.as_ref().and_then(|s| s.tp_s)),
         noise_seed: study.simulation.seed ^ salt,
         tip_in_base_m: crane(&study.crane).tip_in_base_m(),
+        prediction: d.heave_predictor.as_ref().map(|p| PredictionSpec {
+            horizon_s: p.horizon_s,
+            order: p.order as usize,
+            spacing_s: p.sample_spacing_s,
+            memory_s: p.memory_s,
+        }),
     })
 }
 

@@ -115,6 +115,31 @@ pub fn check_sensors(
                 );
             }
         }
+        if let Some(hp) = &d.heave_predictor
+            && ct > 0.0
+        {
+            // the readings the model learns from come at the MRU's rate, or the controller's
+            let exact_mru = values.sensors(ct, false).mru.is_none();
+            let period = if exact_mru { ct } else { values.mru_sample_rate_hz.map_or(ct, |r| 1.0 / r) };
+            let n = hp.sample_spacing_s / period;
+            if (n - n.round()).abs() > 1e-6 * n.max(1.0) || n.round() < 1.0 {
+                errs.push(KeyError::value(
+                    format!("design[{di}]({}).heave_predictor.sample_spacing_s", d.head.name),
+                    format!(
+                        "{} s is not a whole number of the readings' period {} s ({}): the model's samples would not be evenly spaced",
+                        number(hp.sample_spacing_s),
+                        number(period),
+                        if exact_mru { "the controller's cycle" } else { "the MRU's" }
+                    ),
+                ));
+            }
+            if hp.horizon_s >= sim.duration_s {
+                errs.push(KeyError::value(
+                    format!("design[{di}]({}).heave_predictor.horizon_s", d.head.name),
+                    format!("{} s is not shorter than the run ({} s)", number(hp.horizon_s), number(sim.duration_s)),
+                ));
+            }
+        }
         let key = format!("design[{di}]({}).controller.cycle_time_s", d.head.name);
         if ct == 0.0 {
             if !ideal {
@@ -171,6 +196,56 @@ pub fn check_controller_model(
         errs.push(KeyError::value(
             k(missing),
             "missing: the valve is given by its geometry, so the controller's rating needs both the flow and its pressure drop",
+        ));
+    }
+}
+
+/// The heave predictor `hp` (at key path `p`) against its design's controller `c`: it predicts
+/// what a digital controller's feedforward reads, from a record longer than its horizon.
+pub fn check_heave_predictor(p: &str, hp: &HeavePredictorSpec, c: &ControllerSpec, errs: &mut Vec<KeyError>) {
+    if c.cycle_time_s <= 0.0 {
+        errs.push(KeyError::new(
+            p,
+            "predicts what the digital controller reads, and `controller.cycle_time_s` is 0 (the continuous controller on exact signals, which has no latency to cancel): set a cycle time, or remove the table",
+        ));
+    }
+    if !c.feedforward {
+        errs.push(KeyError::new(
+            p,
+            "predicts the feedforward's heave velocity, and `controller.feedforward` is false: turn the feedforward on, or remove the table",
+        ));
+    }
+    let record_s = hp.order as f64 * hp.sample_spacing_s;
+    if hp.horizon_s > record_s {
+        errs.push(KeyError::value(
+            format!("{p}.horizon_s"),
+            format!(
+                "{} s is longer than the record the model predicts from, its last `order` × `sample_spacing_s` = {} s of heave: a prediction past it extrapolates beyond anything it has seen; shorten the horizon (the loop's latency is tens of ms), or raise the order or the spacing",
+                number(hp.horizon_s),
+                number(record_s)
+            ),
+        ));
+    }
+    if hp.memory_s < 4.0 * record_s {
+        errs.push(KeyError::value(
+            format!("{p}.memory_s"),
+            format!(
+                "{} s is shorter than 4 records of the model ({} × {} s): its {} coefficients would be fitted to fewer than 4 samples each",
+                number(hp.memory_s),
+                hp.order,
+                number(hp.sample_spacing_s),
+                hp.order
+            ),
+        ));
+    }
+    if c.cycle_time_s > 0.0 && hp.sample_spacing_s < c.cycle_time_s * (1.0 - 1e-9) {
+        errs.push(KeyError::value(
+            format!("{p}.sample_spacing_s"),
+            format!(
+                "{} s is shorter than the controller's cycle {} s: the model learns from the readings the controller takes",
+                number(hp.sample_spacing_s),
+                number(c.cycle_time_s)
+            ),
         ));
     }
 }

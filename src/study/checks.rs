@@ -1,6 +1,6 @@
 //! Rules across keys and tables, checked before any work.
 
-pub use super::check_control::{check_controller_model, check_sensors};
+pub use super::check_control::{check_controller_model, check_heave_predictor, check_sensors};
 use super::model::{Case, Design};
 use super::params::KeyError;
 use super::schema::*;

@@ -285,6 +285,10 @@ fn resolve(path: &Path, raw: &RawStudy, errs: &mut Vec<KeyError>) -> Option<Stud
         if let Some(m) = &controller_model {
             check_controller_model(&p, m, (d.cylinder.is_some(), d.motor.is_some()), d.valve.as_ref(), errs);
         }
+        let heave_predictor = optional(&d.heave_predictor, &format!("{p}.heave_predictor"), errs);
+        if let (Some(hp), Some(c)) = (&heave_predictor, &controller) {
+            check_heave_predictor(&format!("{p}.heave_predictor"), hp, c, errs);
+        }
         let drum = optional(&d.drum, &format!("{p}.drum"), errs);
         let (pump, hpu_accumulator) = power_unit_tables(&p, d, h.supply.as_ref(), errs);
         let accumulator = optional(&d.accumulator, &format!("{p}.accumulator"), errs);
@@ -328,6 +332,7 @@ fn resolve(path: &Path, raw: &RawStudy, errs: &mut Vec<KeyError>) -> Option<Stud
                 accumulator,
                 controller,
                 controller_model,
+                heave_predictor,
                 pump,
                 hpu_accumulator,
                 makeup,

@@ -22,6 +22,8 @@ pub struct Design {
     pub controller: ControllerSpec,
     /// What the controller believes about the plant.
     pub controller_model: ControllerModelSpec,
+    /// The feedforward's heave prediction.
+    pub heave_predictor: Option<HeavePredictorSpec>,
     /// The pumps of a power unit (`supply.kind` other than `ideal`).
     pub pump: Option<PumpSpec>,
     /// The accumulator bank on the power unit's pressure line.

@@ -53,13 +53,16 @@ impl<A: Actuator> HeaveSystem<A> {
         let i = g.ratio * self.ratio_belief;
         let tip = self.tip.at(t);
         // the MRU's newest reading to arrive; before the first, the unit's start-up value
-        let (z, v, a) = match &mut st.mru {
-            Some(m) => match m.reading(t) {
-                Some(r) => (r.tip_heave_m, r.tip_rate_m_s, r.tip_accel_m_s2),
-                None => (0.0, 0.0, 0.0),
-            },
-            None => (tip.z_m, tip.v_m_s, tip.a_m_s2),
+        let reading = match &mut st.mru {
+            Some(m) => m.reading(t).map(|r| (r.time_s, r.tip_heave_m, r.tip_rate_m_s, r.tip_accel_m_s2)),
+            None => Some((t, tip.z_m, tip.v_m_s, tip.a_m_s2)),
         };
+        let (z, mut v, mut a) = reading.map_or((0.0, 0.0, 0.0), |r| (r.1, r.2, r.3));
+        // the feedforward's velocity and acceleration a horizon past the reading's instant
+        if let (Some(p), Some((t_r, ..))) = (&mut st.prediction, reading) {
+            p.observe(t_r, v);
+            (v, a) = p.predict(t_r, v, a);
+        }
         let tension = st.load_cell.as_ref().and_then(|c| c.reading_n()).unwrap_or(probe.tension_n);
         let q = lp.sensors.encoder.read(s.actuator.q);
         // the cable hauled in as the controller counts it: the encoder's angle through the ratio

@@ -215,7 +215,7 @@ impl TuneSpec {
 }
 
 /// Key prefixes a `tune` variable may have: the controller's settings and its model of the plant.
-pub const TUNABLE_PREFIXES: [&str; 2] = ["controller.", "controller_model."];
+pub const TUNABLE_PREFIXES: [&str; 3] = ["controller.", "controller_model.", "heave_predictor."];
 
 params! {
     /// A decision variable: a numeric key of the optimised design (`cylinder.bore_mm`,

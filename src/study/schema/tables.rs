@@ -499,6 +499,27 @@ params! {
 }
 
 params! {
+    /// The digital controller's heave prediction (`src/control/prediction.rs`): an AR model of
+    /// the crane-tip velocity, fitted online by recursive least squares, predicts the velocity
+    /// and acceleration the feedforward reads a horizon past each reading, to cancel the loop's
+    /// latency (MRU latency, the cycle's hold and computation delay, the valve's lag). Needs a
+    /// digital controller with feedforward. Absent: the feedforward reads the newest reading.
+    pub struct HeavePredictorSpec / RawHeavePredictor ("design.heave_predictor") {
+        /// How far past a reading's sample instant the feedforward's tip velocity and
+        /// acceleration are predicted (the loop's latency: a few tens of ms).
+        horizon_s: f64 ["s"], check Range(0.0, 10.0);
+        /// Order of the AR model (a sea of n spectral lines is predicted exactly at order 2n;
+        /// 24 predicts the shipped seas to 0.1 % of σ at 0.1 s, `tests/heave_prediction.rs`).
+        order: u64 ["-"] = 24u64, check Range(2.0, 32.0);
+        /// Spacing of the samples the model learns from: a whole number of the readings'
+        /// periods (an 8 s sea is 32 samples a period at 0.25 s).
+        sample_spacing_s: f64 ["s"] = 0.25, check AboveUpTo(0.0, 10.0);
+        /// Time constant of the model's forgetting: the record it learns from.
+        memory_s: f64 ["s"] = 300.0, check AboveUpTo(0.0, 1e5);
+    }
+}
+
+params! {
     /// A design: its name and kind; hardware in the sub-tables.
     pub struct DesignHead / RawDesignHead ("design") {
         /// Name used for output folders.
