@@ -88,7 +88,7 @@ fn over_seeds(runs: &[Finished], design: &str, f: impl Fn(&Finished) -> Option<f
 
 fn spread(x: Option<(f64, f64, f64)>, unit: &str) -> String {
     match x {
-        Some((_, _, 0.0)) => "none".into(),
+        Some((_, _, 0.0)) => format!("0 {unit}"),
         Some((m, lo, hi)) => format!("{} {unit} ({}–{})", sig(m, 3), sig(lo, 3), sig(hi, 3)),
         None => "–".into(),
     }
@@ -145,7 +145,7 @@ pub fn paragraph(study: &Study, o: &Outcome, runs: Option<&[Finished]>) -> Optio
             |d: &str| over_seeds(runs, d, |r| r.result.summary.heave().and_then(|h| h.makeup.map(|m| m.peak_flow_lpm)));
         let _ = write!(
             s,
-            " At the site's common sea (H_s {} m, T_p {} s; mean and range over the seeds and cases) `{}` draws {} against {} for `{}`, with an installed pump power of {} against {}, a peak pressure of {} against {} and a make-up flow of at most {} against {}.",
+            " At the site's common sea (H_s {} m, T_p {} s; mean and range over the seeds and cases) `{}` draws {} against {} for `{}`, with an installed pump power of {} against {}, a peak pressure of {} against {} and a peak make-up flow of {} against {}.",
             study.sea.as_ref().and_then(|x| x.hs_m).map_or("–".into(), |v| sig(v, 3)),
             study.sea.as_ref().and_then(|x| x.tp_s).map_or("–".into(), |v| sig(v, 3)),
             win.design,
