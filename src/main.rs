@@ -12,6 +12,7 @@ use heavecomp::optimise::RunOptions;
 use heavecomp::runs::{self, Finished};
 use heavecomp::sea::Spectrum;
 use heavecomp::study::Study;
+use heavecomp::study::schema::TimeseriesFormat;
 use heavecomp::tasks::{self, simulate};
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -54,6 +55,9 @@ enum Command {
         /// `heavecomp merge` joins the parts.
         #[arg(long, value_name = "K/N")]
         shard: Option<tasks::operability::Shard>,
+        /// Format of each run's time series (overrides `[simulation] timeseries_format`).
+        #[arg(long, value_enum, value_name = "FORMAT")]
+        format: Option<TimeseriesFormat>,
     },
     /// Join the parts of a sharded run (`run --shard K/N`) into exactly the files the unsharded
     /// run writes (the figures, the report and the study's other tasks included).
@@ -82,6 +86,9 @@ enum Command {
         /// Run even when a run would take more steps, memory or output than the limits.
         #[arg(long)]
         allow_large: bool,
+        /// Format of each run's time series (overrides `[simulation] timeseries_format`).
+        #[arg(long, value_enum, value_name = "FORMAT")]
+        format: Option<TimeseriesFormat>,
     },
     /// Static and linear figures of every design × load case, with the closed-loop modes.
     Inspect {
@@ -140,6 +147,9 @@ enum Command {
         /// Run even when a run would take more steps, memory or output than the limits.
         #[arg(long)]
         allow_large: bool,
+        /// Format of each run's time series (overrides `[simulation] timeseries_format`).
+        #[arg(long, value_enum, value_name = "FORMAT")]
+        format: Option<TimeseriesFormat>,
     },
     /// Print a wave spectrum as CSV: omega_rad_s,s_m2s_per_rad.
     Spectrum {
@@ -240,6 +250,13 @@ fn within_limits(s: &Study, allow_large: bool) -> heavecomp::Result<()> {
 /// Ctrl-C sets the returned flag and asks every run to stop ([`heavecomp::interrupt`]): runs end
 /// within a few hundred steps, what they gave is discarded, finished optimiser evaluations are
 /// kept; a second Ctrl-C ends the process at once with 130.
+/// The command line's `--format`, when given, in place of the study's.
+fn with_format(s: &mut Study, format: Option<TimeseriesFormat>) {
+    if let Some(f) = format {
+        s.simulation.timeseries_format = f;
+    }
+}
+
 fn stop_flag() -> heavecomp::Result<Arc<AtomicBool>> {
     let stop = Arc::new(AtomicBool::new(false));
     let flag = stop.clone();
@@ -281,7 +298,7 @@ fn real_main() -> heavecomp::Result<()> {
     // every command honours Ctrl-C: runs stop within a few hundred steps and write nothing
     let stop = stop_flag()?;
     match cli.command {
-        Command::Run { studies, out, resume, allow_large, shard } => {
+        Command::Run { studies, out, resume, allow_large, shard, format } => {
             if out.is_some() && studies.len() > 1 {
                 return Err(Error::Invalid(
                     "--out takes one study; without it each study writes reports/<stem>/".into(),
@@ -306,7 +323,10 @@ fn real_main() -> heavecomp::Result<()> {
                 return Ok(());
             }
             // every study is checked before any work
-            let loaded: Vec<Study> = studies.iter().map(|p| load(p)).collect::<Result<_, _>>()?;
+            let mut loaded: Vec<Study> = studies.iter().map(|p| load(p)).collect::<Result<_, _>>()?;
+            for s in &mut loaded {
+                with_format(s, format);
+            }
             for s in &loaded {
                 within_limits(s, allow_large)?;
             }
@@ -348,12 +368,13 @@ fn real_main() -> heavecomp::Result<()> {
             let lines = tasks::run_all(&s, &out, &opts)?;
             print(&lines.iter().map(|l| format!("{l}\n")).collect::<String>())?;
         }
-        Command::Simulate { study, design, case, out, allow_large } => {
-            let s = load(&study)?;
+        Command::Simulate { study, design, case, out, allow_large, format } => {
+            let mut s = load(&study)?;
+            with_format(&mut s, format);
             within_limits(&s, allow_large)?;
             let out = out.unwrap_or_else(|| default_out(&s.stem));
             let runs = runs::simulate(&s, &runs::Selection { design, case }, true)?;
-            simulate::write(&out, &runs, &s.warning_lines())?;
+            simulate::write(&out, &runs, &s.warning_lines(), s.simulation.timeseries_format)?;
             print(&runs.iter().map(|f| format!("{}\n", tasks::describe(f))).collect::<String>())?;
             unstable(&runs)?;
         }
@@ -410,12 +431,13 @@ fn real_main() -> heavecomp::Result<()> {
                 )));
             }
         }
-        Command::Compare { study, out, allow_large } => {
-            let s = load(&study)?;
+        Command::Compare { study, out, allow_large, format } => {
+            let mut s = load(&study)?;
+            with_format(&mut s, format);
             within_limits(&s, allow_large)?;
             let out = out.unwrap_or_else(|| default_out(&s.stem));
             let runs = runs::simulate(&s, &runs::Selection::default(), true)?;
-            simulate::write(&out, &runs, &s.warning_lines())?;
+            simulate::write(&out, &runs, &s.warning_lines(), s.simulation.timeseries_format)?;
             let text = heavecomp::report::compare_text(&runs);
             heavecomp::output::write_atomic(&out.join("compare.md"), text.as_bytes())?;
             heavecomp::output::write_atomic(&out.join("compare.csv"), &heavecomp::report::compare_csv(&runs))?;

@@ -1,6 +1,8 @@
 //! Output files, written under a temporary name and renamed when complete, so a reader never
 //! sees half a file and a failed write leaves nothing behind.
 
+pub mod parquet;
+
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -26,7 +28,7 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), WriteError> {
 /// never held in memory).
 pub fn write_atomic_with(
     path: &Path,
-    fill: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
+    fill: impl FnOnce(&mut std::io::BufWriter<std::fs::File>) -> std::io::Result<()>,
 ) -> Result<(), WriteError> {
     static COUNTER: AtomicU64 = AtomicU64::new(0);
     let fail = |source: std::io::Error| WriteError { path: path.to_path_buf(), source };

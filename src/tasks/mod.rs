@@ -105,7 +105,7 @@ pub fn run_all(given: &Study, out: &Path, opts: &crate::optimise::RunOptions) ->
             }
             Task::Simulate => {
                 let r = crate::runs::simulate(study, &crate::runs::Selection::default(), progress)?;
-                simulate::write(out, &r, &study.warning_lines())?;
+                simulate::write(out, &r, &study.warning_lines(), study.simulation.timeseries_format)?;
                 for f in &r {
                     lines.push(describe(f));
                 }

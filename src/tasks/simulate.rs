@@ -1,21 +1,29 @@
 //! `simulate`: the outputs of every run: `timeseries.csv` and `summary.json` per run, and
 //! `runs.csv`.
 
+use crate::output::parquet::write_parquet;
 use crate::output::{WriteError, json_bytes, write_atomic, write_csv};
 use crate::runs::Finished;
+use crate::study::schema::TimeseriesFormat;
 use std::path::Path;
 
-/// Writes `timeseries.csv` and `summary.json` of every run, and `runs.csv` with one line per
-/// run, under `out`. The study's warnings (`key: message`), when it has any, go into every
-/// `summary.json` as `study_warnings`.
-pub fn write(out: &Path, runs: &[Finished], study_warnings: &[String]) -> Result<(), WriteError> {
+/// Writes the time series (`timeseries.csv` or `timeseries.parquet`, as `format` says) and
+/// `summary.json` of every run, and `runs.csv` with one line per run, under `out`. The study's
+/// warnings (`key: message`), when it has any, go into every `summary.json` as `study_warnings`.
+pub fn write(
+    out: &Path,
+    runs: &[Finished],
+    study_warnings: &[String],
+    format: TimeseriesFormat,
+) -> Result<(), WriteError> {
     // large outputs take seconds to write: say so on a terminal (hidden elsewhere)
     let rows: usize = runs.iter().map(|f| f.result.rows.len()).sum();
     let bar = indicatif::ProgressBar::new(runs.len() as u64);
     if rows > 200_000 {
         bar.set_style(
             indicatif::ProgressStyle::with_template(&format!(
-                "{{spinner}} writing {rows} rows of timeseries.csv: {{pos}}/{{len}} runs [{{elapsed_precise}}]"
+                "{{spinner}} writing {rows} rows of {}: {{pos}}/{{len}} runs [{{elapsed_precise}}]",
+                format.file_name()
             ))
             .unwrap(),
         );
@@ -24,7 +32,11 @@ pub fn write(out: &Path, runs: &[Finished], study_warnings: &[String]) -> Result
     }
     for f in runs {
         let dir = out.join(f.folder());
-        write_csv(&dir.join("timeseries.csv"), &f.result.columns, &f.result.rows)?;
+        let series = dir.join(format.file_name());
+        match format {
+            TimeseriesFormat::Csv => write_csv(&series, &f.result.columns, &f.result.rows)?,
+            TimeseriesFormat::Parquet => write_parquet(&series, &f.result.columns, &f.result.rows)?,
+        }
         let mut summary = f.summary_json();
         if !study_warnings.is_empty()
             && let Some(o) = summary.as_object_mut()

@@ -103,6 +103,27 @@ pub enum IntegratorKind {
     DormandPrince,
 }
 
+/// File format of each run's time series.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum TimeseriesFormat {
+    /// `timeseries.csv`: text, for Excel and any reader.
+    Csv,
+    /// `timeseries.parquet`: Apache Parquet (columns of f64, Snappy), for pandas, polars and
+    /// Arrow; the CSV's values to the bit, units in the file's metadata.
+    Parquet,
+}
+
+impl TimeseriesFormat {
+    /// The file name of a run's time series in this format.
+    pub fn file_name(self) -> &'static str {
+        match self {
+            TimeseriesFormat::Csv => "timeseries.csv",
+            TimeseriesFormat::Parquet => "timeseries.parquet",
+        }
+    }
+}
+
 /// A study task.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
 #[serde(rename_all = "kebab-case")]

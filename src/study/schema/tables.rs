@@ -37,6 +37,10 @@ params! {
         max_step_s: f64 ["s"] = 0.01, check Range(1e-5, 0.1);
         /// Interval between rows of `timeseries.csv` (a multiple of the step).
         output_interval_s: f64 ["s"] = 0.05, check Range(1e-6, 1e4);
+        /// Format of each run's time series: `csv` (`timeseries.csv`) or `parquet`
+        /// (`timeseries.parquet`: the same columns and values, units in its metadata); the
+        /// command line's `--format` overrides it.
+        timeseries_format: TimeseriesFormat ["-"] = TimeseriesFormat::Csv;
         /// Seed of the sea-state realisation.
         seed: u64 ["-"] = 1u64;
         /// Grid on which the crane-tip motion is tabulated for the inner loop.
