@@ -15,6 +15,12 @@ pub fn request() {
     REQUESTED.store(true, Ordering::SeqCst);
 }
 
+/// Withdraws a stop request, so that the next run goes on: for a host that lives on after a
+/// stop (the Python package, after its `KeyboardInterrupt`). Never call it while runs go on.
+pub fn clear() {
+    REQUESTED.store(false, Ordering::SeqCst);
+}
+
 /// Whether a stop was asked for.
 #[inline]
 pub fn requested() -> bool {

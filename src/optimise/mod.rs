@@ -39,6 +39,9 @@ pub struct RunOptions {
     pub also_start_from: Vec<Vec<f64>>,
     /// The `operability` task's results, already run (by the shards `merge` joins).
     pub operability_results: Option<Vec<crate::operability::assess::UnitResult>>,
+    /// A bar of the caller's that counts the evaluations (a host that shows progress its own
+    /// way, the Python package, reads its position); `None`: the optimiser's own.
+    pub evaluation_counter: Option<indicatif::ProgressBar>,
 }
 
 /// A level's outcome.
@@ -301,7 +304,11 @@ pub fn run(ev: &Evaluator, opts: &RunOptions) -> Result<Outcome, OptimiseError> 
         }
         None => None,
     };
-    let bar = if opts.progress { indicatif::ProgressBar::new_spinner() } else { indicatif::ProgressBar::hidden() };
+    let bar = match &opts.evaluation_counter {
+        Some(b) => b.clone(),
+        None if opts.progress => indicatif::ProgressBar::new_spinner(),
+        None => indicatif::ProgressBar::hidden(),
+    };
     bar.set_style(
         indicatif::ProgressStyle::with_template("{spinner} optimising: {pos} evaluations [{elapsed_precise}] {msg}")
             .unwrap(),

@@ -111,6 +111,21 @@ impl KeyPath {
         Ok(())
     }
 
+    /// Writes any TOML `value` (a number, a flag, a name, a list) into the study document, in
+    /// design `design` for a design key; whether the study admits it is for the study's checks.
+    pub fn set_value(&self, doc: &mut toml::Table, design: &str, value: toml::Value) -> Result<(), KeyPathError> {
+        let (t, last) = self.table(doc, design)?;
+        t.insert(last[0].clone(), value);
+        Ok(())
+    }
+
+    /// The value the study document gives the key, if it sets it.
+    pub fn get_value(&self, doc: &toml::Table, design: &str) -> Option<toml::Value> {
+        let mut d = doc.clone();
+        let (t, last) = self.table(&mut d, design).ok()?;
+        t.get(&last[0]).cloned()
+    }
+
     /// The value in the study document, if the key is set.
     pub fn get(&self, doc: &toml::Table, design: &str) -> Option<f64> {
         let mut d = doc.clone();
