@@ -78,6 +78,20 @@ fn the_prediction_error_grows_with_the_horizon() {
     }
 }
 
+/// The controller `tune` fitted to the TMS (`reports/tms_tuned/tuned.toml`).
+fn set_tuned_controller(c: &mut toml::Table) {
+    for (k, v) in [
+        ("kp_v_per_m", 22.326110186741783),
+        ("kd_v_s_per_m", 0.0),
+        ("tension_gain", 2.1105274056505907),
+        ("tension_leak_time_s", 11.225165559507309),
+        ("acceleration_low_pass_hz", 17.47217307075774),
+        ("force_low_pass_hz", 20.239088942998514),
+    ] {
+        c.insert(k.into(), v.into());
+    }
+}
+
 /// The TMS of `studies/tms_tuned.toml` with the controller `tune` fitted
 /// (`reports/tms_tuned/tuned.toml`), a heave predictor at `horizon_s` in its feedforward, and
 /// the typical sensors' noise, bias and roll/pitch error off when `clean` (their latency, rates,
@@ -85,19 +99,8 @@ fn the_prediction_error_grows_with_the_horizon() {
 fn tuned_tms(horizon_s: f64, clean: bool) -> Study {
     common::shipped("tms_tuned.toml")
         .edited(|d| {
-            let designs = d["design"].as_array_mut().unwrap();
-            let tuned = designs[1].as_table_mut().unwrap();
-            let c = tuned["controller"].as_table_mut().unwrap();
-            for (k, v) in [
-                ("kp_v_per_m", 22.326110186741783),
-                ("kd_v_s_per_m", 0.0),
-                ("tension_gain", 2.1105274056505907),
-                ("tension_leak_time_s", 11.225165559507309),
-                ("acceleration_low_pass_hz", 17.47217307075774),
-                ("force_low_pass_hz", 20.239088942998514),
-            ] {
-                c.insert(k.into(), v.into());
-            }
+            let tuned = d["design"].as_array_mut().unwrap()[1].as_table_mut().unwrap();
+            set_tuned_controller(tuned["controller"].as_table_mut().unwrap());
             let mut p = toml::Table::new();
             p.insert("horizon_s".into(), horizon_s.into());
             tuned.insert("heave_predictor".into(), toml::Value::Table(p));
@@ -174,17 +177,7 @@ fn the_feedforward_predicted_over_the_loop_latency_lowers_the_error() {
     let without = common::shipped("tms_tuned.toml")
         .edited(|d| {
             let tuned = d["design"].as_array_mut().unwrap()[1].as_table_mut().unwrap();
-            let c = tuned["controller"].as_table_mut().unwrap();
-            for (k, v) in [
-                ("kp_v_per_m", 22.326110186741783),
-                ("kd_v_s_per_m", 0.0),
-                ("tension_gain", 2.1105274056505907),
-                ("tension_leak_time_s", 11.225165559507309),
-                ("acceleration_low_pass_hz", 17.47217307075774),
-                ("force_low_pass_hz", 20.239088942998514),
-            ] {
-                c.insert(k.into(), v.into());
-            }
+            set_tuned_controller(tuned["controller"].as_table_mut().unwrap());
         })
         .unwrap();
     let r = common::run_design(&without, "tuned", "3000m-30t");
