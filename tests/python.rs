@@ -1,6 +1,6 @@
 //! The Python package (`python/`): built by maturin into a fresh virtual environment, then its
 //! pytest suite (`python/tests/`) against the CLI this `cargo test` built. Needs `python3` with
-//! `venv` and pip's registry (PyPI: maturin, pytest, numpy, pyarrow, pandas); the wheel builds
+//! `venv` and pip's registry (PyPI: maturin, pytest, numpy, pyarrow, pandas, polars); the wheel builds
 //! into `target/python/` so that it never waits on this test's own build lock.
 
 mod common;
@@ -27,7 +27,7 @@ fn the_python_package_builds_in_a_fresh_environment_and_its_tests_pass() {
     step("python -m venv", Command::new(&python).args(["-m", "venv"]).arg(&venv));
     let bin = |name: &str| venv.join("bin").join(name);
     step(
-        "pip install maturin pytest numpy pyarrow pandas",
+        "pip install maturin pytest numpy pyarrow pandas polars",
         Command::new(bin("python")).args([
             "-m",
             "pip",
@@ -39,6 +39,7 @@ fn the_python_package_builds_in_a_fresh_environment_and_its_tests_pass() {
             "numpy",
             "pyarrow",
             "pandas",
+            "polars",
         ]),
     );
     let wheels = env.path().join("wheels");

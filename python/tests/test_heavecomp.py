@@ -148,7 +148,7 @@ def test_ctrl_c_interrupts_a_run_and_leaves_nothing_half_written(tmp_path):
     assert heavecomp.load_study(short_tms(tmp_path, 10.0)).simulate(design="pd")[0].summary["stable"]
 
 
-def test_parquet_reads_back_with_pyarrow_as_the_csv(tmp_path):
+def test_parquet_reads_back_with_pyarrow_and_polars_as_the_csv(tmp_path):
     pq = pytest.importorskip("pyarrow.parquet")
     path = short_tms(tmp_path, 60.0)
     a, b = tmp_path / "csv", tmp_path / "pq"
@@ -163,6 +163,10 @@ def test_parquet_reads_back_with_pyarrow_as_the_csv(tmp_path):
             assert col.dtype == np.float64
             # the same f64 bits
             assert np.array_equal(col.view(np.uint64), values[:, k].view(np.uint64)), c
+        pl = pytest.importorskip("polars")
+        frame = pl.read_parquet(str(b / design / "3000m-30t" / "timeseries.parquet"))
+        assert frame.columns == head
+        assert np.array_equal(frame.to_numpy().view(np.uint64), values.view(np.uint64))
         units = json.loads(t.schema.metadata[b"heavecomp.units"])
         assert units["time_s"] == "s" and units["p1_bar"] == "bar" and units["drum_speed_rad_s"] == "rad/s"
         assert sorted(units) == sorted(head)
@@ -174,13 +178,11 @@ def test_to_pandas_and_polars(tmp_path):
     df = run.to_pandas()
     assert isinstance(df, pd.DataFrame) and list(df.columns) == run.columns and len(df) == 101
     assert np.array_equal(df["p1_bar"].to_numpy(), run.series["p1_bar"])
-    try:
-        import polars  # noqa: F401
-    except ImportError:
-        with pytest.raises(ImportError):
-            run.to_polars()
-    else:
-        assert run.to_polars().shape == (101, len(run.columns))
+    pl = pytest.importorskip("polars")
+    frame = run.to_polars()
+    assert isinstance(frame, pl.DataFrame) and frame.shape == (101, len(run.columns))
+    assert frame.columns == run.columns
+    assert np.array_equal(frame["p1_bar"].to_numpy(), run.series["p1_bar"])
 
 
 def test_inspect_size_and_optimise_with_progress(tmp_path):
