@@ -247,9 +247,6 @@ fn within_limits(s: &Study, allow_large: bool) -> heavecomp::Result<()> {
     Ok(())
 }
 
-/// Ctrl-C sets the returned flag and asks every run to stop ([`heavecomp::interrupt`]): runs end
-/// within a few hundred steps, what they gave is discarded, finished optimiser evaluations are
-/// kept; a second Ctrl-C ends the process at once with 130.
 /// The command line's `--format`, when given, in place of the study's.
 fn with_format(s: &mut Study, format: Option<TimeseriesFormat>) {
     if let Some(f) = format {
@@ -257,6 +254,9 @@ fn with_format(s: &mut Study, format: Option<TimeseriesFormat>) {
     }
 }
 
+/// Ctrl-C sets the returned flag and asks every run to stop ([`heavecomp::interrupt`]): runs end
+/// within a few hundred steps, what they gave is discarded, finished optimiser evaluations are
+/// kept; a second Ctrl-C ends the process at once with 130.
 fn stop_flag() -> heavecomp::Result<Arc<AtomicBool>> {
     let stop = Arc::new(AtomicBool::new(false));
     let flag = stop.clone();

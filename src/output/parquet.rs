@@ -89,7 +89,7 @@ pub fn write_parquet(path: &Path, columns: &[&str], rows: &crate::system::Rows) 
         let mut failed = None;
         let mut text = Vec::with_capacity(32);
         let flush = |group: &mut Vec<Vec<f64>>, writer: &mut SerializedFileWriter<_>| -> parquet::errors::Result<()> {
-            if group[0].is_empty() {
+            if group.first().is_none_or(Vec::is_empty) {
                 return Ok(());
             }
             let mut rg = writer.next_row_group()?;
@@ -102,21 +102,19 @@ pub fn write_parquet(path: &Path, columns: &[&str], rows: &crate::system::Rows) 
             rg.close()?;
             Ok(())
         };
-        if !columns.is_empty() {
-            rows.for_each_row(|row| {
-                if failed.is_some() {
-                    return;
-                }
-                for (col, v) in group.iter_mut().zip(row) {
-                    col.push(as_in_csv(*v, &mut text));
-                }
-                if group[0].len() == ROW_GROUP_ROWS
-                    && let Err(e) = flush(&mut group, &mut writer)
-                {
-                    failed = Some(e);
-                }
-            })?;
-        }
+        rows.for_each_row(|row| {
+            if failed.is_some() {
+                return;
+            }
+            for (col, v) in group.iter_mut().zip(row) {
+                col.push(as_in_csv(*v, &mut text));
+            }
+            if group.first().is_some_and(|c| c.len() == ROW_GROUP_ROWS)
+                && let Err(e) = flush(&mut group, &mut writer)
+            {
+                failed = Some(e);
+            }
+        })?;
         if let Some(e) = failed {
             return Err(other(e));
         }

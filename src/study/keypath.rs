@@ -128,11 +128,9 @@ impl KeyPath {
 
     /// The value in the study document, if the key is set.
     pub fn get(&self, doc: &toml::Table, design: &str) -> Option<f64> {
-        let mut d = doc.clone();
-        let (t, last) = self.table(&mut d, design).ok()?;
-        match t.get(&last[0])? {
-            toml::Value::Float(f) => Some(*f),
-            toml::Value::Integer(i) => Some(*i as f64),
+        match self.get_value(doc, design)? {
+            toml::Value::Float(f) => Some(f),
+            toml::Value::Integer(i) => Some(i as f64),
             _ => None,
         }
     }
