@@ -7,7 +7,7 @@
 //! then closes to the integrator's accuracy, which checks that the equations of motion conserve
 //! energy (a missing or wrong-signed force shows up as a residual).
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// Stored mechanical energy, J.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -22,7 +22,7 @@ pub struct Stored {
 }
 
 /// Energy over a run, J.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct EnergyAccount {
     /// Hydraulic energy (p_s − p_t)∫q_P dt delivered by the pump.
     pub pump_hydraulic_j: f64,
@@ -63,7 +63,7 @@ pub struct EnergyAccount {
 }
 
 /// Energy through the anti-cavitation make-up check valves, J.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct MakeUpEnergy {
     /// Hydraulic energy the boost line delivered, (p_b − p_t)∫q_mk dt: an input.
     pub delivered_j: f64,
@@ -72,7 +72,7 @@ pub struct MakeUpEnergy {
 }
 
 /// Energy into the system through a lowering or hoisting operation, J.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct OperationEnergy {
     /// Work of the winch on the cable, −∫F_c L̇ dt (negative lowering: the winch brakes).
     pub winch_work_j: f64,
@@ -85,7 +85,7 @@ pub struct OperationEnergy {
 
 /// Energy through a hydraulic power unit, J. Its hydraulic output is the account's
 /// `pump_hydraulic_j` (what the pumps deliver into the pressure line).
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct PowerUnitEnergy {
     /// Electric energy of the motors, shaft energy over the motor efficiency.
     pub electric_j: f64,

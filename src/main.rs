@@ -13,6 +13,7 @@ use heavecomp::runs::{self, Finished};
 use heavecomp::sea::Spectrum;
 use heavecomp::study::Study;
 use heavecomp::study::schema::TimeseriesFormat;
+use heavecomp::tasks::shard::PartCommand;
 use heavecomp::tasks::{self, simulate};
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -50,22 +51,24 @@ enum Command {
         /// Run even when a run would take more steps, memory or output than the limits.
         #[arg(long)]
         allow_large: bool,
-        /// Run shard K of N (1 ≤ K ≤ N) of the operability runs (design × case × cell × seed
-        /// units K, K+N, …) and write only its part, `part-K-of-N.json`, into the output folder;
+        /// Run shard K of N (1 ≤ K ≤ N) of the study's independent runs (operability units,
+        /// simulated runs and as-built samples, sweep points: each task's units K, K+N, …) and
+        /// write only its part, `part-K-of-N.json` (and `.rows`), into the output folder;
         /// `heavecomp merge` joins the parts.
         #[arg(long, value_name = "K/N")]
-        shard: Option<tasks::operability::Shard>,
+        shard: Option<tasks::shard::Shard>,
         /// Format of each run's time series (overrides `[simulation] timeseries_format`).
         #[arg(long, value_enum, value_name = "FORMAT")]
         format: Option<TimeseriesFormat>,
     },
-    /// Join the parts of a sharded run (`run --shard K/N`) into exactly the files the unsharded
-    /// run writes (the figures, the report and the study's other tasks included).
+    /// Join the parts of a sharded run (`run`, `compare` or `simulate` with `--shard K/N`) into
+    /// exactly the files the unsharded command writes (for `run` the figures, the report and
+    /// the study's other tasks included).
     Merge {
         /// Output folder.
         #[arg(value_name = "OUT")]
         out: PathBuf,
-        /// Every part file, `part-K-of-N.json`, K = 1 … N.
+        /// Every part file, `part-K-of-N.json`, K = 1 … N (each `.rows` file beside its part).
         #[arg(required = true, value_name = "PARTS")]
         parts: Vec<PathBuf>,
     },
@@ -89,6 +92,11 @@ enum Command {
         /// Format of each run's time series (overrides `[simulation] timeseries_format`).
         #[arg(long, value_enum, value_name = "FORMAT")]
         format: Option<TimeseriesFormat>,
+        /// Run shard K of N (1 ≤ K ≤ N) of the runs (every design × case × sea and as-built
+        /// sample: jobs K, K+N, …) and write only its part, `part-K-of-N.json` and `.rows`,
+        /// into the output folder; `heavecomp merge` joins the parts.
+        #[arg(long, value_name = "K/N")]
+        shard: Option<tasks::shard::Shard>,
     },
     /// Static and linear figures of every design × load case, with the closed-loop modes.
     Inspect {
@@ -150,6 +158,11 @@ enum Command {
         /// Format of each run's time series (overrides `[simulation] timeseries_format`).
         #[arg(long, value_enum, value_name = "FORMAT")]
         format: Option<TimeseriesFormat>,
+        /// Run shard K of N (1 ≤ K ≤ N) of the runs (every design × case × sea and as-built
+        /// sample: jobs K, K+N, …) and write only its part, `part-K-of-N.json` and `.rows`,
+        /// into the output folder; `heavecomp merge` joins the parts.
+        #[arg(long, value_name = "K/N")]
+        shard: Option<tasks::shard::Shard>,
     },
     /// Print a wave spectrum as CSV: omega_rad_s,s_m2s_per_rad.
     Spectrum {
@@ -273,6 +286,25 @@ fn stop_flag() -> heavecomp::Result<Arc<AtomicBool>> {
     Ok(stop)
 }
 
+/// What `simulate` writes and prints for `runs`; Err (exit 1) when a run ended unstable.
+fn write_simulate(out: &Path, s: &Study, runs: &[Finished]) -> heavecomp::Result<()> {
+    simulate::write(out, runs, &s.warning_lines(), s.simulation.timeseries_format)?;
+    print(&runs.iter().map(|f| format!("{}\n", tasks::describe(f))).collect::<String>())?;
+    unstable(runs)
+}
+
+/// What `compare` writes and prints for `runs`; Err (exit 1) when a run ended unstable.
+fn write_compare(out: &Path, s: &Study, runs: &[Finished]) -> heavecomp::Result<()> {
+    simulate::write(out, runs, &s.warning_lines(), s.simulation.timeseries_format)?;
+    let text = heavecomp::report::compare_text(runs);
+    heavecomp::output::write_atomic(&out.join("compare.md"), text.as_bytes())?;
+    heavecomp::output::write_atomic(&out.join("compare.csv"), &heavecomp::report::compare_csv(runs))?;
+    heavecomp::report::figures::compare_figure(out, runs)?;
+    print(&text)?;
+    eprintln!("comparison: {} and {}", out.join("compare.md").display(), out.join("compare.csv").display());
+    unstable(runs)
+}
+
 /// Err (exit 1) naming every run that ended unstable.
 fn unstable(runs: &[Finished]) -> heavecomp::Result<()> {
     let bad: Vec<String> = runs
@@ -313,11 +345,12 @@ fn real_main() -> heavecomp::Result<()> {
                         "--resume goes on with an interrupted optimisation; a shard has none: run the shard again (its part is written whole or not at all)".into(),
                     ));
                 }
-                let s = load(study)?;
+                let mut s = load(study)?;
+                with_format(&mut s, format);
                 within_limits(&s, allow_large)?;
                 let out = out.unwrap_or_else(|| default_out(&s.stem));
                 let t0 = std::time::Instant::now();
-                let lines = tasks::operability::run_shard(&s, &out, shard, true)?;
+                let lines = tasks::shard::run_shard(&s, &out, shard, PartCommand::Run, &Default::default(), true)?;
                 print(&lines.iter().map(|l| format!("{l}\n")).collect::<String>())?;
                 eprintln!("done in {:.1} s", t0.elapsed().as_secs_f64());
                 return Ok(());
@@ -358,25 +391,37 @@ fn real_main() -> heavecomp::Result<()> {
             }
         }
         Command::Merge { out, parts } => {
-            let (s, results) = tasks::operability::read_parts(&parts)?;
-            let opts = RunOptions {
-                progress: true,
-                operability_results: Some(results),
-                stop: Some(stop.clone()),
-                ..Default::default()
-            };
-            let lines = tasks::run_all(&s, &out, &opts)?;
-            print(&lines.iter().map(|l| format!("{l}\n")).collect::<String>())?;
+            let input = tasks::shard::read_parts(&parts)?;
+            let s = &input.study;
+            match input.command {
+                PartCommand::Run => {
+                    let opts = RunOptions { progress: true, stop: Some(stop.clone()), ..Default::default() };
+                    let lines = tasks::run_all_with(s, &out, &opts, input.merged)?;
+                    print(&lines.iter().map(|l| format!("{l}\n")).collect::<String>())?;
+                }
+                PartCommand::Compare => {
+                    let runs = input.merged.runs.expect("a compare part holds runs");
+                    write_compare(&out, s, &runs)?;
+                }
+                PartCommand::Simulate => {
+                    let runs = input.merged.runs.expect("a simulate part holds runs");
+                    write_simulate(&out, s, &runs)?;
+                }
+            }
         }
-        Command::Simulate { study, design, case, out, allow_large, format } => {
+        Command::Simulate { study, design, case, out, allow_large, format, shard } => {
             let mut s = load(&study)?;
             with_format(&mut s, format);
             within_limits(&s, allow_large)?;
             let out = out.unwrap_or_else(|| default_out(&s.stem));
-            let runs = runs::simulate(&s, &runs::Selection { design, case }, true)?;
-            simulate::write(&out, &runs, &s.warning_lines(), s.simulation.timeseries_format)?;
-            print(&runs.iter().map(|f| format!("{}\n", tasks::describe(f))).collect::<String>())?;
-            unstable(&runs)?;
+            let sel = runs::Selection { design, case };
+            if let Some(shard) = shard {
+                let lines = tasks::shard::run_shard(&s, &out, shard, PartCommand::Simulate, &sel, true)?;
+                print(&lines.iter().map(|l| format!("{l}\n")).collect::<String>())?;
+                return Ok(());
+            }
+            let runs = runs::simulate(&s, &sel, true)?;
+            write_simulate(&out, &s, &runs)?;
         }
         Command::Inspect { study, json } => {
             let s = load(&study)?;
@@ -431,20 +476,18 @@ fn real_main() -> heavecomp::Result<()> {
                 )));
             }
         }
-        Command::Compare { study, out, allow_large, format } => {
+        Command::Compare { study, out, allow_large, format, shard } => {
             let mut s = load(&study)?;
             with_format(&mut s, format);
             within_limits(&s, allow_large)?;
             let out = out.unwrap_or_else(|| default_out(&s.stem));
+            if let Some(shard) = shard {
+                let lines = tasks::shard::run_shard(&s, &out, shard, PartCommand::Compare, &Default::default(), true)?;
+                print(&lines.iter().map(|l| format!("{l}\n")).collect::<String>())?;
+                return Ok(());
+            }
             let runs = runs::simulate(&s, &runs::Selection::default(), true)?;
-            simulate::write(&out, &runs, &s.warning_lines(), s.simulation.timeseries_format)?;
-            let text = heavecomp::report::compare_text(&runs);
-            heavecomp::output::write_atomic(&out.join("compare.md"), text.as_bytes())?;
-            heavecomp::output::write_atomic(&out.join("compare.csv"), &heavecomp::report::compare_csv(&runs))?;
-            heavecomp::report::figures::compare_figure(&out, &runs)?;
-            print(&text)?;
-            eprintln!("comparison: {} and {}", out.join("compare.md").display(), out.join("compare.csv").display());
-            unstable(&runs)?;
+            write_compare(&out, &s, &runs)?;
         }
         Command::Spectrum { kind, hs_m, tp_s, gamma, omega_rad_s } => {
             if !(hs_m > 0.0 && hs_m.is_finite()) {

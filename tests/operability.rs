@@ -85,7 +85,7 @@ fn three_shards_in_separate_processes_merge_into_the_unsharded_files() {
         assert!(err.contains(expect), "{err}");
         assert!(!out.exists());
     }
-    // a shard of a study that cannot be sharded
+    // operability and simulated runs in one study: both divided, merged into the unsharded files
     let text = std::fs::read_to_string(small_path())
         .unwrap()
         .edit("tasks = [\"operability\"]", "tasks = [\"operability\", \"simulate\"]");
@@ -98,10 +98,24 @@ fn three_shards_in_separate_processes_merge_into_the_unsharded_files() {
         ),
     )
     .unwrap();
-    let o =
-        bin().arg("run").arg(&study).arg("--shard").arg("1/2").arg("--out").arg(dir.path().join("m")).output().unwrap();
-    assert_eq!(o.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&o.stderr).contains("the `simulate` task cannot be sharded"));
+    let (mixed_whole, mixed_parts, mixed_merged) =
+        (dir.path().join("mixed-whole"), dir.path().join("mixed-parts"), dir.path().join("mixed-merged"));
+    let o = bin().arg("run").arg(&study).arg("--out").arg(&mixed_whole).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    run_shards(&study, &mixed_parts, 2);
+    let o = bin()
+        .arg("merge")
+        .arg(&mixed_merged)
+        .args([mixed_parts.join("part-1-of-2.json"), mixed_parts.join("part-2-of-2.json")])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let (a, b) = (output_files(&mixed_whole), output_files(&mixed_merged));
+    assert!(a.iter().any(|(n, _)| n == "runs.csv") && a.iter().any(|(n, _)| n == "operability.json"), "{a:?}");
+    assert_eq!(a.len(), b.len());
+    for ((k, x), (_, y)) in a.iter().zip(&b) {
+        assert!(x == y, "{k} differs between the unsharded and the merged mixed run");
+    }
     let o = bin().arg("run").arg(small_path()).arg("--shard").arg("4/3").output().unwrap();
     assert_eq!(o.status.code(), Some(2));
     // a shard has no checkpoint to resume from

@@ -3,10 +3,10 @@
 
 use crate::study::schema::Statistic;
 use crate::system::RunSummary;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// One as-built sample's figures.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SampleFigures {
     pub sample: usize,
     pub stable: bool,

@@ -1,4 +1,5 @@
 //! Numerical building blocks shared by the layers above: interpolation, a content digest.
 
 pub mod digest;
+pub mod intern;
 pub mod interpolation;

@@ -37,8 +37,6 @@ pub struct RunOptions {
     /// Designs evaluated with the start, so that the search's best is never worse than they are
     /// (a robust search is given the nominal optimum).
     pub also_start_from: Vec<Vec<f64>>,
-    /// The `operability` task's results, already run (by the shards `merge` joins).
-    pub operability_results: Option<Vec<crate::operability::assess::UnitResult>>,
     /// A bar of the caller's that counts the evaluations (a host that shows progress its own
     /// way, the Python package, reads its position); `None`: the optimiser's own.
     pub evaluation_counter: Option<indicatif::ProgressBar>,

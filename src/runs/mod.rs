@@ -1,6 +1,7 @@
 //! Every design × load case of a study (and every rig), run in parallel: the batch behind
 //! `simulate`, `compare` and `run`.
 
+pub mod shard;
 pub mod sweep;
 
 use crate::crane::tip_table::TipTable;
@@ -152,6 +153,68 @@ pub fn short_run(study: &Study, design: &str, case: &str) -> Option<Finished> {
 
 /// Runs the selected design × case combinations and rigs. Errors only for a bad selection.
 pub fn simulate(study: &Study, sel: &Selection, progress: bool) -> Result<Vec<Finished>, RunsError> {
+    let plan = plan(study, sel)?;
+    let (ids, failed) = (plan.ids(), plan.failed_samples.clone());
+    let done = run_jobs(study, plan, &|_| true, progress)?;
+    Ok(join(study, &ids, &failed, done.into_iter().map(|(_, d)| d).collect()))
+}
+
+/// The runs of a selection, built and in order: each heave run followed by its as-built
+/// samples, then the rigs; and the samples whose plant cannot be built.
+pub struct Plan<'a> {
+    jobs: Vec<Job<'a>>,
+    /// (job index of the nominal run, sample, why it cannot be built).
+    pub failed_samples: Vec<(usize, usize, String)>,
+}
+
+/// What one planned job is: how a shard's result is matched to the plan.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, serde::Deserialize)]
+pub struct JobId {
+    /// Position in the plan.
+    pub index: usize,
+    pub design: String,
+    /// Load case; `None` for a rig.
+    pub case: Option<String>,
+    /// The sea of the `[scatter]`, by its label.
+    pub sea: Option<String>,
+    /// For an as-built sample: the sample's number and the job index of its nominal run.
+    pub sample: Option<(usize, usize)>,
+}
+
+impl Plan<'_> {
+    /// Every job's identity, in plan order.
+    pub fn ids(&self) -> Vec<JobId> {
+        let mut ids: Vec<JobId> = Vec::with_capacity(self.jobs.len());
+        for (index, j) in self.jobs.iter().enumerate() {
+            let id = match j {
+                Job::Heave { design, case, sea, .. } => JobId {
+                    index,
+                    design: design.to_string(),
+                    case: Some(case.to_string()),
+                    sea: sea.clone(),
+                    sample: None,
+                },
+                Job::Sample { of, sample, .. } => {
+                    let nominal = &ids[*of];
+                    JobId { index, sample: Some((*sample, *of)), ..nominal.clone() }
+                }
+                Job::Rig { name, .. } => JobId { index, design: name.to_string(), case: None, sea: None, sample: None },
+            };
+            ids.push(id);
+        }
+        ids
+    }
+
+    /// Whether the plan holds a component rig (its runs are not divided into shards).
+    pub fn has_rigs(&self) -> bool {
+        self.jobs.iter().any(|j| matches!(j, Job::Rig { .. }))
+    }
+}
+
+/// Plans the selected design × case combinations (on every sea of the scatter, with every
+/// as-built sample) and rigs: every system built, nothing run. Errors only for a bad selection
+/// or a nominal plant that cannot be built.
+pub fn plan<'a>(study: &'a Study, sel: &Selection) -> Result<Plan<'a>, RunsError> {
     let names = |v: Vec<&String>| v.iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", ");
     let designs =
         || names(study.designs.iter().map(|d| &d.head.name).chain(study.rigs.iter().map(|r| &r.head.name)).collect());
@@ -227,10 +290,23 @@ pub fn simulate(study: &Study, sel: &Selection, progress: bool) -> Result<Vec<Fi
     if jobs.is_empty() {
         return Err(RunsError::NothingSelected { file: study.path.clone(), known: designs() });
     }
+    Ok(Plan { jobs, failed_samples })
+}
+
+/// Runs the jobs of `plan` whose index `keep` accepts, in parallel; their outcomes in plan
+/// order with their indices.
+pub fn run_jobs(
+    study: &Study,
+    plan: Plan<'_>,
+    keep: &(dyn Fn(usize) -> bool + Sync),
+    progress: bool,
+) -> Result<Vec<(usize, JobOutcome)>, RunsError> {
+    let duration = study.simulation.duration_s;
+    let jobs: Vec<(usize, Job)> = plan.jobs.into_iter().enumerate().filter(|(i, _)| keep(*i)).collect();
     // progress in simulated time over all runs, milliseconds
     let total_ms: f64 = jobs
         .iter()
-        .map(|j| match j {
+        .map(|(_, j)| match j {
             Job::Heave { .. } | Job::Sample { .. } => duration,
             Job::Rig { duration_s, .. } => *duration_s,
         })
@@ -248,62 +324,86 @@ pub fn simulate(study: &Study, sel: &Selection, progress: bool) -> Result<Vec<Fi
         bar.inc((dt_s * 1e3) as u64);
         bar.set_message(format!("{:.0} of {:.0} simulated s", bar.position() as f64 * 1e-3, total_ms * 1e-3));
     };
-    let done: Vec<Done> = jobs
+    let done: Vec<(usize, JobOutcome)> = jobs
         .into_par_iter()
-        .map(|job| match job {
-            Job::Heave { design, case, sea, sys } => {
-                let s = build::run_settings(study, duration);
-                let band = sea_band_hz(study);
-                let result = match &sys {
-                    AnySystem::Translational(p) => run_heave(p, &s, band, &tick),
-                    AnySystem::Rotational(p) => run_heave(p, &s, band, &tick),
-                };
-                Done::Run(Finished { design: design.into(), case: Some(case.into()), sea, result, spread: None })
-            }
-            Job::Sample { of, sample, sys } => {
-                let s = build::run_settings(study, duration);
-                let r = match &sys {
-                    AnySystem::Translational(p) => run_observed(p, &s, p.initial_state(), &tick),
-                    AnySystem::Rotational(p) => run_observed(p, &s, p.initial_state(), &tick),
-                };
-                Done::Sample(of, crate::analysis::spread::SampleFigures::of(sample, &r.summary))
-            }
-            Job::Rig { name, rig, duration_s } => {
-                let s = build::run_settings(study, duration_s);
-                let result = match &rig {
-                    AnyRig::Cylinder(p) => run_observed(p, &s, p.initial_state(), &tick),
-                    AnyRig::Motor(p) => run_observed(p, &s, p.initial_state(), &tick),
-                };
-                Done::Run(Finished { design: name.into(), case: None, sea: None, result, spread: None })
-            }
+        .map(|(index, job)| {
+            let outcome = match job {
+                Job::Heave { design, case, sea, sys } => {
+                    let s = build::run_settings(study, duration);
+                    let band = sea_band_hz(study);
+                    let result = match &sys {
+                        AnySystem::Translational(p) => run_heave(p, &s, band, &tick),
+                        AnySystem::Rotational(p) => run_heave(p, &s, band, &tick),
+                    };
+                    JobOutcome::Run(Finished {
+                        design: design.into(),
+                        case: Some(case.into()),
+                        sea,
+                        result,
+                        spread: None,
+                    })
+                }
+                Job::Sample { of, sample, sys } => {
+                    let s = build::run_settings(study, duration);
+                    let r = match &sys {
+                        AnySystem::Translational(p) => run_observed(p, &s, p.initial_state(), &tick),
+                        AnySystem::Rotational(p) => run_observed(p, &s, p.initial_state(), &tick),
+                    };
+                    JobOutcome::Sample { of, figures: crate::analysis::spread::SampleFigures::of(sample, &r.summary) }
+                }
+                Job::Rig { name, rig, duration_s } => {
+                    let s = build::run_settings(study, duration_s);
+                    let result = match &rig {
+                        AnyRig::Cylinder(p) => run_observed(p, &s, p.initial_state(), &tick),
+                        AnyRig::Motor(p) => run_observed(p, &s, p.initial_state(), &tick),
+                    };
+                    JobOutcome::Run(Finished { design: name.into(), case: None, sea: None, result, spread: None })
+                }
+            };
+            (index, outcome)
         })
         .collect();
     bar.finish_and_clear();
     if crate::interrupt::requested() {
         return Err(RunsError::Interrupted);
     }
-    // the samples join their nominal run, in sample order (the job order: deterministic)
+    Ok(done)
+}
+
+/// The finished runs from every job's outcome (`done`, in plan order: the plan `ids`), the
+/// samples joined to their nominal run in sample order with those that could not be built
+/// (`failed_samples`), and each run's spread over them.
+///
+/// # Panics
+/// When `done` is not one outcome per id of the kind the id names.
+pub fn join(
+    study: &Study,
+    ids: &[JobId],
+    failed_samples: &[(usize, usize, String)],
+    done: Vec<JobOutcome>,
+) -> Vec<Finished> {
+    assert_eq!(ids.len(), done.len(), "one outcome per planned job");
     let mut out: Vec<Finished> = Vec::new();
     let mut index_of_job = Vec::new();
     let mut samples: Vec<Vec<crate::analysis::spread::SampleFigures>> = Vec::new();
     for d in done {
         match d {
-            Done::Run(f) => {
+            JobOutcome::Run(f) => {
                 index_of_job.push(Some(out.len()));
                 out.push(f);
                 samples.push(Vec::new());
             }
-            Done::Sample(of, s) => {
+            JobOutcome::Sample { of, figures } => {
                 index_of_job.push(None);
                 let k = index_of_job[of].expect("a sample follows its run");
-                samples[k].push(s);
+                samples[k].push(figures);
             }
         }
     }
     for (of, sample, e) in failed_samples {
-        let k = index_of_job[of].expect("a sample follows its run");
+        let k = index_of_job[*of].expect("a sample follows its run");
         samples[k].push(crate::analysis::spread::SampleFigures::failed(
-            sample,
+            *sample,
             format!("the as-built plant cannot be built: {e}"),
         ));
     }
@@ -315,14 +415,18 @@ pub fn simulate(study: &Study, sel: &Selection, progress: bool) -> Result<Vec<Fi
             }
         }
     }
-    Ok(out)
+    out
 }
 
-/// A finished job.
+/// What one job gave.
 #[allow(clippy::large_enum_variant)] // one per job, moved once
-enum Done {
+pub enum JobOutcome {
     Run(Finished),
-    Sample(usize, crate::analysis::spread::SampleFigures),
+    /// An as-built sample's figures; `of` is the job index of its nominal run.
+    Sample {
+        of: usize,
+        figures: crate::analysis::spread::SampleFigures,
+    },
 }
 
 /// Frequencies (Hz) where the response to the study's sea is narrow-band enough to look like a

@@ -7,10 +7,10 @@ use crate::study::keypath::KeyPath;
 use crate::study::schema::SweepSpec;
 use crate::system::summary::json_path;
 use rayon::prelude::*;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// One point of a sweep.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SweepPoint {
     /// The key's value.
     pub value: f64,
@@ -117,24 +117,63 @@ pub fn check(study: &Study) -> Result<(), crate::study::StudyError> {
 /// # Errors
 /// A key that cannot be followed, or [`super::RunsError::Interrupted`] after a stop request.
 pub fn sweep(study: &Study) -> Result<Vec<Sweep>, super::RunsError> {
+    let points = sweep_points(study, &|_| true)?;
+    Ok(assemble(study, points.into_iter().map(|p| p.point).collect()))
+}
+
+/// One point of one sweep, numbered over every point of every sweep (the unit a shard runs).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct UnitPoint {
+    /// Position over every point of every sweep, in study order.
+    pub index: usize,
+    /// The sweep's name.
+    pub sweep: String,
+    pub point: SweepPoint,
+}
+
+/// The (sweep, value) of every point of every sweep, in order.
+pub fn units(study: &Study) -> Vec<(usize, f64)> {
+    study.sweeps.iter().enumerate().flat_map(|(i, sw)| sw.values.iter().map(move |&v| (i, v))).collect()
+}
+
+/// Runs the points whose unit index `keep` accepts, in parallel; in unit order.
+///
+/// # Errors
+/// As [`sweep`].
+pub fn sweep_points(study: &Study, keep: &(dyn Fn(usize) -> bool + Sync)) -> Result<Vec<UnitPoint>, super::RunsError> {
+    let keys: Vec<KeyPath> = study.sweeps.iter().map(|sw| KeyPath::parse(&sw.key)).collect::<Result<_, _>>()?;
+    let todo: Vec<(usize, (usize, f64))> = units(study).into_iter().enumerate().filter(|(k, _)| keep(*k)).collect();
+    let points = todo
+        .into_par_iter()
+        .map(|(index, (i, v))| {
+            let sw = &study.sweeps[i];
+            UnitPoint { index, sweep: sw.name.clone(), point: point(study, sw, &keys[i], v) }
+        })
+        .collect();
+    if crate::interrupt::requested() {
+        return Err(super::RunsError::Interrupted);
+    }
+    Ok(points)
+}
+
+/// The sweeps from every point of every sweep, in unit order.
+///
+/// # Panics
+/// When `points` is not one per unit.
+pub fn assemble(study: &Study, points: Vec<SweepPoint>) -> Vec<Sweep> {
+    assert_eq!(points.len(), units(study).len(), "one point per unit");
+    let mut points = points.into_iter();
     study
         .sweeps
         .iter()
-        .map(|sw| {
-            let key = KeyPath::parse(&sw.key)?;
-            let points = sw.values.par_iter().map(|&v| point(study, sw, &key, v)).collect();
-            if crate::interrupt::requested() {
-                return Err(super::RunsError::Interrupted);
-            }
-            Ok(Sweep {
-                name: sw.name.clone(),
-                design: sw.design.clone(),
-                case: sw.case.clone(),
-                key: sw.key.clone(),
-                metric: sw.metric.clone(),
-                spec: sw.clone(),
-                points,
-            })
+        .map(|sw| Sweep {
+            name: sw.name.clone(),
+            design: sw.design.clone(),
+            case: sw.case.clone(),
+            key: sw.key.clone(),
+            metric: sw.metric.clone(),
+            spec: sw.clone(),
+            points: points.by_ref().take(sw.values.len()).collect(),
         })
         .collect()
 }

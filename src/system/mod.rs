@@ -21,7 +21,7 @@ use crate::solver::OdeSystem;
 
 /// Why a run stopped before its end: the state diverged, left what is physical, or the
 /// integrator could not go on.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[derive(Debug, Clone, PartialEq, thiserror::Error, serde::Serialize)]
 pub enum Divergence {
     #[error("{state} became non-finite at t = {t_s:.4} s (numerical divergence)")]
     NonFinite { state: String, t_s: f64 },
@@ -42,6 +42,45 @@ pub enum Divergence {
     /// A stop was asked for ([`crate::interrupt`]): the run is unfinished, not unstable.
     #[error("interrupted (Ctrl-C) at t = {t_s:.4} s")]
     Interrupted { t_s: f64 },
+}
+
+/// [`Divergence`] as read back (from a shard's part): its names interned as the plants'.
+#[derive(serde::Deserialize)]
+enum DivergenceRead {
+    NonFinite { state: String, t_s: f64 },
+    RunawayPressure { name: String, p_pa: f64, t_s: f64, limit_pa: f64 },
+    NegativePressure { name: String, p_pa: f64, t_s: f64 },
+    LoadExcursion { z_m: f64, t_s: f64, limit_m: f64 },
+    CableSpeed { v_m_s: f64, t_s: f64, limit_m_s: f64 },
+    StepCollapse { h_s: f64, t_s: f64 },
+    StepLimit { steps: u64, t_s: f64, h_max_s: f64 },
+    Interrupted { t_s: f64 },
+}
+
+impl<'de> serde::Deserialize<'de> for Divergence {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        DivergenceRead::deserialize(d).map(Divergence::from)
+    }
+}
+
+impl From<DivergenceRead> for Divergence {
+    fn from(d: DivergenceRead) -> Self {
+        use crate::numerics::intern::intern;
+        match d {
+            DivergenceRead::NonFinite { state, t_s } => Divergence::NonFinite { state, t_s },
+            DivergenceRead::RunawayPressure { name, p_pa, t_s, limit_pa } => {
+                Divergence::RunawayPressure { name: intern(&name), p_pa, t_s, limit_pa }
+            }
+            DivergenceRead::NegativePressure { name, p_pa, t_s } => {
+                Divergence::NegativePressure { name: intern(&name), p_pa, t_s }
+            }
+            DivergenceRead::LoadExcursion { z_m, t_s, limit_m } => Divergence::LoadExcursion { z_m, t_s, limit_m },
+            DivergenceRead::CableSpeed { v_m_s, t_s, limit_m_s } => Divergence::CableSpeed { v_m_s, t_s, limit_m_s },
+            DivergenceRead::StepCollapse { h_s, t_s } => Divergence::StepCollapse { h_s, t_s },
+            DivergenceRead::StepLimit { steps, t_s, h_max_s } => Divergence::StepLimit { steps, t_s, h_max_s },
+            DivergenceRead::Interrupted { t_s } => Divergence::Interrupted { t_s },
+        }
+    }
 }
 
 /// Limits beyond which a run is declared unstable.

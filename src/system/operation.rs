@@ -7,7 +7,7 @@ use crate::crane::tip_table::TipVertical;
 use crate::hydraulics::actuator::ActuatorState;
 use crate::mechanics::SuspensionState;
 use crate::operations::lowering::{Instant, LoadForces, Lowering, QuasiStatic};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 crate::state_block! {
     /// What an operation adds to the state: the cable the actuator has hauled in (the drum's
@@ -56,7 +56,7 @@ pub struct OperationProbe {
 }
 
 /// Where an operation is at one instant; each has its own slack and snap figures.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Phase {
     /// Nothing of the load in the water.
@@ -135,7 +135,7 @@ pub struct OperationStats {
 
 /// Figures of one phase (DNV-RP-H103 §4.7.2: the cable goes slack when the least tension falls
 /// below the slack limit × the static submerged weight; snap loads follow).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct PhaseFigures {
     pub phase: Phase,
     pub duration_s: f64,
@@ -156,7 +156,7 @@ pub struct PhaseFigures {
 }
 
 /// Figures of an operation.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct OperationFigures {
     /// Paid-out length range over the run, m.
     pub paid_out_m: MinMax,

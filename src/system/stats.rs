@@ -1,9 +1,9 @@
 //! Running statistics over every integration step.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// A minimum and a maximum.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct MinMax {
     pub min: f64,
     pub max: f64,
@@ -25,7 +25,7 @@ impl Default for MinMaxRms {
 }
 
 /// The finished statistic, in the signal's unit.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Extremes {
     pub min: f64,
     pub max: f64,

@@ -3,11 +3,11 @@
 
 use super::stats::{Extremes, MinMax};
 use crate::energy::EnergyAccount;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
 /// Which physical system this is (names the outputs).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum SystemKind {
     Translational,
@@ -15,7 +15,7 @@ pub enum SystemKind {
 }
 
 /// End-stop contacts of a cylinder.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct EndStopFigures {
     /// Times the piston entered an end stop.
     pub hits: u64,
@@ -24,7 +24,7 @@ pub struct EndStopFigures {
 }
 
 /// How far the actuator travelled.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(untagged)]
 pub enum Travel {
     /// A cylinder: the stroke used and the piston's extremes, m.
@@ -34,7 +34,7 @@ pub enum Travel {
 }
 
 /// Figures of a heave-compensation run, from every integration step.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct HeaveFigures {
     pub system: SystemKind,
     pub tip_error_m: Extremes,
@@ -79,7 +79,7 @@ pub struct HeaveFigures {
 }
 
 /// What the anti-cavitation make-up check valves did over a run.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct MakeUpFigures {
     /// Times a check valve opened (both lines together).
     pub events: u64,
@@ -97,7 +97,7 @@ pub struct MakeUpFigures {
 }
 
 /// Figures of a hydraulic power unit over a run.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct PowerUnitFigures {
     /// The pumps could not keep up: the supply fell below the compensator's droop band (fixed
     /// pumps: 2 % below the relief setting), or, with an accumulator bank, the bank nearly
@@ -128,7 +128,7 @@ pub struct PowerUnitFigures {
 }
 
 /// Figures of the power unit's accumulator bank.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct BankFigures {
     /// Gas pressure range, bar.
     pub gas_pressure_bar: MinMax,
@@ -139,7 +139,7 @@ pub struct BankFigures {
 }
 
 /// Motion compensation as the industry quotes it: 1 − σ(compensated motion)/σ(crane-tip heave).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Compensation {
     /// 100·(1 − σ(load motion)/σ(crane-tip heave)), %.
     pub load_percent: f64,
@@ -205,8 +205,16 @@ pub enum PlantFigures {
     Rig(RigFigures),
 }
 
+/// Read back only as heave figures (the shards' parts carry heave runs; a rig's names are the
+/// plant's own static strings).
+impl<'de> Deserialize<'de> for PlantFigures {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        HeaveFigures::deserialize(d).map(PlantFigures::Heave)
+    }
+}
+
 /// The energy account in kWh, under the keys of `summary.json`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct EnergyKwh {
     pub pump_hydraulic: f64,
     pub vessel_work: f64,
@@ -238,7 +246,7 @@ pub struct EnergyKwh {
 }
 
 /// Energy through the make-up check valves, kWh ([`crate::energy::MakeUpEnergy`]).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct MakeUpKwh {
     /// Hydraulic energy the boost line delivered (an input of the balance).
     pub delivered: f64,
@@ -247,7 +255,7 @@ pub struct MakeUpKwh {
 }
 
 /// Energy through a lowering or hoisting operation, kWh ([`crate::energy::OperationEnergy`]).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct OperationKwh {
     /// Work of the winch on the cable (negative lowering: it brakes).
     pub winch_work: f64,
@@ -258,7 +266,7 @@ pub struct OperationKwh {
 }
 
 /// A power unit's energy, kWh.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct PowerUnitKwh {
     pub electric: f64,
     pub motor_losses: f64,
@@ -335,7 +343,7 @@ impl EnergyKwh {
 }
 
 /// `summary.json` of one run.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RunSummary {
     #[serde(flatten)]
     pub figures: PlantFigures,

@@ -3,6 +3,7 @@
 pub mod bode;
 pub mod operability;
 pub mod optimise;
+pub mod shard;
 pub mod simulate;
 pub mod size;
 pub mod tune;
@@ -17,6 +18,17 @@ use std::path::Path;
 /// the lines to print. `opts` carries the progress display and, for the optimiser, the stop flag
 /// and whether to resume from its checkpoint; a set stop flag ends the run between tasks.
 pub fn run_all(given: &Study, out: &Path, opts: &crate::optimise::RunOptions) -> crate::Result<Vec<String>> {
+    run_all_with(given, out, opts, shard::Merged::default())
+}
+
+/// As [`run_all`], with what `merge` read from a sharded run's parts used instead of running
+/// those tasks' units again.
+pub fn run_all_with(
+    given: &Study,
+    out: &Path,
+    opts: &crate::optimise::RunOptions,
+    mut merged: shard::Merged,
+) -> crate::Result<Vec<String>> {
     let progress = opts.progress;
     let stopped = || {
         opts.stop.as_ref().is_some_and(|s| s.load(std::sync::atomic::Ordering::SeqCst)) || crate::interrupt::requested()
@@ -82,7 +94,10 @@ pub fn run_all(given: &Study, out: &Path, opts: &crate::optimise::RunOptions) ->
                 sized = Some(s);
             }
             Task::Sweep => {
-                let sw = crate::runs::sweep::sweep(study)?;
+                let sw = match merged.sweeps.take() {
+                    Some(s) => s,
+                    None => crate::runs::sweep::sweep(study)?,
+                };
                 write_atomic(&out.join("sweeps.csv"), &crate::runs::sweep::csv(&sw))?;
                 let v = serde_json::to_value(&sw).expect("plain values");
                 write_atomic(&out.join("sweeps.json"), &json_bytes(&v))?;
@@ -94,8 +109,8 @@ pub fn run_all(given: &Study, out: &Path, opts: &crate::optimise::RunOptions) ->
                 swept = Some(sw);
             }
             Task::Operability => {
-                let results = match &opts.operability_results {
-                    Some(r) => r.clone(),
+                let results = match merged.operability.take() {
+                    Some(r) => r,
                     None => operability::run_units(study, None, progress)?,
                 };
                 cut_short(task)?;
@@ -104,7 +119,10 @@ pub fn run_all(given: &Study, out: &Path, opts: &crate::optimise::RunOptions) ->
                 operated = Some(o);
             }
             Task::Simulate => {
-                let r = crate::runs::simulate(study, &crate::runs::Selection::default(), progress)?;
+                let r = match merged.runs.take() {
+                    Some(r) => r,
+                    None => crate::runs::simulate(study, &crate::runs::Selection::default(), progress)?,
+                };
                 simulate::write(out, &r, &study.warning_lines(), study.simulation.timeseries_format)?;
                 for f in &r {
                     lines.push(describe(f));

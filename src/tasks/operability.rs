@@ -9,44 +9,10 @@ use crate::operability::assess::{Assessment, UnitResult, assess, base_study, run
 use crate::output::{format_number, json_bytes, write_atomic};
 use crate::study::Study;
 use crate::study::model::OperabilityDef;
-use crate::study::schema::Task;
 use rayon::prelude::*;
-use serde::{Deserialize, Serialize};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-/// Shard `index` (1-based) of `count`: the units whose index ≡ index − 1 (mod count).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Shard {
-    pub index: usize,
-    pub count: usize,
-}
-
-/// A `--shard` value that is not K/N with 1 ≤ K ≤ N.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("`{0}` is not a shard: give K/N with 1 ≤ K ≤ N, e.g. 3/8")]
-pub struct NotAShard(pub String);
-
-impl std::str::FromStr for Shard {
-    type Err = NotAShard;
-    /// `K/N` with 1 ≤ K ≤ N.
-    fn from_str(s: &str) -> Result<Self, NotAShard> {
-        let bad = || NotAShard(s.to_string());
-        let (k, n) = s.split_once('/').ok_or_else(bad)?;
-        let (index, count): (usize, usize) =
-            (k.trim().parse().map_err(|_| bad())?, n.trim().parse().map_err(|_| bad())?);
-        if index == 0 || index > count {
-            return Err(bad());
-        }
-        Ok(Shard { index, count })
-    }
-}
-
-impl Shard {
-    /// The part file's name.
-    pub fn file_name(&self) -> String {
-        format!("part-{}-of-{}.json", self.index, self.count)
-    }
-}
+pub use crate::runs::shard::Shard;
 
 fn def(study: &Study) -> crate::Result<&OperabilityDef> {
     study.operability.as_ref().ok_or_else(|| {
@@ -269,170 +235,36 @@ fn at_heading(h: Option<f64>) -> String {
     h.map(|h| format!(", heading {}°", format_number(h))).unwrap_or_default()
 }
 
-/// The version of the part format this heavecomp writes and reads.
-pub const PART_FORMAT: u32 = 3;
-
-/// A shard's partial result: the study it belongs to (its text and where it was), what it
-/// was run on (the record's digest and the digest of the work the study describes), which
-/// shard, and its units' results.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct Part {
-    /// Format marker: [`PART_FORMAT`].
-    pub heavecomp_part: u32,
-    /// The study file as given, and its absolute path (relative paths in it resolve from there).
-    pub study: PathBuf,
-    pub study_absolute: PathBuf,
-    /// The study text as read: every part of one run holds the same.
-    pub source: String,
-    /// The FNV-1a digest of the hourly record's bytes (a study with a `record`).
-    pub record_digest: Option<String>,
-    /// The digest of the work: designs, cases, cells and their seas, seeds, criteria.
-    pub work_digest: String,
-    pub shard: usize,
-    pub shards: usize,
-    pub units: usize,
-    pub results: Vec<UnitResult>,
+/// The number of operability units of the study.
+pub fn unit_count(study: &Study) -> crate::Result<usize> {
+    Ok(units(def(study)?).len())
 }
 
-/// The digest of everything that decides the units and how they are judged.
-fn work_digest(def: &OperabilityDef) -> String {
-    crate::numerics::digest::hex_digest(format!("{def:?}").as_bytes())
-}
-
-/// The tasks `merge` runs again itself (cheap and deterministic) beside the sharded operability.
-const MERGE_RUNS: [Task; 3] = [Task::Operability, Task::Inspect, Task::Size];
-
-/// Runs shard `shard` of the study's operability units and writes its part into `out`.
-pub fn run_shard(study: &Study, out: &Path, shard: Shard, progress: bool) -> crate::Result<Vec<String>> {
-    if let Some(t) = study.meta.tasks.iter().find(|t| !MERGE_RUNS.contains(t)) {
-        let advice = if *t == crate::study::schema::Task::Tune {
-            "; run the study without --shard up to its `tune` task, then shard the `tuned.toml` it writes"
-        } else {
-            ""
-        };
-        return Err(Error::Invalid(format!(
-            "{}: --shard divides the `operability` runs; the `{}` task cannot be sharded (shardable studies hold only `operability`, `inspect` and `size`){advice}",
-            study.path.display(),
-            t.name()
-        )));
-    }
-    let def = def(study)?;
-    let results = run_units(study, Some(shard), progress)?;
-    let part = Part {
-        heavecomp_part: PART_FORMAT,
-        study: study.path.clone(),
-        study_absolute: std::path::absolute(&study.path)
-            .map_err(|e| Error::Failed(format!("{}: {e}", study.path.display())))?,
-        source: study.source.clone(),
-        record_digest: def.record_digest.clone(),
-        work_digest: work_digest(def),
-        shard: shard.index,
-        shards: shard.count,
-        units: units(def).len(),
-        results,
-    };
-    let path = out.join(shard.file_name());
-    let v = serde_json::to_value(&part).expect("plain values");
-    write_atomic(&path, &json_bytes(&v))?;
-    Ok(vec![format!(
-        "shard {}/{}: {} of {} runs in {}",
-        shard.index,
-        shard.count,
-        part.results.len(),
-        part.units,
-        path.display()
-    )])
-}
-
-/// Reads the parts and checks that they are the whole of one study's work, run on the inputs
-/// the study reads now: one format, one study text, one record, every shard once, every unit
-/// of each shard once in order with a result of the shape its unit needs. Gives the study
-/// (parsed from their text) and every unit's result; anything else is an error naming the part.
-pub fn read_parts(paths: &[PathBuf]) -> crate::Result<(Study, Vec<UnitResult>)> {
+/// Checks each part's operability results (`shares`: the part file, its shard, its results)
+/// against the study's units: every unit of each shard once, in order, with figures of the
+/// shape its criteria need. `units` is the count the parts name.
+pub fn check_shares(study: &Study, units_named: usize, shares: &[(&Path, Shard, &[UnitResult])]) -> crate::Result<()> {
     let bad = |p: &Path, what: String| Error::Invalid(format!("{}: {what}", p.display()));
-    let mut parts: Vec<(PathBuf, Part)> = Vec::new();
-    for p in paths {
-        let text = std::fs::read_to_string(p).map_err(|e| bad(p, format!("cannot read: {e}")))?;
-        let value: serde_json::Value =
-            serde_json::from_str(&text).map_err(|e| bad(p, format!("not a heavecomp part (not JSON: {e})")))?;
-        match value.get("heavecomp_part").and_then(serde_json::Value::as_u64) {
-            Some(v) if v == u64::from(PART_FORMAT) => {}
-            Some(v) => {
-                return Err(bad(
-                    p,
-                    format!(
-                        "a part of format {v}; this heavecomp reads format {PART_FORMAT}: run the shards again with it"
-                    ),
-                ));
-            }
-            None => return Err(bad(p, "not a heavecomp part (no `heavecomp_part` format marker)".into())),
-        }
-        let part: Part = serde_json::from_value(value).map_err(|e| bad(p, format!("not a heavecomp part: {e}")))?;
-        parts.push((p.clone(), part));
-    }
-    let Some((p0, first)) = parts.first() else {
-        return Err(Error::Invalid("merge: give the part files to merge".into()));
-    };
-    for (p, part) in &parts {
-        if part.source != first.source
-            || part.shards != first.shards
-            || part.units != first.units
-            || part.record_digest != first.record_digest
-            || part.work_digest != first.work_digest
-        {
-            return Err(bad(
-                p,
-                format!("from another run than {} (a different study text, record or shard count)", p0.display()),
-            ));
-        }
-    }
-    if first.shards == 0 {
-        return Err(bad(p0, "a part of 0 shards".into()));
-    }
-    let mut seen = vec![false; first.shards];
-    for (p, part) in &parts {
-        let k = part.shard.wrapping_sub(1);
-        if k >= first.shards || std::mem::replace(&mut seen[k], true) {
-            return Err(bad(p, format!("shard {} of {} given twice or out of range", part.shard, first.shards)));
-        }
-    }
-    let missing: Vec<String> = (0..first.shards).filter(|k| !seen[*k]).map(|k| (k + 1).to_string()).collect();
-    if !missing.is_empty() {
-        return Err(Error::Invalid(format!("merge: shard(s) {} of {} missing", missing.join(", "), first.shards)));
-    }
-    // the study as it reads now, from the parts' text: its record and its work must be the
-    // ones the shards ran
-    let study = crate::study::parse(&first.study_absolute, &first.source).map_err(|e| {
-        bad(p0, format!("the study it carries ({}) does not load now: {e}", first.study_absolute.display()))
-    })?;
-    let def = study.operability.as_ref().ok_or_else(|| bad(p0, "its study has no [operability] table".into()))?;
-    if def.record_digest != first.record_digest {
-        return Err(bad(
-            p0,
-            format!(
-                "the record changed since the shards ran (digest {} then, {} now): run the shards again",
-                first.record_digest.as_deref().unwrap_or("none"),
-                def.record_digest.as_deref().unwrap_or("none")
-            ),
-        ));
-    }
+    let def = def(study)?;
     let all = units(def);
-    if first.work_digest != work_digest(def) || first.units != all.len() {
+    if units_named != all.len()
+        && let Some((p0, _, _)) = shares.first()
+    {
         return Err(bad(
             p0,
             "the work its study describes now (designs, cases, cells, seeds or criteria) is not the work the shards ran: run the shards again".into(),
         ));
     }
-    for (p, part) in &parts {
-        let mine = all.iter().filter(|u| u.index % part.shards == part.shard - 1);
+    for &(p, shard, results) in shares {
+        let mine = all.iter().filter(|u| shard.holds(u.index));
         let expected = mine.clone().count();
-        if part.results.len() != expected {
+        if results.len() != expected {
             return Err(bad(
                 p,
-                format!("{} results; shard {} of {} has {expected} runs", part.results.len(), part.shard, part.shards),
+                format!("{} results; shard {} of {} has {expected} runs", results.len(), shard.index, shard.count),
             ));
         }
-        for (u, r) in mine.zip(&part.results) {
+        for (u, r) in mine.zip(results) {
             let cell = &def.cells[u.cell];
             let same_unit = r.index == u.index
                 && r.design == def.designs[u.design]
@@ -474,6 +306,5 @@ pub fn read_parts(paths: &[PathBuf]) -> crate::Result<(Study, Vec<UnitResult>)> 
             }
         }
     }
-    let results = parts.into_iter().flat_map(|(_, p)| p.results).collect();
-    Ok((study, results))
+    Ok(())
 }
