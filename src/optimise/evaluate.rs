@@ -91,6 +91,10 @@ pub struct Evaluation {
     pub metrics: Option<Metrics>,
     /// Normalised violations of the constraints other than the load error (0 when met).
     pub violation: f64,
+    /// Each violated constraint by name ("pressure", "loop stability", …) and its normalised
+    /// violation (a checkpoint written before it had them reads as none).
+    #[serde(default)]
+    pub violations: Vec<(String, f64)>,
 }
 
 /// Evaluates candidates of one optimisation.
@@ -218,6 +222,7 @@ impl Evaluator {
                     reason: format!("not a valid design: {}", e.brief()),
                     metrics: None,
                     violation: 0.0,
+                    violations: Vec::new(),
                 }),
                 Ok(st) => {
                     let runs: Vec<Result<Run, RunFailure>> =
@@ -331,6 +336,7 @@ impl Evaluator {
                 reason: format!("unstable: {e}"),
                 metrics: None,
                 violation: 0.0,
+                violations: Vec::new(),
             };
         }
         let all: Vec<Run> = runs.into_iter().map(|r| r.unwrap()).collect();
@@ -441,6 +447,7 @@ impl Evaluator {
         Evaluation {
             x: x.to_vec(),
             status: if v.is_empty() { Status::Ok } else { Status::Constraint },
+            violations: v.iter().map(|x| (x.0.clone(), x.1)).collect(),
             reason: v.into_iter().map(|x| x.2).collect::<Vec<_>>().join("; "),
             metrics: Some(m),
             violation,

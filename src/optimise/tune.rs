@@ -72,12 +72,19 @@ pub fn tuned_document(study: &Study, fitted: &[(String, Vec<f64>)]) -> Result<to
 pub struct TunedDesign {
     pub design: String,
     pub outcome: super::Outcome,
-    /// The chosen values of the study's variables, in order: the search's best candidate — the
-    /// best feasible one, or when none is feasible the one that violates the constraints least
-    /// (never worse than the controller as given, which is a candidate).
+    /// The chosen values of the study's variables, in order: the search's best feasible
+    /// candidate; when none is feasible, the best of those that meet every constraint some
+    /// candidate meets (the ones no candidate meets, [`Self::relaxed`], set aside), and when
+    /// none does either, the one that violates the constraints least (never worse than the
+    /// controller as given, which is a candidate).
     pub chosen: Vec<f64>,
+    /// The row of the outcome chosen (`None`: the start, when nothing was evaluated).
+    pub chosen_row: Option<usize>,
     /// Whether the chosen controller meets every constraint.
     pub feasible: bool,
+    /// The constraints no candidate met, set aside to choose among the rest (empty when a
+    /// candidate is feasible).
+    pub relaxed: Vec<String>,
 }
 
 impl TunedDesign {
@@ -85,11 +92,19 @@ impl TunedDesign {
     pub fn from_outcome(design: &str, outcome: super::Outcome) -> Self {
         let level = outcome.levels.first();
         let feasible = level.is_some_and(|l| l.feasible);
-        let chosen = match level.and_then(|l| l.best) {
+        let mut chosen_row = level.and_then(|l| l.best);
+        let mut relaxed = Vec::new();
+        if !feasible && let Some(l) = level {
+            if let Some((row, names)) = best_meeting_the_meetable(&outcome.rows, &l.level) {
+                chosen_row = Some(row);
+                relaxed = names;
+            }
+        }
+        let chosen = match chosen_row {
             Some(b) => outcome.rows[b].eval.x.clone(),
             None => outcome.rows.first().map(|r| r.eval.x.clone()).unwrap_or_default(),
         };
-        TunedDesign { design: design.to_string(), outcome, chosen, feasible }
+        TunedDesign { design: design.to_string(), outcome, chosen, chosen_row, feasible, relaxed }
     }
 
     /// The evaluation of the controller as given (the search's start).
@@ -99,9 +114,115 @@ impl TunedDesign {
 
     /// The evaluation of the chosen controller.
     pub fn best(&self) -> Option<&super::evaluate::Evaluation> {
-        match self.outcome.levels.first().and_then(|l| l.best) {
+        match self.chosen_row {
             Some(b) => Some(&self.outcome.rows[b].eval),
             None => self.start(),
         }
+    }
+}
+
+/// Where no candidate is feasible: the constraints that no evaluated candidate meets, and the
+/// row of least objective among those that meet every other constraint (and the load-error
+/// limit); `None` when no candidate has figures or none meets the others. A constraint nobody
+/// meets then does not decide between candidates that differ in what they can meet.
+fn best_meeting_the_meetable(rows: &[super::Row], level: &super::search::Level) -> Option<(usize, Vec<String>)> {
+    use super::evaluate::Status;
+    let judged: Vec<(usize, &super::evaluate::Evaluation)> = rows
+        .iter()
+        .enumerate()
+        .filter(|(_, r)| r.eval.status != Status::Failed && r.eval.metrics.is_some())
+        .map(|(i, r)| (i, &r.eval))
+        .collect();
+    let (_, first) = judged.first()?;
+    // violated by every judged candidate (a checkpoint without the names gives none)
+    let unmet: Vec<String> = first
+        .violations
+        .iter()
+        .map(|(n, _)| n.clone())
+        .filter(|n| judged.iter().all(|(_, e)| e.violations.iter().any(|(m, _)| m == n)))
+        .collect();
+    if unmet.is_empty() {
+        return None;
+    }
+    let within_limit =
+        |e: &super::evaluate::Evaluation| level.limit_m.is_none_or(|l| e.metrics.is_some_and(|m| m.load_error_m <= l));
+    judged
+        .iter()
+        .filter(|(_, e)| e.violations.iter().all(|(n, _)| unmet.contains(n)) && within_limit(e))
+        .filter_map(|(i, e)| level.objective(e).map(|o| (*i, o)))
+        .min_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)))
+        .map(|(i, _)| (i, unmet))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::best_meeting_the_meetable;
+    use crate::optimise::evaluate::{Evaluation, Metrics, Status};
+    use crate::optimise::search::{Level, Row};
+    use crate::study::schema::OptimiseObjective;
+
+    fn row(load_error_m: f64, violations: &[(&str, f64)]) -> Row {
+        let m = Metrics {
+            load_error_m,
+            load_error_rms_m: load_error_m,
+            load_error_peak_m: 3.0 * load_error_m,
+            tip_error_rms_m: 0.0,
+            pump_energy_kwh: 1.0,
+            installed_power_kw: 1.0,
+            peak_pressure_bar: 300.0,
+            min_pressure_bar: 20.0,
+            stroke_fraction: 0.0,
+            peak_pump_flow_lpm: 100.0,
+            stability_margin: 1.0,
+            loop_damping_ratio: -0.05,
+            min_supply_pressure_bar: None,
+            precharge_ratio: None,
+        };
+        Row {
+            eval: Evaluation {
+                x: vec![load_error_m],
+                status: if violations.is_empty() { Status::Ok } else { Status::Constraint },
+                reason: String::new(),
+                metrics: Some(m),
+                violation: violations.iter().map(|v| v.1).sum(),
+                violations: violations.iter().map(|(n, v)| (n.to_string(), *v)).collect(),
+            },
+            level: 0,
+            phase: "swarm",
+        }
+    }
+
+    fn level() -> Level {
+        Level {
+            index: 0,
+            objective: OptimiseObjective::LoadError,
+            limit_m: None,
+            energy_ref: 1.0,
+            error_ref: 1.0,
+            penalty: 10.0,
+        }
+    }
+
+    /// Every candidate breaks the loop-damping constraint; the least violation belongs to a
+    /// candidate that also breaks the pressure limit with a poor load error. The rule sets the
+    /// constraint nobody meets aside and takes the best of those meeting every other.
+    #[test]
+    fn a_constraint_no_candidate_meets_does_not_decide() {
+        let rows = vec![
+            row(0.50, &[("loop stability", 0.09)]),
+            row(0.11, &[("loop stability", 0.001), ("pressure", 0.002)]),
+            row(0.03, &[("loop stability", 0.08)]),
+            row(0.02, &[("loop stability", 0.07), ("cavitation", 0.5)]),
+        ];
+        let least_violating =
+            rows.iter().enumerate().min_by(|a, b| a.1.eval.violation.total_cmp(&b.1.eval.violation)).map(|(i, _)| i);
+        assert_eq!(least_violating, Some(1), "the old rule's choice");
+        let (chosen, relaxed) = best_meeting_the_meetable(&rows, &level()).unwrap();
+        assert_eq!(chosen, 2);
+        assert_eq!(relaxed, vec!["loop stability".to_string()]);
+        // a constraint one candidate meets is not set aside: nothing is relaxed then
+        let mut met = rows.clone();
+        met.push(row(0.9, &[("pressure", 0.1)]));
+        assert_eq!(best_meeting_the_meetable(&met, &level()), None);
     }
 }

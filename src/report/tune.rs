@@ -20,10 +20,15 @@ pub fn section(given: &Study, designs: &[TunedDesign]) -> String {
     for t in designs {
         for (what, e) in [("as given", t.start()), ("tuned", t.best())] {
             let Some(m) = e.and_then(|e| e.metrics) else { continue };
-            let what = if what == "tuned" && !t.feasible {
-                "tuned (**no feasible controller: the least-violating one**)"
+            let what = if what == "tuned" && !t.feasible && t.relaxed.is_empty() {
+                "tuned (**no feasible controller: the least-violating one**)".to_string()
+            } else if what == "tuned" && !t.feasible {
+                format!(
+                    "tuned (**no feasible controller: no candidate meets the {} constraint; the best meeting every other**)",
+                    t.relaxed.join(", ")
+                )
             } else {
-                what
+                what.to_string()
             };
             let _ = writeln!(
                 s,

@@ -60,10 +60,16 @@ fn describe(t: &TunedDesign, keys: &[String]) -> String {
     let Some((s, b)) = t.start().and_then(|e| e.metrics).zip(t.best().and_then(|e| e.metrics)) else {
         return format!("tuned {}: no candidate could be evaluated; kept as given ({})", t.design, vars.join(", "));
     };
+    let reason = t.best().map_or("", |e| e.reason.as_str());
     let verdict = if t.feasible {
         String::new()
+    } else if t.relaxed.is_empty() {
+        format!(" — NO FEASIBLE CONTROLLER: the least-violating one ({reason})")
     } else {
-        format!(" — NO FEASIBLE CONTROLLER: the least-violating one ({})", t.best().map_or("", |e| e.reason.as_str()))
+        format!(
+            " — NO FEASIBLE CONTROLLER: no candidate meets the {} constraint; the best meeting every other ({reason})",
+            t.relaxed.join(", ")
+        )
     };
     format!(
         "tuned {}: load error {:.4} m → {:.4} m ({:+.1} %), least loop damping {:.3} → {:.3}{verdict}; {}",
@@ -107,16 +113,23 @@ fn summary(study: &Study, designs: &[TunedDesign]) -> serde_json::Value {
     json!({
         "study": study.file_name(),
         "robust": study.tune.as_ref().map(|t| crate::study::check_tune::is_robust(t, study.uncertainty.as_ref())),
-        "designs": designs.iter().map(|t| json!({
-            "design": t.design,
-            "feasible": t.feasible,
-            "evaluations": t.outcome.rows.len(),
-            "runs_per_evaluation": t.outcome.runs_per_evaluation,
-            "as_given": t.start().map(|e| json!({"variables": vars(&e.x), "metrics": e.metrics, "status": e.status, "reason": e.reason})),
-            "tuned": t.best().map(|e| json!({"variables": vars(&e.x), "metrics": e.metrics, "status": e.status, "reason": e.reason})),
-            "validation": t.outcome.validation,
-            "folder": format!("tune/{}", t.design),
-        })).collect::<Vec<_>>(),
+        "designs": designs.iter().map(|t| {
+            let mut d = json!({
+                "design": t.design,
+                "feasible": t.feasible,
+                "evaluations": t.outcome.rows.len(),
+                "runs_per_evaluation": t.outcome.runs_per_evaluation,
+                "as_given": t.start().map(|e| json!({"variables": vars(&e.x), "metrics": e.metrics, "status": e.status, "reason": e.reason})),
+                "tuned": t.best().map(|e| json!({"variables": vars(&e.x), "metrics": e.metrics, "status": e.status, "reason": e.reason})),
+                "validation": t.outcome.validation,
+                "folder": format!("tune/{}", t.design),
+            });
+            // the constraints no candidate met, set aside to choose the tuned controller
+            if !t.relaxed.is_empty() {
+                d["relaxed_constraints"] = json!(t.relaxed);
+            }
+            d
+        }).collect::<Vec<_>>(),
     })
 }
 
