@@ -391,7 +391,7 @@ fn real_main() -> heavecomp::Result<()> {
             }
         }
         Command::Merge { out, parts } => {
-            let input = tasks::shard::read_parts(&parts)?;
+            let input = tasks::merge::read_parts(&parts)?;
             let s = &input.study;
             match input.command {
                 PartCommand::Run => {

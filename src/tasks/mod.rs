@@ -1,6 +1,7 @@
 //! What a study asks for: `simulate` and `inspect`, and `run` doing the study's task list.
 
 pub mod bode;
+pub mod merge;
 pub mod operability;
 pub mod optimise;
 pub mod shard;
