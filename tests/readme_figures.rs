@@ -235,6 +235,11 @@ fn the_operability_doc_quotes_the_site_operability() {
         report.contains("## The answer\n\n**Translational: `cylinder`.**"),
         "the decision changed: update docs/operability.md"
     );
+    // the table 7 cylinder ranks first on the criteria, but its loop grows from rest
+    assert!(
+        report.contains("Set aside: `improved-cylinder`") && r.contains("**set aside**: its loop grows from rest"),
+        "the set-aside design changed: update docs/operability.md"
+    );
 }
 
 #[test]

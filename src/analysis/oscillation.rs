@@ -29,6 +29,10 @@ pub fn variance_share(t: &[f64], x: &[f64], omega: f64) -> Option<(f64, f64)> {
     Some(((0.5 * amp * amp / var).min(1.0), amp))
 }
 
+/// How the warning of a closed loop with a growing mode at rest begins (the decision's answer
+/// sets such a design aside).
+pub const UNSTABLE_AT_REST: &str = "linear analysis: the closed loop is unstable at rest";
+
 /// What a run's output says about the loop's modes: a warning when the linear analysis finds a
 /// growing mode, and one for every lightly damped or growing mode that the run shows as a
 /// sustained oscillation (a sinusoid within 5 % of the mode's frequency holding 30 % or more of
@@ -54,7 +58,7 @@ pub fn oscillation_warnings(
     };
     for m in modes.modes.iter().filter(|m| m.damping_ratio < 0.0) {
         out.push(format!(
-            "linear analysis: the closed loop is unstable at rest, mode at {:.3} Hz with damping ratio {:.4} ({}): expect a limit cycle or divergence",
+            "{UNSTABLE_AT_REST}, mode at {:.3} Hz with damping ratio {:.4} ({}): expect a limit cycle or divergence",
             m.frequency_hz,
             m.damping_ratio,
             states(m)

@@ -18,6 +18,20 @@ struct Candidate<'a> {
     cases: Vec<&'a Assessment>,
     /// Operability, mean over the cases.
     mean: f64,
+    /// The first of its runs' warnings that its closed loop is unstable at rest (case: mode).
+    unstable: Option<String>,
+}
+
+/// Where the runs of `design` warn that its closed loop grows from rest: "case: mode at … Hz
+/// with damping ratio …" of the first such run.
+fn unstable_loop(runs: Option<&[Finished]>, design: &str) -> Option<String> {
+    use crate::analysis::oscillation::UNSTABLE_AT_REST;
+    runs?.iter().filter(|r| r.design == design).find_map(|r| {
+        let w = r.heave()?.warnings.iter().find(|w| w.starts_with(UNSTABLE_AT_REST))?;
+        let mode = w.trim_start_matches(UNSTABLE_AT_REST).trim_start_matches(", ");
+        let mode = mode.split(" (").next().unwrap_or(mode);
+        Some(format!("{}: {mode}", r.case.as_deref().unwrap_or("")))
+    })
 }
 
 fn kind_name(k: DesignKind) -> &'static str {
@@ -108,10 +122,19 @@ pub fn paragraph(study: &Study, o: &Outcome, runs: Option<&[Finished]>) -> Optio
             continue;
         }
         let mean = cases.iter().map(|a| a.operability).sum::<f64>() / cases.len() as f64;
-        cands.push(Candidate { design: &d.head.name, kind: d.head.kind, cases, mean });
+        let unstable = unstable_loop(runs, &d.head.name);
+        cands.push(Candidate { design: &d.head.name, kind: d.head.kind, cases, mean, unstable });
     }
+    // a design whose loop grows from rest is not one to build, whatever the criteria let pass:
+    // the best of each kind is taken among the others when there are any
     let best = |k: DesignKind| {
-        cands.iter().filter(|c| c.kind == k).max_by(|a, b| a.mean.total_cmp(&b.mean).then(b.design.cmp(a.design)))
+        let of_kind = || cands.iter().filter(move |c| c.kind == k);
+        let pick = |stable_only: bool| {
+            of_kind()
+                .filter(|c| !stable_only || c.unstable.is_none())
+                .max_by(|a, b| a.mean.total_cmp(&b.mean).then(b.design.cmp(a.design)))
+        };
+        pick(true).or_else(|| pick(false))
     };
     let (t, r) = (best(DesignKind::Translational)?, best(DesignKind::Rotational)?);
     let (win, lose) = if r.mean >= t.mean { (r, t) } else { (t, r) };
@@ -136,6 +159,28 @@ pub fn paragraph(study: &Study, o: &Outcome, runs: Option<&[Finished]>) -> Optio
         kind_name(win.kind),
         if (win.mean - lose.mean).abs() < 0.02 { ", within what three seeds per cell resolve" } else { "" }
     );
+    for c in [win, lose].into_iter().filter(|c| c.unstable.is_some()) {
+        let _ = write!(
+            s,
+            " `{}`'s loop grows from rest ({}), and no {} design's is stable at rest.",
+            c.design,
+            c.unstable.as_deref().unwrap_or(""),
+            kind_name(c.kind)
+        );
+    }
+    // the designs set aside that the criteria alone would have ranked above the two compared
+    for c in cands.iter().filter(|c| c.unstable.is_some() && c.mean > lose.mean.min(win.mean)) {
+        if c.design == win.design || c.design == lose.design {
+            continue;
+        }
+        let _ = write!(
+            s,
+            " Set aside: `{}` (operable {}), whose loop grows from rest ({}): the criteria let its limit cycle pass, but a loop unstable at rest is not a design to build.",
+            c.design,
+            by_case(c),
+            c.unstable.as_deref().unwrap_or("")
+        );
+    }
     if let Some(runs) = runs {
         let hours = study.simulation.duration_s / 3600.0;
         let energy = |d: &str| over_seeds(runs, d, |r| Some(r.result.summary.pump_energy_kwh / hours));
