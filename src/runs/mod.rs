@@ -153,8 +153,8 @@ pub fn short_run(study: &Study, design: &str, case: &str) -> Option<Finished> {
 
 /// Runs the selected design × case combinations and rigs. Errors only for a bad selection.
 pub fn simulate(study: &Study, sel: &Selection, progress: bool) -> Result<Vec<Finished>, RunsError> {
-    let plan = plan(study, sel)?;
-    let (ids, failed) = (plan.ids(), plan.failed_samples.clone());
+    let mut plan = plan(study, sel)?;
+    let (ids, failed) = (plan.ids(), std::mem::take(&mut plan.failed_samples));
     let done = run_jobs(study, plan, &|_| true, progress)?;
     Ok(join(study, &ids, &failed, done.into_iter().map(|(_, d)| d).collect()))
 }

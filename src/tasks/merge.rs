@@ -133,9 +133,11 @@ pub fn read_parts(paths: &[PathBuf]) -> crate::Result<MergeInput> {
 /// The finished runs from every part's records and rows, checked against the study's plan.
 fn read_runs(study: &Study, sel: &Selection, parts: &[(PathBuf, Part)]) -> crate::Result<Vec<Finished>> {
     let bad = |p: &Path, what: String| Error::Invalid(format!("{}: {what}", p.display()));
-    let plan = crate::runs::plan(study, sel)?;
-    let (ids, failed) = (plan.ids(), plan.failed_samples.clone());
-    drop(plan);
+    // the plan's systems are built only to know the jobs and the samples that cannot be built
+    let (ids, failed) = {
+        let plan = crate::runs::plan(study, sel)?;
+        (plan.ids(), plan.failed_samples)
+    };
     let mut outcomes: Vec<Option<JobOutcome>> = (0..ids.len()).map(|_| None).collect();
     let owner = owners(&ids, parts.first().map_or(1, |(_, p)| p.shards));
     for (p, part) in parts {

@@ -24,8 +24,7 @@ fn def(study: &Study) -> crate::Result<&OperabilityDef> {
 pub fn run_units(study: &Study, shard: Option<Shard>, progress: bool) -> crate::Result<Vec<UnitResult>> {
     let def = def(study)?;
     let base = base_study(study);
-    let todo: Vec<_> =
-        units(def).into_iter().filter(|u| shard.is_none_or(|s| u.index % s.count == s.index - 1)).collect();
+    let todo: Vec<_> = units(def).into_iter().filter(|u| shard.is_none_or(|s| s.holds(u.index))).collect();
     let bar = if progress { indicatif::ProgressBar::new(todo.len() as u64) } else { indicatif::ProgressBar::hidden() };
     bar.set_style(
         indicatif::ProgressStyle::with_template(&format!(
