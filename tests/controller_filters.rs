@@ -60,8 +60,14 @@ fn filters_the_controller_cannot_run_are_refused() {
         &calm("notch_hz = 8.8\nnotch_width_hz = 20.0"),
         &[&format!("{key}.notch_width_hz"), "twice the notch's centre"],
     );
+    // a notch at the waves' peak (T_p 6 s: 0.17 Hz; the sea realised up to 4 ω_p, 0.667 Hz)
+    refused(
+        "notch_at_the_wave_peak",
+        &calm("notch_hz = 0.2\nnotch_width_hz = 0.1"),
+        &[&format!("{key}.notch_hz"), "lower edge at 0.150 Hz", "lies in the band of the sea's waves, up to 0.667 Hz"],
+    );
     let continuous = calm("notch_hz = 8.8").edit("cycle_time_s = 0.01\n", "cycle_time_s = 0.0\n");
-    refused("continuous", &continuous, &["notch_hz", "digital controller"]);
+    refused("continuous", &continuous, &["notch_hz", "has no effect: it acts only when `cycle_time_s` is above 0"]);
     refused(
         "both",
         &calm("notch_hz = 8.8\nnotch_at_hydraulic_mode = true"),

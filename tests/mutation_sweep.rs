@@ -3,7 +3,11 @@
 //! given an unknown sibling; every table header duplicated. Each mutated study goes through
 //! the loader and the work estimate only (no simulation): each must load cleanly or be refused
 //! with a key error that names a key, never panic. A key declared later is covered without
-//! anyone listing it here.
+//! anyone listing it here. A key that declares where it acts is also set where it may not: it
+//! loads, or is refused naming it; a key and the key it contradicts (its declaration's
+//! `Unset`) are set together and refused naming both. No message claims the study lacks a
+//! table, design or case it has (one error said once: a table that failed is not reported again
+//! as absent).
 
 use heavecomp::study::params::ParamDoc;
 use heavecomp::study::schema::all_tables;
@@ -95,12 +99,127 @@ fn mutations(p: &ParamDoc, present: Option<&Value>) -> Vec<(&'static str, Option
 struct Outcome {
     loaded: usize,
     refused: usize,
+    /// Messages that say the study lacks a table, design or case it has.
+    false_claims: Vec<String>,
+    /// Keys that declare where they act, set where they do not, refused as without effect.
+    without_effect: usize,
+    /// Pairs of keys that say one thing two ways, both set, refused naming both.
+    contradictions: usize,
+}
+
+/// The sibling keys a declaration says must not be given beside its key.
+fn unset_partners(a: &heavecomp::study::params::Acts, out: &mut Vec<&'static str>) {
+    use heavecomp::study::params::Acts;
+    match *a {
+        Acts::Unset(p) if !p.contains('/') => out.push(p),
+        Acts::Any(cs) | Acts::All(cs) => cs.iter().for_each(|c| unset_partners(c, out)),
+        _ => {}
+    }
+}
+
+/// A value `p` admits other than its default, for a key that declares where it acts: the
+/// opposite of a flag, a number inside its allowed range, a text, a list; `None` for kinds of
+/// key not drawn.
+fn admissible_other_value(p: &ParamDoc) -> Option<Value> {
+    use heavecomp::study::params::Check;
+    if p.ty == "bool" {
+        return Some(Value::Boolean(p.default != Some("true")));
+    }
+    if p.ty.contains("String") && !p.ty.contains("Vec") {
+        return Some(Value::String("set-by-the-sweep".into()));
+    }
+    if p.ty == "Option<Vec<f64>>" || p.ty == "Vec<f64>" {
+        return Some(Value::Array(vec![Value::Float(0.37), Value::Float(0.5)]));
+    }
+    if !["f64", "Option<f64>", "u64"].contains(&p.ty) {
+        return None;
+    }
+    let x = match p.check? {
+        Check::Range(a, b) | Check::AboveUpTo(a, b) => a + 0.37 * (b - a),
+        Check::Positive | Check::NonNegative => 0.37,
+    };
+    Some(if p.ty == "u64" { Value::Integer(x.round().max(1.0) as i64) } else { Value::Float(x) })
+}
+
+/// The study with `key` set at a table where its `acts` condition may fail: it loads (the
+/// condition holds), or is refused cleanly; an error saying a key has no effect names that
+/// key, none other (the shipped study had none).
+fn try_without_effect(path: &Path, doc: toml::Table, key: &str, what: &str, out: &mut Outcome) {
+    let r = catch_unwind(AssertUnwindSafe(|| heavecomp::study::from_document(path, doc)));
+    match r {
+        Err(_) => panic!("{}: {what}: the loader panicked", path.display()),
+        Ok(Ok(_)) => out.loaded += 1,
+        Ok(Err(e)) => {
+            for k in e.errors.iter().filter(|k| k.message.starts_with("has no effect")) {
+                assert!(k.key.ends_with(&format!(".{key}")), "{}: {what}: `{}`: {}", path.display(), k.key, k.message);
+                out.without_effect += 1;
+            }
+            out.refused += 1;
+        }
+    }
+}
+
+/// The words before a table's name that say the study does not have it.
+const ABSENCE_WORDS: [&str; 6] = ["needs a ", "needs an ", "no ", "has no ", "without a ", "without "];
+
+/// Where `message` (of the error at `key`) says the study lacks a table, or has no design or
+/// case of a name, that `doc` has: what it claims. A follow-up error of a table that failed
+/// on its own reads this way ("needs a `[vessel]`" of a study whose `[vessel]` was refused).
+fn false_absence(doc: &toml::Table, key: &str, message: &str) -> Option<String> {
+    // "no design named `x`", "no [[case]] named `x`"
+    for array in ["design", "case", "rig"] {
+        for lead in [format!("no {array} named `"), format!("no [[{array}]] named `")] {
+            if let Some(k) = message.find(&lead) {
+                let rest = &message[k + lead.len()..];
+                let name = &rest[..rest.find('`').unwrap_or(rest.len())];
+                let has = doc
+                    .get(array)
+                    .and_then(Value::as_array)
+                    .is_some_and(|a| a.iter().any(|t| t.get("name").and_then(Value::as_str) == Some(name)));
+                if has {
+                    return Some(format!("the study has a {array} named `{name}`"));
+                }
+            }
+        }
+    }
+    // "needs a `[vessel]`", "no [[variable]]", "has no [design.sizing] table"
+    let mut at = 0;
+    while let Some(k) = message[at..].find('[') {
+        let open = at + k;
+        let inner_from = if message[open..].starts_with("[[") { open + 2 } else { open + 1 };
+        let Some(close) = message[inner_from..].find(']') else { break };
+        let name = &message[inner_from..inner_from + close];
+        at = inner_from + close;
+        let before = message[..open].trim_end_matches('`');
+        if !ABSENCE_WORDS.iter().any(|w| before.ends_with(w)) || name.is_empty() || name.contains(' ') {
+            continue;
+        }
+        let present = match name.split_once('.') {
+            None => doc.contains_key(name),
+            // `[design.sizing]` in an error of `design[2]…`: that design's table
+            Some((array, sub)) => {
+                let index = key
+                    .strip_prefix(array)
+                    .and_then(|r| r.strip_prefix('['))
+                    .and_then(|r| r[..r.find(']').unwrap_or(0)].parse::<usize>().ok());
+                match (index, doc.get(array)) {
+                    (Some(i), Some(Value::Array(a))) => a.get(i).and_then(|t| t.get(sub)).is_some(),
+                    (None, Some(Value::Table(t))) => t.contains_key(sub),
+                    _ => false,
+                }
+            }
+        };
+        if present {
+            return Some(format!("the study has [{name}]"));
+        }
+    }
+    None
 }
 
 /// Loads `doc` as the study at `path` and estimates its work; panics (with what was mutated)
 /// on a panic inside, or on a refusal without a key or a message.
 fn try_load(path: &Path, doc: toml::Table, what: &str, out: &mut Outcome) {
-    let r = catch_unwind(AssertUnwindSafe(|| match heavecomp::study::from_document(path, doc) {
+    let r = catch_unwind(AssertUnwindSafe(|| match heavecomp::study::from_document(path, doc.clone()) {
         Ok(s) => {
             let w = heavecomp::study::budget::study_work(&s);
             assert!(w.steps.is_finite() && w.steps >= 0.0, "{what}: work estimate {}", w.steps);
@@ -121,6 +240,14 @@ fn try_load(path: &Path, doc: toml::Table, what: &str, out: &mut Outcome) {
             assert!(!e.errors.is_empty(), "{}: {what}: refused without an error", path.display());
             for k in &e.errors {
                 assert!(!k.message.trim().is_empty(), "{}: {what}: an error without a message", path.display());
+                if let Some(claim) = false_absence(&doc, &k.key, &k.message) {
+                    out.false_claims.push(format!(
+                        "{}: {what}: `{}`: {} — {claim}",
+                        path.file_name().unwrap().to_string_lossy(),
+                        k.key,
+                        k.message
+                    ));
+                }
             }
             out.refused += 1;
         }
@@ -145,7 +272,7 @@ fn sweep_study(
     create: &[&str],
 ) -> (Outcome, std::collections::BTreeSet<String>) {
     let path = path.to_path_buf();
-    let mut out = Outcome { loaded: 0, refused: 0 };
+    let mut out = Outcome { loaded: 0, refused: 0, false_claims: Vec::new(), without_effect: 0, contradictions: 0 };
     let mut keys_covered = std::collections::BTreeSet::new();
     let text = std::fs::read_to_string(&path).unwrap();
     let mut doc: toml::Table = toml::from_str(&text).unwrap();
@@ -186,6 +313,43 @@ fn sweep_study(
                         }
                     }
                     try_load(&path, m, &format!("{}.{} = {label}", t.table, p.key), &mut out);
+                }
+            }
+            // a key set where it may not act: loads, or is refused naming it
+            for p in t.params.iter().filter(|p| p.acts.is_some() && !here.contains_key(p.key)) {
+                let Some(v) = admissible_other_value(p) else { continue };
+                let mut m = doc.clone();
+                table_mut(&mut m, &at).insert(p.key.into(), v);
+                try_without_effect(&path, m, p.key, &format!("{}.{} set", t.table, p.key), &mut out);
+            }
+            // a key and the key it contradicts, both set: refused naming the first, and the
+            // other in its message
+            for p in t.params.iter() {
+                let mut partners = Vec::new();
+                if let Some(a) = &p.acts {
+                    unset_partners(a, &mut partners);
+                }
+                for q in partners.iter().filter_map(|q| t.params.iter().find(|x| x.key == *q)) {
+                    let (Some(v), Some(w)) = (admissible_other_value(p), admissible_other_value(q)) else { continue };
+                    let mut m = doc.clone();
+                    let tab = table_mut(&mut m, &at);
+                    tab.insert(p.key.into(), v);
+                    tab.insert(q.key.into(), w);
+                    let what = format!("{}.{} with {}", t.table, p.key, q.key);
+                    let r = catch_unwind(AssertUnwindSafe(|| heavecomp::study::from_document(&path, m)));
+                    let e = match r {
+                        Err(_) => panic!("{}: {what}: the loader panicked", path.display()),
+                        Ok(Ok(_)) => panic!("{}: {what}: loaded", path.display()),
+                        Ok(Err(e)) => e,
+                    };
+                    assert!(
+                        e.errors.iter().any(|k| k.key.ends_with(&format!(".{}", p.key))
+                            && (k.message.contains(&format!("`{}`", q.key)) || k.message.starts_with("has no effect"))),
+                        "{}: {what}: {e}",
+                        path.display()
+                    );
+                    out.contradictions += 1;
+                    out.refused += 1;
                 }
             }
             // an unknown sibling is refused by name
@@ -237,11 +401,14 @@ fn every_declared_key_of_every_shipped_study_mutated_loads_or_is_refused_cleanly
             sweep_study(path, &tables, here)
         })
         .collect();
-    let mut out = Outcome { loaded: 0, refused: 0 };
+    let mut out = Outcome { loaded: 0, refused: 0, false_claims: Vec::new(), without_effect: 0, contradictions: 0 };
     let mut keys_covered = std::collections::BTreeSet::new();
     for (o, k) in per_study {
         out.loaded += o.loaded;
         out.refused += o.refused;
+        out.false_claims.extend(o.false_claims);
+        out.without_effect += o.without_effect;
+        out.contradictions += o.contradictions;
         keys_covered.extend(k);
     }
     let total = out.loaded + out.refused;
@@ -258,4 +425,23 @@ fn every_declared_key_of_every_shipped_study_mutated_loads_or_is_refused_cleanly
     let missed: Vec<&String> = declared.difference(&keys_covered).collect();
     assert!(missed.is_empty(), "declared keys no shipped study reaches: {missed:?}");
     assert!(total >= 30_000, "{total} mutations");
+    // keys without effect: refused where they cannot act, across the shipped studies
+    eprintln!("mutation sweep: {} keys set where they do not act, refused as without effect", out.without_effect);
+    assert!(out.without_effect >= 200, "{} keys without effect refused", out.without_effect);
+    eprintln!("mutation sweep: {} pairs of keys that contradict, refused naming both", out.contradictions);
+    assert!(out.contradictions >= 20, "{} contradicting pairs refused", out.contradictions);
+    // one error said once: no follow-up of a failed table claims the study lacks what it has;
+    // grouped by what the message says (its text after the mutation), one example each
+    let mut kinds: std::collections::BTreeMap<&str, (usize, &String)> = Default::default();
+    for c in &out.false_claims {
+        let said = c.splitn(3, ": ").nth(2).unwrap_or(c);
+        kinds.entry(said).or_insert((0, c)).0 += 1;
+    }
+    assert!(
+        out.false_claims.is_empty(),
+        "{} messages in {} kinds claim the study lacks what it has:\n{}",
+        out.false_claims.len(),
+        kinds.len(),
+        kinds.values().map(|(n, c)| format!("{n} × {c}")).collect::<Vec<_>>().join("\n")
+    );
 }

@@ -407,7 +407,10 @@ fn bad_operability_input_is_refused_with_its_key_or_file_and_line() {
     refused(
         "cutoff_on_another_kind",
         &text.edit_once("kind = \"load-motion-max\"", "kind = \"load-motion-max\"\ncutoff_hz = 0.02"),
-        &["operability.criterion[0].cutoff_hz", "only `kind = \"load-motion-wave-band\"` reads it"],
+        &[
+            "operability.criterion[0].cutoff_hz",
+            "acts only when `kind` is `load-motion-wave-band`, and `kind` is `load-motion-max`",
+        ],
     );
     refused(
         "supply_pressure_on_ideal",
@@ -424,7 +427,7 @@ fn bad_operability_input_is_refused_with_its_key_or_file_and_line() {
     refused(
         "both_tables",
         &text.edit("seeds = [1, 2]", "seeds = [1, 2]\noccurrences = [[1.0]]"),
-        &["give `record` or `occurrences`, not both"],
+        &["operability.occurrences", "contradicts `record`, which is given too"],
     );
     refused(
         "regular_sea",
@@ -653,7 +656,7 @@ fn bad_headings_are_refused_with_their_key() {
     refused(
         "rule_alone",
         &with(&vessel, "heading_rule = \"best\""),
-        &["operability.heading_rule", "`operability.wave_headings_deg` gives none"],
+        &["operability.heading_rule", "acts only when `wave_headings_deg` is set, and `wave_headings_deg` is unset"],
     );
     refused(
         "rule_unknown",

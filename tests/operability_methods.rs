@@ -368,17 +368,20 @@ fn what_the_frequency_domain_cannot_judge_is_refused_at_load() {
     refused(
         "start_up",
         &fd.edit("[operability]\n", "[operability]\nstart_up_s = 30.0\n"),
-        &["operability.start_up_s", "no start-up to leave out"],
+        &[
+            "operability.start_up_s",
+            "acts only when `method` is `time-domain` or `hybrid`, and `method` is `frequency-domain`",
+        ],
     );
     refused(
         "band_without_hybrid",
         &fd.edit("[operability]\n", "[operability]\nhybrid_band = 0.1\n"),
-        &["operability.hybrid_band", "only `method = \"hybrid\"` reads it"],
+        &["operability.hybrid_band", "acts only when `method` is `hybrid`, and `method` is `frequency-domain`"],
     );
     refused(
         "compare_with_hybrid",
         &small("hybrid").edit("[operability]\n", "[operability]\ncompare_spectral = true\n"),
-        &["operability.compare_spectral", "only `method = \"time-domain\"` reads it"],
+        &["operability.compare_spectral", "acts only when `method` is `time-domain`, and `method` is `hybrid`"],
     );
     // what no operability study holds, whatever its method: a lowering case, a sea that is not a
     // spectrum (calm, regular, a measured MRU record)

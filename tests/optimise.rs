@@ -114,7 +114,8 @@ fn a_one_variable_gain_optimum_is_found_within_one_percent() {
     let cut = text.find("[optimise]").unwrap();
     let mut t = text[..cut]
         .edit("feedforward = true", "feedforward = false")
-        .edit("tension_feedback = true", "tension_feedback = false");
+        .edit("tension_feedback = true", "tension_feedback = false")
+        .edit("tension_gain = 0.2\n", "");
     t.push_str(
         r#"
 [optimise]

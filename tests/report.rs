@@ -159,3 +159,35 @@ fn a_huge_study_is_quoted_in_part_in_the_report() {
     assert!(md.len() < 250_000, "{} bytes", md.len());
     assert!(md.contains("cut here: the study has"), "no note of the cut");
 }
+
+/// A report names its study as it was given: a study outside `studies/` by its own path, and
+/// a shipped one, however its path was written, as `studies/<file>` (the working folder is the
+/// repository's), so that the command it prints runs it again.
+#[test]
+fn the_report_names_the_study_as_it_was_given() {
+    let dir = tempfile::tempdir().unwrap();
+    let own = dir.path().join("my_rig.toml");
+    std::fs::copy(studies().join("rig_hopsan_motor.toml"), &own).unwrap();
+    for (study, named) in [
+        (own.clone(), own.display().to_string()),
+        (studies().join("rig_hopsan_motor.toml"), "studies/rig_hopsan_motor.toml".to_string()),
+    ] {
+        let out = dir.path().join("out");
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_heavecomp"))
+            .arg("run")
+            .arg(&study)
+            .arg("--out")
+            .arg(&out)
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+        assert!(
+            md.contains(&format!("study file `{named}`"))
+                && md.contains(&format!("regenerate with `heavecomp run {named}`")),
+            "{named}: {}",
+            md.lines().take(4).collect::<Vec<_>>().join("\n")
+        );
+    }
+}

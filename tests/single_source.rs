@@ -51,7 +51,10 @@ fn an_edit_in_memory_reaches_the_optimiser_the_best_study_and_the_report() {
     let pd = pd
         .edited(|doc| {
             let d = doc["design"].as_array_mut().unwrap().iter_mut().next().unwrap();
-            d["controller"].as_table_mut().unwrap().insert("tension_feedback".into(), false.into());
+            let c = d["controller"].as_table_mut().unwrap();
+            c.insert("tension_feedback".into(), false.into());
+            // without the tension loop its gain has no effect (and is refused)
+            c.remove("tension_gain");
             let o = doc["optimise"].as_table_mut().unwrap();
             o.insert("swarm_iterations".into(), 0.into());
             o.insert("polish_iterations".into(), 0.into());

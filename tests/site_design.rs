@@ -231,7 +231,7 @@ fn a_catalogue_that_is_missing_empty_unsorted_or_in_another_unit_is_refused() {
         "catalogue_and_bounds",
         &quick_with_bore_catalogue(&ok)
             .edit(&format!("catalogue = {ok:?}"), &format!("catalogue = {ok:?}\nmin = 170.0")),
-        &["variable[1].min", "the catalogue gives the sizes"],
+        &["variable[1].min", "contradicts `catalogue`"],
     );
 }
 

@@ -184,7 +184,7 @@ fn the_keys_of_a_search_of_several_designs_are_refused_where_they_cannot_act() {
     refused(
         "design_and_designs",
         &base.edit("designs = [", "design = \"motor-b\"\ndesigns = ["),
-        &["optimise.designs", "not both"],
+        &["optimise.designs", "contradicts `design`"],
     );
     refused("neither", &base.edit("designs = [\"tuned-motor\", \"motor-b\"]\n", ""), &["optimise.design", "missing"]);
     refused(

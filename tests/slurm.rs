@@ -129,8 +129,17 @@ fn draws_study(dir: &Path) -> PathBuf {
     path
 }
 
+/// The unsharded run, from the folder the shards are submitted from (the report names the
+/// study as it is given there).
 fn unsharded(study: &Path, out: &Path) {
-    let o = Command::new(env!("CARGO_BIN_EXE_heavecomp")).arg("run").arg(study).arg("--out").arg(out).output().unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_heavecomp"))
+        .arg("run")
+        .arg(study)
+        .arg("--out")
+        .arg(out)
+        .current_dir(study.parent().unwrap())
+        .output()
+        .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
 }
 

@@ -283,9 +283,20 @@ fn physically_meaningless_values_are_refused_at_their_own_key() {
 #[test]
 fn keys_the_sea_does_not_read_and_runs_that_write_nothing_are_refused() {
     let calm = GOOD.edit("kind = \"jonswap\"", "kind = \"calm\"");
-    check("calm", &calm, &["sea.hs_m", "a `calm` sea does not use it"]);
+    check(
+        "calm",
+        &calm,
+        &[
+            "sea.hs_m",
+            "has no effect: it acts only when `kind` is `jonswap` or `pierson-moskowitz`, and `kind` is `calm`",
+        ],
+    );
     let regular = GOOD.edit("kind = \"jonswap\"", "kind = \"regular\"\namplitude_m = 1.0\nperiod_s = 8.0");
-    check("regular", &regular, &["sea.hs_m", "a `regular` sea does not use it"]);
+    check(
+        "regular",
+        &regular,
+        &["sea.hs_m", "acts only when `kind` is `jonswap` or `pierson-moskowitz`, and `kind` is `regular`"],
+    );
     check(
         "interval",
         &GOOD.edit("output_interval_s = 0.1", "output_interval_s = 400.0"),
@@ -804,15 +815,18 @@ fn pump_keys_of_the_other_kind_are_refused_and_a_nearly_full_bank_warns() {
         "droop_on_fixed",
         &POWER.replacen(
             "kind = \"pressure-compensated\"\n[design.pump]\ncount = 3",
-            "kind = \"fixed-displacement\"\n[design.pump]\ncount = 3\ndroop_bar = 5.0",
+            "kind = \"fixed-displacement\"\n[design.pump]\ncount = 3\ndroop_bar = 6.0",
             1,
         ),
-        &["design[2](cylinder-peak).pump.droop_bar", "a `fixed-displacement` supply does not read it"],
+        &[
+            "design[2](cylinder-peak).pump.droop_bar",
+            "acts only when `supply.kind` is `pressure-compensated`, and `supply.kind` is `fixed-displacement`",
+        ],
     );
     check(
         "relief_on_compensated",
-        &POWER.replacen("[design.pump]\ncount = 3", "[design.pump]\ncount = 3\nrelief_override_bar = 10.0", 1),
-        &["pump.relief_override_bar", "a `pressure-compensated` supply does not read it"],
+        &POWER.replacen("[design.pump]\ncount = 3", "[design.pump]\ncount = 3\nrelief_override_bar = 12.0", 1),
+        &["pump.relief_override_bar", "acts only when `supply.kind` is `fixed-displacement`"],
     );
     // pumps too small to raise any pressure say by how much they fall short: 3 × 1 cm³ at
     // 1480 rpm deliver 4.44 L/min (no slip at no pressure), against 3 × 2 L/min of standby

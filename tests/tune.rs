@@ -15,7 +15,8 @@ fn pd_cylinder(tune: &str) -> String {
     let mut t = text[..cut]
         .edit("tasks = [\"optimise\"]", "tasks = [\"tune\", \"simulate\"]")
         .edit("feedforward = true", "feedforward = false")
-        .edit("tension_feedback = true", "tension_feedback = false");
+        .edit("tension_feedback = true", "tension_feedback = false")
+        .edit("tension_gain = 0.2\n", "");
     t.push_str(tune);
     t
 }
@@ -166,6 +167,16 @@ fn tune_without_a_controller_variable_is_refused() {
         &pd_cylinder(
             &KP_ONLY.edit("controller.kp_v_per_m", "controller.force_low_pass_hz").edit("max = 120.0", "max = 40.0"),
         ),
+        // on the continuous PD controller without the tension loop the filter cannot act
+        &["variable[0].key", "`controller.force_low_pass_hz` in design `cylinder` has no effect"],
+    );
+    // where it can act (a digital controller with the tension loop) it needs a starting value
+    refused(
+        "tune_unset_filter_digital",
+        &pd_cylinder(
+            &KP_ONLY.edit("controller.kp_v_per_m", "controller.force_low_pass_hz").edit("max = 120.0", "max = 40.0"),
+        )
+        .edit_once("tension_feedback = false", "tension_feedback = true\ncycle_time_s = 0.01"),
         &["variable[0].key", "not set in design `cylinder`"],
     );
     refused(
@@ -257,4 +268,30 @@ fn tuning_seas_beyond_what_a_sea_may_be_are_refused() {
         &text.edit("[tune]\n", "[tune]\ntp_factors = [0.05, 1.0]\n"),
         &["tune.tp_factors[0]", "outside the 1–40 s"],
     );
+}
+
+/// `--resume` of a tune fingerprints what `optimise` does: a longer search or another design
+/// beside it resumes; a change of what a candidate's evaluation is (the tuning's duration, the
+/// design's hardware) is refused naming it.
+#[test]
+fn a_tune_resumes_as_an_optimisation_does() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = pd_cylinder(KP_ONLY);
+    let stop = RunOptions { stop_after: Some(3), ..Default::default() };
+    let first = tune_study(&common::study("tune_resume.toml", &text), dir.path(), &stop);
+    assert!(first.is_err(), "stopped after 3 evaluations");
+    let resume = RunOptions { resume: true, stop_after: Some(2), ..Default::default() };
+    // how the search walks is not what an evaluation is
+    let longer = text.edit("swarm_iterations = 6", "swarm_iterations = 9").edit("search_seed = 3", "search_seed = 4");
+    let r = tune_study(&common::study("tune_resume.toml", &longer), dir.path(), &resume);
+    let e = r.err().map(|e| e.to_string()).unwrap_or_default();
+    assert!(!e.contains("different optimisation"), "{e}");
+    for (from, to, changed) in [
+        ("duration_s = 40.0", "duration_s = 45.0", "tune.duration_s"),
+        ("bore_mm = 190.0", "bore_mm = 200.0", "cylinder.bore_mm"),
+    ] {
+        let r = tune_study(&common::study("tune_resume.toml", &text.edit_once(from, to)), dir.path(), &resume);
+        let e = r.err().map(|e| e.to_string()).unwrap_or_default();
+        assert!(e.contains("different optimisation") && e.contains(changed), "`{changed}` not in: {e}");
+    }
 }

@@ -166,6 +166,14 @@ fn bad_vessel_input_is_refused_with_its_key_or_line() {
         .edit(edit.0, edit.1)
     };
     heavecomp::study::parse(std::path::Path::new("studies/x.toml"), &hull(("", ""))).unwrap();
+    // a crane base off the hull (80 m forward of midships on a 100 m hull; below its keel)
+    for (base, name) in [("[80.0, 0.0, 6.0]", "base_forward"), ("[0.0, 0.0, -10.0]", "base_below_keel")] {
+        common::refused(
+            name,
+            &hull(("roll_damping_ratio = 0.08", &format!("roll_damping_ratio = 0.08\ncrane_base_m = {base}"))),
+            &["vessel.crane_base_m", "lies off the 100 × 20 m hull", "x ±55.0 m, y ±11.0 m", "z -6 … 36 m"],
+        );
+    }
     common::refused("gm_zero", &hull(("gm_m = 2.0", "gm_m = 0.0")), &["vessel.gm_m", "0 is not allowed"]);
     common::refused("gm_negative", &hull(("gm_m = 2.0", "gm_m = -0.5")), &["vessel.gm_m", "-0.5 is not allowed"]);
     common::refused(
@@ -191,7 +199,7 @@ fn bad_vessel_input_is_refused_with_its_key_or_line() {
     common::refused(
         "hull_key_on_table",
         &on_vessel(180.0, 38, 300.0).edit("wave_heading_deg", "gm_m = 2.0\nwave_heading_deg"),
-        &["vessel.gm_m", "a `rao-table` vessel does not read it"],
+        &["vessel.gm_m", "acts only when `kind` is `hull`, and `kind` is `rao-table`"],
     );
     common::refused(
         "invented_roll",
@@ -433,4 +441,124 @@ fn a_wamit_file_is_read_under_the_docs_spelling() {
         let s = heavecomp::study::parse(&common::root().join("studies/_wamit.toml"), &t);
         assert!(s.is_ok(), "{spelling}: {}", s.err().map(|e| e.to_string()).unwrap_or_default());
     }
+}
+
+/// The default table written as other programs and other units would write it: periods as
+/// frequencies, heave in cm, rotations in rad, a WAMIT file read without its length; each is
+/// refused with the figures and the likely slip. The same table as a spreadsheet writes it
+/// (BOM, CRLF, quotes, `;` and decimal commas) and as WAMIT writes it (periods decreasing, D
+/// exponents) reads as the original.
+#[test]
+fn tables_in_other_units_are_refused_and_tables_as_other_programs_write_them_are_read() {
+    let dir = tempfile::tempdir().unwrap();
+    let table = std::fs::read_to_string(common::root().join("studies/data/vessel/box100_rao.csv")).unwrap();
+    let rows: Vec<Vec<String>> = table
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.starts_with("period_s"))
+        .map(|l| l.split(',').map(String::from).collect())
+        .collect();
+    let header = "period_s,heading_deg,dof,amplitude,phase_deg";
+    let write = |name: &str, text: String| {
+        let p = dir.path().join(name);
+        std::fs::write(&p, text).unwrap();
+        p
+    };
+    let csv = |name: &str, f: &dyn Fn(&[String]) -> Vec<String>| {
+        let body: Vec<String> = rows.iter().map(|r| f(r).join(",")).collect();
+        write(name, format!("{header}\n{}\n", body.join("\n")))
+    };
+    let vessel_on = |file: &std::path::Path, extra: &str| {
+        on_vessel(180.0, 38, 300.0)
+            .edit("file = \"data/vessel/box100_rao.csv\"", &format!("file = {:?}{extra}", file.to_str().unwrap()))
+    };
+    let num = |s: &String| s.parse::<f64>().unwrap();
+    // periods written as frequencies, rad/s
+    let omega = csv("omega.csv", &|r| {
+        let mut r = r.to_vec();
+        r[0] = format!("{}", TAU / num(&r[0]));
+        r
+    });
+    common::refused(
+        "periods_as_omega",
+        &vessel_on(&omega, ""),
+        &["vessel.file", "the table's periods run from 0.15", "are they frequencies?", "as Hz"],
+    );
+    // heave in cm per metre of wave
+    let cm = csv("cm.csv", &|r| {
+        let mut r = r.to_vec();
+        if r[2] == "heave" {
+            r[3] = format!("{}", 100.0 * num(&r[3]));
+        }
+        r
+    });
+    common::refused(
+        "heave_in_cm",
+        &vessel_on(&cm, ""),
+        &["vessel.file", "heave at the table's longest period, 40 s", "heave looks like cm per metre of wave"],
+    );
+    // rotations in rad/m where the CSV wants deg/m
+    let rad = csv("rad.csv", &|r| {
+        let mut r = r.to_vec();
+        if ["roll", "pitch", "yaw"].contains(&r[2].as_str()) {
+            r[3] = format!("{}", num(&r[3]).to_radians());
+        }
+        r
+    });
+    common::refused("rotations_in_rad", &vessel_on(&rad, ""), &["vessel.file", "the rotations look like rad/m"]);
+    // WAMIT's .4 of the same table, rotations non-dimensional by a ULEN of 100 m, periods
+    // decreasing as WAMIT often lists them, Fortran D exponents
+    let dofs = ["surge", "sway", "heave", "roll", "pitch", "yaw"];
+    let mut wamit_rows: Vec<(f64, f64, usize, f64, f64)> = rows
+        .iter()
+        .map(|r| {
+            let i = dofs.iter().position(|d| *d == r[2]).unwrap() + 1;
+            let a = if i >= 4 { num(&r[3]).to_radians() * 100.0 } else { num(&r[3]) };
+            (num(&r[0]), num(&r[1]), i, a, num(&r[4]))
+        })
+        .collect();
+    wamit_rows.sort_by(|a, b| b.0.total_cmp(&a.0));
+    let wamit_text: Vec<String> = wamit_rows
+        .iter()
+        .map(|(t, h, i, a, p)| {
+            format!("{} {h:.1} {i} {a:.8E} {p:.3} 0.0D+00 0.0D+00", format!("{t:.6E}").replace('E', "D"))
+        })
+        .collect();
+    let wamit = write("box100.4", format!("{}\n", wamit_text.join("\n")));
+    common::refused(
+        "wamit_without_length",
+        &vessel_on(&wamit, "\nformat = \"wamit-4\""),
+        &["vessel.file", "`wamit_length_m` = 1 m", "they fit a ULEN of about 99 m"],
+    );
+    let as_wamit = study(&vessel_on(&wamit, "\nformat = \"wamit-4\"\nwamit_length_m = 100.0"));
+    // as a spreadsheet in a decimal-comma locale writes it
+    let sheet: Vec<String> = rows
+        .iter()
+        .map(|r| r.iter().map(|c| format!("\"{}\"", c.replace('.', ","))).collect::<Vec<_>>().join(";"))
+        .collect();
+    let sheet = write("sheet.csv", format!("\u{feff}{}\r\n{}\r\n", header.replace(',', ";"), sheet.join("\r\n")));
+    let as_sheet = study(&vessel_on(&sheet, ""));
+    let original = study(&on_vessel(180.0, 38, 300.0));
+    let rao = |s: &heavecomp::study::Study, dof: Dof, w: f64| s.vessel.as_ref().unwrap().raos.rao(dof, w, 180.0);
+    for w in [0.2, 0.5, 0.8, 1.2, 2.0] {
+        for dof in [Dof::Heave, Dof::Pitch] {
+            let (a, b, c) = (rao(&original, dof, w), rao(&as_sheet, dof, w), rao(&as_wamit, dof, w));
+            assert!((a - b).norm() <= 1e-12 * a.norm().max(1e-9), "{dof:?} at {w}: sheet {b} against {a}");
+            assert!((a - c).norm() <= 1e-6 * a.norm().max(1e-9), "{dof:?} at {w}: WAMIT {c} against {a}");
+        }
+    }
+    // a table that ends at 10 s leaves a Tp 12 s sea's long waves out: the share is said
+    let short = csv("short.csv", &|r| r.to_vec());
+    let cut: String = std::fs::read_to_string(&short)
+        .unwrap()
+        .lines()
+        .filter(|l| {
+            l.starts_with("period_s")
+                || l.split(',').next().and_then(|t| t.parse::<f64>().ok()).is_some_and(|t| t <= 10.0)
+        })
+        .map(|l| format!("{l}\n"))
+        .collect();
+    std::fs::write(&short, cut).unwrap();
+    let s = study(&vessel_on(&short, "").edit("tp_s = 8.0", "tp_s = 12.0"));
+    let w = s.warning_lines().join("\n");
+    assert!(w.contains("of the sea's wave variance lies at periods longer than the table's longest, 10 s"), "{w}");
 }

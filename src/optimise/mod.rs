@@ -249,7 +249,7 @@ pub fn prepare(study: &Study) -> Result<Evaluator, OptimiseError> {
     }
     let cw = cases.into_iter().zip(weights).collect();
     let mut ev = Evaluator::new(study.path.clone(), doc, spec.design.clone(), vars, cw, spec, study);
-    ev.fingerprint = fingerprint(study);
+    ev.fingerprint = fingerprint(study, &ev.design);
     // every key must be set, and both corners of the box must be valid studies
     for (i, v) in ev.variables.iter().enumerate() {
         if v.get_or_default(&ev.doc, &ev.design).is_none() {
@@ -314,32 +314,53 @@ pub fn concept_study(study: &Study, name: &str) -> Study {
     s
 }
 
-/// What determines an optimisation's evaluations: the program's version and the study as
-/// merged, without what does not reach a candidate (its name, description and task list, the
-/// report's references, rigs and the frequency sweep, and the search's own settings).
-fn fingerprint(study: &Study) -> serde_json::Value {
+/// The keys of `[optimise]` and `[tune]` that say how the search walks or what follows it, not
+/// what a candidate's evaluation is: a resumed run may search longer, from other seeds, at other
+/// load-error levels, validate otherwise, or fit other designs beside this one.
+const NOT_IN_AN_EVALUATION: [&str; 14] = [
+    "swarm_size",
+    "swarm_iterations",
+    "polish_iterations",
+    "search_seed",
+    "restarts",
+    "error_levels",
+    "error_limits_m",
+    "penalty",
+    "validation_samples",
+    "validation_seed",
+    "verify_front",
+    "compare_nominal",
+    "designs",
+    "keep_untuned",
+];
+
+/// What determines an optimisation's evaluations, the same for `optimise` and `tune`: the
+/// program's version, the design searched, and the study as merged without what does not reach
+/// a candidate (its name, description and task list, the report's references, rigs and the
+/// frequency sweep, and [`NOT_IN_AN_EVALUATION`] of the search's table).
+fn fingerprint(study: &Study, design: &str) -> serde_json::Value {
     let mut doc = study.document.clone();
     for k in ["study", "reference", "rig", "bode"] {
         doc.remove(k);
     }
-    // how the search walks does not change what a candidate's evaluation is: a resumed run may
-    // search longer, from other seeds or at other load-error levels
-    if let Some(toml::Value::Table(o)) = doc.get_mut("optimise") {
-        for k in [
-            "swarm_size",
-            "swarm_iterations",
-            "polish_iterations",
-            "search_seed",
-            "restarts",
-            "error_levels",
-            "error_limits_m",
-            "penalty",
-        ] {
-            o.remove(k);
+    // the other designs (each searched on its own, with its own checkpoint) and their variables
+    let of_this = |e: &toml::Value, key: &str| e.get(key).and_then(|n| n.as_str()).is_none_or(|n| n == design);
+    if let Some(toml::Value::Array(designs)) = doc.get_mut("design") {
+        designs.retain(|e| of_this(e, "name"));
+    }
+    if let Some(toml::Value::Array(vars)) = doc.get_mut("variable") {
+        vars.retain(|e| of_this(e, "design"));
+    }
+    for table in ["optimise", "tune"] {
+        if let Some(toml::Value::Table(o)) = doc.get_mut(table) {
+            for k in NOT_IN_AN_EVALUATION.iter().chain(&["design"]) {
+                o.remove(*k);
+            }
         }
     }
     serde_json::json!({
         "heavecomp": env!("CARGO_PKG_VERSION"),
+        "design": design,
         "study": serde_json::to_value(&doc).expect("a TOML table is JSON"),
     })
 }

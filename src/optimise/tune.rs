@@ -4,7 +4,7 @@
 use super::OptimiseError;
 use super::variables::Variable;
 use crate::study::Study;
-use crate::study::check_tune::{is_robust, tuned_designs, untuned_name};
+use crate::study::checks::tune::{is_robust, tuned_designs, untuned_name};
 
 /// The study the optimiser is given to tune `design`: the study itself with an `[optimise]`
 /// of that design, objective the load error (robust when `[tune]` asks).

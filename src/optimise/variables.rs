@@ -150,7 +150,7 @@ pub fn check_bounds(study: &crate::study::Study) -> Result<(), crate::study::Stu
     let designs: Vec<String> = match (&study.optimise, &study.tune) {
         (Some(o), _) if study.meta.tasks.contains(&Task::Optimise) => o.searched(),
         (_, Some(t)) if study.meta.tasks.contains(&Task::Tune) => {
-            crate::study::check_tune::tuned_designs(t, &study.designs)
+            crate::study::checks::tune::tuned_designs(t, &study.designs)
         }
         (Some(o), _) => o.searched(),
         _ => return Ok(()),

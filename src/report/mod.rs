@@ -340,11 +340,11 @@ fn parameters(study: &Study) -> String {
 
 /// Writes `report.md` and `report.html` into `out`.
 pub fn write(out: &Path, study: &Study, p: &Parts) -> Result<Vec<String>, ReportError> {
-    let file = study.file_name();
+    let file = study.given_path();
     let mut md = format!("# {}\n\n{}\n\n", study.meta.name, study.meta.description);
     let _ = writeln!(
         md,
-        "heavecomp {} · study file `studies/{file}` · tasks {} · seed {} · regenerate with `heavecomp run studies/{file}`\n",
+        "heavecomp {} · study file `{file}` · tasks {} · seed {} · regenerate with `heavecomp run {file}`\n",
         env!("CARGO_PKG_VERSION"),
         serde_json::to_string(&study.meta.tasks).unwrap_or_default(),
         study.simulation.seed

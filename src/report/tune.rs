@@ -9,7 +9,7 @@ use std::fmt::Write as _;
 pub fn section(given: &Study, designs: &[TunedDesign]) -> String {
     let keys: Vec<String> = given.variables.iter().map(|v| v.key.clone()).collect();
     let robust =
-        given.tune.as_ref().is_some_and(|t| crate::study::check_tune::is_robust(t, given.uncertainty.as_ref()));
+        given.tune.as_ref().is_some_and(|t| crate::study::checks::tune::is_robust(t, given.uncertainty.as_ref()));
     let mut s = String::from("## Tuned controllers\n\n");
     let _ = writeln!(
         s,

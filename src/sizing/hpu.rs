@@ -21,9 +21,9 @@ use super::requirements::DesignHeave;
 use crate::crane::tip_table::TipTable;
 use crate::gas::{AnyGas, GasModel};
 use crate::hydraulics::accumulator::isentropic_temperature;
+use crate::study::build::{self, power as build_power};
 use crate::study::schema::{PumpSpec, RawPump, SizingSpec};
 use crate::study::{Design, Study};
-use crate::study::{build, build_power};
 use std::f64::consts::PI;
 
 /// One route's power unit.

@@ -197,7 +197,7 @@ fn complete<A: Actuator>(
 ) -> Result<(), BuildError> {
     sys.sampled = sampled;
     sys.operation = operation;
-    sys.power.source = super::build_power::supply(d, 0.0)?;
+    sys.power.source = super::build::power::supply(d, 0.0)?;
     sys.settle_supply()?;
     if c.notch_at_hydraulic_mode {
         sys.notch_at_hydraulic_mode(c.notch_width_hz);
@@ -256,7 +256,7 @@ pub fn system_as_built(
 ) -> Result<AnySystem, BuildError> {
     let (d, c, sensors) = built;
     let op = operating_point(d, c)?;
-    let operation = super::build_operation::lowering_in_study(study, d, c).transpose()?.map(Arc::new);
+    let operation = super::build::operation::lowering_in_study(study, d, c).transpose()?.map(Arc::new);
     let dm = believed(nominal.0);
     let opm = operating_point(&dm, nominal.1)?;
     let sampled = sampled_loop_with(study, sensors, nominal.0, nominal.1);

@@ -272,8 +272,8 @@ pub fn study_work(study: &Study) -> StudyWork {
     if has(Task::Tune)
         && let Some(t) = &study.tune
     {
-        let robust = super::check_tune::is_robust(t, study.uncertainty.as_ref());
-        for d in super::check_tune::tuned_designs(t, &study.designs) {
+        let robust = super::checks::tune::is_robust(t, study.uncertainty.as_ref());
+        for d in super::checks::tune::tuned_designs(t, &study.designs) {
             parts.push(optimise_part(study, &t.optimise_spec(&d, robust), &format!("tune {d}")));
         }
     }

@@ -76,29 +76,7 @@ pub(super) fn power_unit_tables(
         return (None, None);
     }
     let pump = defaulted(&d.pump, &format!("{p}.pump"), errs);
-    // keys the other kind of pump reads: refused, as `[sea]` refuses keys its kind does not read
-    if let Some(rp) = &d.pump {
-        let not_read: &[(&str, bool)] = match s.kind {
-            SupplyKind::FixedDisplacement => &[
-                ("droop_bar", rp.droop_bar.is_some()),
-                ("swash_order", rp.swash_order.is_some()),
-                ("swash_time_constant_s", rp.swash_time_constant_s.is_some()),
-                ("swash_damping", rp.swash_damping.is_some()),
-                ("power_limit_kw", rp.power_limit_kw.is_some()),
-            ],
-            SupplyKind::PressureCompensated => &[("relief_override_bar", rp.relief_override_bar.is_some())],
-            SupplyKind::Ideal => &[],
-        };
-        let kind = if s.kind == SupplyKind::FixedDisplacement { "fixed-displacement" } else { "pressure-compensated" };
-        for (key, _) in not_read.iter().filter(|(_, set)| *set) {
-            errs.push(KeyError::value(
-                format!("{p}.pump.{key}"),
-                format!(
-                    "a `{kind}` supply does not read it: remove it, or leave it out of an inherited pump with `drop = [\"pump.{key}\"]`"
-                ),
-            ));
-        }
-    }
+    // keys the other kind of pump reads: their `acts` declarations (study/checks/acts.rs)
     let bank = optional(&d.hpu_accumulator, &format!("{p}.hpu_accumulator"), errs);
     if let Some(pu) = &pump {
         check_pump(p, s, pu, errs);

@@ -2,6 +2,7 @@
 //! their path) → resolved values (defaults, ranges) → cross-checks. Every failure names the file
 //! and the key path, and happens before any work.
 
+use super::checks::given_names::{GivenNames, Named, failed};
 use super::checks::*;
 use super::design_tables::{hydraulics, one_actuator, power_unit_tables};
 use super::model::{Case, CaseOperation, Design, RigDef, Study};
@@ -130,17 +131,8 @@ fn with_catalogue(
     at: &str,
     v: &super::schema::RawVariable,
 ) -> Result<(super::schema::RawVariable, Option<super::catalogue::Catalogue>), KeyError> {
+    // `min`, `max`, `step` or `values` beside it: their declarations (study/checks/acts.rs)
     let Some(Some(file)) = &v.catalogue else { return Ok((v.clone(), None)) };
-    for (k, given) in
-        [("min", v.min.is_some()), ("max", v.max.is_some()), ("step", v.step.is_some()), ("values", v.values.is_some())]
-    {
-        if given {
-            return Err(KeyError::value(
-                format!("{at}.{k}"),
-                "the catalogue gives the sizes (its first and last are the bounds): remove it, or the catalogue",
-            ));
-        }
-    }
     let key = v.key.as_deref().unwrap_or_default();
     let cat = super::catalogue::read(study, at, key, file)?;
     let mut r = v.clone();
@@ -220,6 +212,8 @@ fn resolve_document(path: &Path, mut doc: toml::Table, source: String) -> Result
     let file = path.to_path_buf();
     let _ = super::params::take_warnings(); // what an earlier study on this thread left
     let fail = |key: String, msg: String| StudyError { file: file.clone(), errors: vec![KeyError::value(key, msg)] };
+    // the document as written, to tell a key an entry sets from one it inherits
+    let own = doc.clone();
     super::merge::merge_based_on(&mut doc).map_err(|e| StudyError { file: file.clone(), errors: vec![e] })?;
     let mut infinite = Vec::new();
     non_finite_numbers(&toml::Value::Table(doc.clone()), "", &mut infinite);
@@ -232,7 +226,23 @@ fn resolve_document(path: &Path, mut doc: toml::Table, source: String) -> Result
         fail(if key == "." { String::new() } else { key }, msg)
     })?;
     let mut errs = Vec::new();
+    super::checks::acts::keys_without_effect(&doc, &own, &mut errs);
     let study = resolve(path, &raw, &mut errs);
+    if let Some(s) = study.as_ref().filter(|_| errs.is_empty()) {
+        // a variable whose key cannot act in a design it searches
+        let searched = |v: &VariableSpec| -> Vec<String> {
+            let running = |t: Task| s.meta.tasks.contains(&t);
+            let of_search: Vec<String> = if running(Task::Tune) {
+                s.tune.as_ref().map(|t| super::checks::tune::tuned_designs(t, &s.designs)).unwrap_or_default()
+            } else if running(Task::Optimise) {
+                s.optimise.as_ref().map(|o| o.searched()).unwrap_or_default()
+            } else {
+                Vec::new()
+            };
+            of_search.into_iter().filter(|d| v.design.as_ref().is_none_or(|own| own == d)).collect()
+        };
+        super::checks::acts::variables_without_effect(&doc, &s.variables, &searched, &mut errs);
+    }
     match study {
         Some(mut s) if errs.is_empty() => {
             unused_tables(&s);
@@ -266,11 +276,6 @@ fn non_finite_numbers(v: &toml::Value, path: &str, errs: &mut Vec<KeyError>) {
     }
 }
 
-/// "the study has `a`, `b`" for the cases.
-fn known(cases: &[Case]) -> String {
-    format!("the study has {}", cases.iter().map(|c| format!("`{}`", c.spec.name)).collect::<Vec<_>>().join(", "))
-}
-
 fn label(array: &str, i: usize, name: &Option<String>) -> String {
     match name {
         Some(n) => format!("{array}[{i}]({n})"),
@@ -283,6 +288,7 @@ fn optimise(raw: &Option<RawOptimise>, errs: &mut Vec<KeyError>) -> Option<Optim
 }
 
 fn resolve(path: &Path, raw: &RawStudy, errs: &mut Vec<KeyError>) -> Option<Study> {
+    let names = GivenNames::of(raw);
     let meta = required(&raw.study, "study", errs);
     if let Some(m) = &meta
         && m.name.trim().is_empty()
@@ -528,26 +534,21 @@ fn resolve(path: &Path, raw: &RawStudy, errs: &mut Vec<KeyError>) -> Option<Stud
     // names across tables are checked once every table resolved: a design or case refused
     // above would otherwise read as "no design named …" as well
     let resolved = errs.is_empty();
-    for (i, r) in references.iter().enumerate().filter(|_| resolved) {
+    for (i, r) in references.iter().enumerate() {
+        if !names.check(Named::Design, format!("reference[{i}].design"), &r.design, errs) {
+            continue;
+        }
         match designs.iter().find(|d| d.head.name == r.design) {
-            None => errs.push(KeyError::value(
-                format!("reference[{i}].design"),
-                format!(
-                    "no design named `{}`; the study has {}",
-                    r.design,
-                    designs.iter().map(|d| format!("`{}`", d.head.name)).collect::<Vec<_>>().join(", ")
-                ),
-            )),
+            // given, and refused for its own reasons
+            None => {}
             Some(d) => match r.source {
                 ReferenceSource::Run => match &r.case {
                     None => {
                         errs.push(KeyError::value(format!("reference[{i}].case"), "a run reference names its case"))
                     }
-                    Some(c) if !cases.iter().any(|k| &k.spec.name == c) => errs.push(KeyError::value(
-                        format!("reference[{i}].case"),
-                        format!("no case named `{c}`; {}", known(&cases)),
-                    )),
-                    Some(_) => {}
+                    Some(c) => {
+                        names.check(Named::Case, format!("reference[{i}].case"), c, errs);
+                    }
                 },
                 ReferenceSource::Sizing if d.sizing.is_none() => errs.push(KeyError::value(
                     format!("reference[{i}].design"),
@@ -569,7 +570,7 @@ fn resolve(path: &Path, raw: &RawStudy, errs: &mut Vec<KeyError>) -> Option<Stud
         super::checks::check_scaled_seas("tune", sea.as_ref(), &t.hs_factors, &t.tp_factors, errs);
     }
     if let (Some(t), Some(m), true) = (&tune, &meta, resolved) {
-        let inputs = super::check_tune::TuneInputs {
+        let inputs = super::checks::tune::TuneInputs {
             tune: t,
             variables: &variables,
             designs: &designs,
@@ -578,31 +579,20 @@ fn resolve(path: &Path, raw: &RawStudy, errs: &mut Vec<KeyError>) -> Option<Stud
             uncertainty: uncertainty.as_ref(),
             has_operability: raw.operability.is_some(),
         };
-        super::check_tune::check_tune(&inputs, errs);
+        super::checks::tune::check_tune(&inputs, errs);
     }
     if let Some(o) = optimise.as_ref().filter(|_| resolved) {
         for (i, c) in o.cases.iter().flatten().enumerate() {
-            if !cases.iter().any(|k: &Case| &k.spec.name == c) {
-                errs.push(KeyError::value(
-                    format!("optimise.cases[{i}]"),
-                    format!("no case named `{c}`; {}", known(&cases)),
-                ));
-            }
+            names.check(Named::Case, format!("optimise.cases[{i}]"), c, errs);
         }
         check_site_search(o, raw.operability.is_some(), errs);
         for (k, name) in o.searched().iter().enumerate().filter(|(_, n)| !n.is_empty()) {
             let key =
                 if o.designs.is_empty() { "optimise.design".to_string() } else { format!("optimise.designs[{k}]") };
-            let Some(d) = designs.iter().find(|d: &&Design| &d.head.name == name) else {
-                errs.push(KeyError::value(
-                    key,
-                    format!(
-                        "no design named `{name}`; the study has {}",
-                        designs.iter().map(|d| format!("`{}`", d.head.name)).collect::<Vec<_>>().join(", ")
-                    ),
-                ));
+            if !names.check(Named::Design, key, name, errs) {
                 continue;
-            };
+            }
+            let Some(d) = designs.iter().find(|d: &&Design| &d.head.name == name) else { continue };
             if o.min_supply_pressure_bar.is_some() && d.supply.kind == SupplyKind::Ideal {
                 errs.push(KeyError::new(
                     "optimise.min_supply_pressure_bar",
@@ -632,8 +622,8 @@ fn resolve(path: &Path, raw: &RawStudy, errs: &mut Vec<KeyError>) -> Option<Stud
         let has = |t: Task| match t {
             Task::Sweep => !raw.sweep.is_empty(),
             Task::Operability => raw.operability.is_some(),
-            Task::Optimise => optimise.is_some(),
-            Task::Tune => tune.is_some(),
+            Task::Optimise => raw.optimise.is_some(),
+            Task::Tune => raw.tune.is_some(),
             Task::Bode => raw.bode.is_some() && !raw.rig.is_empty(),
             Task::Size => designs.iter().any(|d| d.sizing.is_some()),
             Task::Inspect => !raw.design.is_empty(),
@@ -645,10 +635,12 @@ fn resolve(path: &Path, raw: &RawStudy, errs: &mut Vec<KeyError>) -> Option<Stud
     if let (Some(sea), Some(sim)) = (&sea, &simulation) {
         mru = check_sea(path, sea, sim, errs);
     }
-    let vessel = super::check_vessel::resolve(path, &raw.vessel, sea.as_ref(), errs);
-    super::check_vessel::check_headings(
+    let vessel = super::checks::vessel::resolve(path, &raw.vessel, sea.as_ref(), errs);
+    // a heading list reads the vessel's table: not checked against a `[vessel]` that failed
+    let vessel_failed = raw.vessel.is_some() && failed(errs, "vessel");
+    super::checks::vessel::check_headings(
         "scatter.wave_headings_deg",
-        scatter.as_ref().and_then(|s| s.wave_headings_deg.as_ref()),
+        scatter.as_ref().and_then(|s| s.wave_headings_deg.as_ref()).filter(|_| !vessel_failed),
         vessel.as_ref(),
         errs,
     );
@@ -675,6 +667,9 @@ fn resolve(path: &Path, raw: &RawStudy, errs: &mut Vec<KeyError>) -> Option<Stud
     if let (Some(se), Some(sim)) = (&sensors, &simulation) {
         check_sensors(se, sim, &designs, sea.as_ref().and_then(|s| s.tp_s), errs);
     }
+    if let Some(sea) = &sea {
+        check_notches_off_the_waves(sea, &designs, errs);
+    }
     let sweeps: Vec<SweepSpec> = raw
         .sweep
         .iter()
@@ -682,33 +677,41 @@ fn resolve(path: &Path, raw: &RawStudy, errs: &mut Vec<KeyError>) -> Option<Stud
         .filter_map(|(i, r)| {
             let p = format!("sweep[{i}]");
             let sw = r.resolve(&p).map_err(|e| errs.push(e)).ok()?;
-            check_sweep(&p, &sw, &designs, &cases, errs);
+            check_sweep(&p, &sw, &names, errs);
             Some(sw)
         })
         .collect();
     let operability = raw.operability.as_ref().and_then(|r| {
         let dt = simulation.as_ref().map_or(f64::INFINITY, |s| s.output_interval_s);
-        crate::study::check_operability::resolve(path, r, sea.as_ref(), dt, &designs, &cases, errs)
+        crate::study::checks::operability::resolve(path, r, sea.as_ref(), dt, (&designs, &cases, &names), errs)
     });
-    if let (Some(def), Some(r), Some(se)) = (&operability, &raw.operability, &sensors) {
-        crate::study::check_operability::check_method(def, r, &designs, se, errs);
+    if let (Some(def), Some(se)) = (&operability, &sensors) {
+        crate::study::checks::operability::check_method(def, &designs, se, errs);
     }
     if let Some(r) = &raw.operability {
         let headings = r.wave_headings_deg.as_ref().and_then(Option::as_ref);
-        super::check_vessel::check_headings("operability.wave_headings_deg", headings, vessel.as_ref(), errs);
-        if r.heading_rule.is_some() && headings.is_none() {
-            errs.push(KeyError::new(
-                "operability.heading_rule",
-                "says how the cells' headings combine, and `operability.wave_headings_deg` gives none: give the headings, or remove it",
-            ));
+        let checked = headings.filter(|_| !vessel_failed);
+        super::checks::vessel::check_headings("operability.wave_headings_deg", checked, vessel.as_ref(), errs);
+        // two lists of headings: the runs of each table take their own, and what takes one
+        // list for the study (the sizing's design heave, the report's vessel figures) the
+        // scatter's
+        if let (Some(o), Some(sc)) = (headings, scatter.as_ref().and_then(|s| s.wave_headings_deg.as_ref()))
+            && o != sc
+        {
+            super::params::warn(
+                "operability.wave_headings_deg",
+                &format!(
+                    "{o:?} differs from `scatter.wave_headings_deg`, {sc:?}: the operability cells run at these, the scatter's runs at those, and the sizing's design heave and the report's vessel figures take the scatter's; give both tables the same headings to judge the study at one set"
+                ),
+            );
         }
     }
     if let (true, Some(sim)) = (errs.is_empty(), &simulation) {
         for (ci, c) in cases.iter().enumerate() {
-            super::check_operation::check_operation(ci, c, &designs, sim, sea.as_ref(), errs);
+            super::checks::operation::check_operation(ci, c, &designs, sim, sea.as_ref(), errs);
         }
     }
-    super::check_vessel::check_operations(&cases, vessel.as_ref(), errs);
+    super::checks::vessel::check_operations(&cases, vessel.as_ref(), errs);
     // whether each design works on each case, once every table is valid on its own
     if errs.is_empty() {
         for (di, d) in designs.iter().enumerate() {

@@ -3,15 +3,8 @@
 pub mod assemble;
 pub mod budget;
 pub mod build;
-pub mod build_operation;
-pub mod build_power;
 pub mod catalogue;
-mod check_control;
-pub mod check_operability;
-mod check_operation;
-pub mod check_tune;
-pub mod check_vessel;
-mod checks;
+pub mod checks;
 mod design_tables;
 pub mod keypath;
 pub mod load;

@@ -146,6 +146,21 @@ impl Study {
         self.cases.iter().find(|c| c.spec.name == name)
     }
 
+    /// The study file as it was given: its path relative to the working folder when it lies
+    /// under it (`studies/x.toml` however it was named), else as given; `/` between folders.
+    pub fn given_path(&self) -> String {
+        let cwd = std::env::current_dir().ok();
+        let p = match (self.path.is_absolute(), &cwd) {
+            (true, Some(c)) => self.path.strip_prefix(c).map(|r| r.to_path_buf()).unwrap_or_else(|_| self.path.clone()),
+            _ => self.path.clone(),
+        };
+        p.components()
+            .map(|c| c.as_os_str().to_string_lossy().into_owned())
+            .collect::<Vec<_>>()
+            .join("/")
+            .replace("//", "/")
+    }
+
     /// The study file's name (no folder), for headers.
     pub fn file_name(&self) -> String {
         self.path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default()

@@ -48,6 +48,47 @@ impl Check {
     }
 }
 
+/// Where a key acts: the condition under which setting it changes anything, declared once
+/// beside the key. A key set where its condition fails has no effect and is refused (warned
+/// where a `based_on` entry inherited it); the study reference states the condition.
+///
+/// A path names a key of the same table (`notch_hz`), of the enclosing table (`../supply.kind`
+/// from `[design.pump]`) or of the document (`/sea.kind`). An unset key has its declared default.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Acts {
+    /// The key at the path is set.
+    Set(&'static str),
+    /// The key at the path has one of these values, as a study file writes them (`hull`, `true`).
+    Is(&'static str, &'static [&'static str]),
+    /// The key at the path is a number above 0.
+    Positive(&'static str),
+    /// The key at the path is unset (or at its default): the two keys say one thing two ways,
+    /// and both set contradict each other (refused naming both).
+    Unset(&'static str),
+    /// One of the conditions holds.
+    Any(&'static [Acts]),
+    /// Every condition holds.
+    All(&'static [Acts]),
+}
+
+impl fmt::Display for Acts {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let key = |p: &str| format!("`{}`", p.trim_start_matches('/').trim_start_matches("../"));
+        match *self {
+            Acts::Set(p) => write!(f, "{} is set", key(p)),
+            Acts::Is(p, [v]) => write!(f, "{} is `{v}`", key(p)),
+            Acts::Is(p, vs) => {
+                let vs: Vec<String> = vs.iter().map(|v| format!("`{v}`")).collect();
+                write!(f, "{} is {}", key(p), vs.join(" or "))
+            }
+            Acts::Positive(p) => write!(f, "{} is above 0", key(p)),
+            Acts::Unset(p) => write!(f, "{} is not given", key(p)),
+            Acts::Any(cs) => write!(f, "{}", cs.iter().map(|c| c.to_string()).collect::<Vec<_>>().join(", or ")),
+            Acts::All(cs) => write!(f, "{}", cs.iter().map(|c| c.to_string()).collect::<Vec<_>>().join(", and ")),
+        }
+    }
+}
+
 /// A value outside its key's allowed range.
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
 #[error("{} is not allowed; allowed: {allowed}", number(*value))]
@@ -147,6 +188,8 @@ pub struct ParamDoc {
     pub check: Option<Check>,
     /// Where values usually lie: outside it a study loads with a warning.
     pub typical: Option<Check>,
+    /// Where the key acts; `None`: wherever its table is.
+    pub acts: Option<Acts>,
 }
 
 thread_local! {
@@ -210,7 +253,7 @@ macro_rules! params {
     (
         $(#[doc = $sdoc:literal])*
         pub struct $name:ident / $raw:ident ($table:literal) {
-            $( $(#[doc = $fdoc:literal])* $field:ident : $ty:ty [$unit:literal] $( = $default:expr )? $( , check $check:expr )? $( , typical $typical:expr )? ; )*
+            $( $(#[doc = $fdoc:literal])* $field:ident : $ty:ty [$unit:literal] $( = $default:expr )? $( , check $check:expr )? $( , typical $typical:expr )? $( , acts $acts:expr )? ; )*
         }
     ) => {
         /// Raw study-file table (every key optional at parse time).
@@ -265,6 +308,7 @@ macro_rules! params {
                     default: $crate::params!(@defstr $($default)?),
                     check: $crate::params!(@check $($check)?),
                     typical: $crate::params!(@check $($typical)?),
+                    acts: $crate::params!(@check $($acts)?),
                 } ),* ],
             };
         }
@@ -327,8 +371,9 @@ pub fn reference_markdown(tables: &[TableDoc]) -> String {
             };
             let chk = p.check.map(|c| c.to_string()).unwrap_or_default();
             let typ = p.typical.map(|c| c.to_string()).unwrap_or_default();
+            let acts = p.acts.map(|a| format!(" *Acts only when {a}.*")).unwrap_or_default();
             s.push_str(&format!(
-                "| `{}` | {} | {} | {} | {} | {} |\n",
+                "| `{}` | {} | {} | {} | {} | {}{acts} |\n",
                 p.key,
                 p.unit,
                 def,

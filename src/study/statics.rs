@@ -2,8 +2,8 @@
 //! (the cable span, the load, the static tension, 2.6–2.7) and what the design's actuator then
 //! holds (its ratio (5.5), its force and load pressure, the passive cylinder's share).
 
+use super::build::operation::lowering;
 use super::build::*;
-use super::build_operation::lowering;
 use super::model::{Case, Design};
 use super::schema::*;
 use crate::constants::GRAVITY_M_S2;

@@ -144,7 +144,7 @@ fn summary(study: &Study, designs: &[TunedDesign]) -> serde_json::Value {
     };
     json!({
         "study": study.file_name(),
-        "robust": study.tune.as_ref().map(|t| crate::study::check_tune::is_robust(t, study.uncertainty.as_ref())),
+        "robust": study.tune.as_ref().map(|t| crate::study::checks::tune::is_robust(t, study.uncertainty.as_ref())),
         "designs": designs.iter().map(|t| {
             let mut d = json!({
                 "design": t.design,

@@ -70,6 +70,23 @@ pub struct RaoPoint {
     pub phase_rad: f64,
 }
 
+/// One degree of freedom at one heading at the table's longest period, beside its long-wave
+/// limit (m/m, or rad/m for rotations).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LongWave {
+    pub dof: Dof,
+    pub heading_deg: f64,
+    pub amplitude: f64,
+    pub limit: f64,
+}
+
+impl LongWave {
+    /// The amplitude over its limit.
+    pub fn ratio(&self) -> f64 {
+        self.amplitude / self.limit
+    }
+}
+
 /// RAOs on a grid of wave frequencies and headings, interpolated linearly (in ω and in heading)
 /// on the complex values, so that every point of the table is reproduced exactly. Beyond the
 /// longest period, translations keep their last value and rotations scale with ω² (the wave
@@ -147,6 +164,28 @@ impl RaoTable {
     /// The table's headings, deg, increasing.
     pub fn headings_deg(&self) -> &[f64] {
         &self.headings_deg
+    }
+
+    /// The table at its longest period against the long-wave limits a floating body obeys:
+    /// heave → 1 m/m, pitch → k·|cos β| and roll → k·|sin β| rad/m, k = ω²/g the wave number of
+    /// deep water (DNV-RP-C205 3.2.2.3; β the heading). One row per heading and degree of
+    /// freedom where the limit is not small (|cos β|, |sin β| ≥ 0.5 for the rotations).
+    pub fn long_wave_ratios(&self) -> Vec<LongWave> {
+        let w = self.omega_rad_s[0];
+        let k = w * w / crate::constants::GRAVITY_M_S2;
+        let mut out = Vec::new();
+        for &h in &self.headings_deg {
+            let (s, c) = h.to_radians().sin_cos();
+            for (dof, limit) in [(Dof::Heave, 1.0), (Dof::Pitch, k * c.abs()), (Dof::Roll, k * s.abs())] {
+                let small = dof.is_rotation() && limit < 0.5 * k;
+                if small || self.values[dof as usize].is_none() {
+                    continue;
+                }
+                let amplitude = self.rao(dof, w, h).norm();
+                out.push(LongWave { dof, heading_deg: h, amplitude, limit });
+            }
+        }
+        out
     }
 
     /// Whether the table's headings go round the whole circle, evenly from 0°.

@@ -10,7 +10,11 @@
 //! mode, the modulus and phase (deg) of ξ/A under WAMIT's e^{iωt}, with rotations made
 //! non-dimensional by ULEN (ξ·ULEN/A): their rad/m are |ξ|/ULEN. WAMIT's PER ≤ 0 lines (the
 //! zero- and infinite-frequency limits) are skipped. WAMIT's axes are the user's: heavecomp
-//! reads them as its own (x to the bow, y to port, z up).
+//! reads them as its own (x to the bow, y to port, z up). Its lines may come in any order of
+//! period (WAMIT keeps its input's), with Fortran's `D` exponents.
+//!
+//! A CSV is read as spreadsheets write it too: a byte-order mark, CRLF line ends, quoted
+//! fields, and `;` between fields with decimal commas.
 
 use super::rao::{Dof, RaoError, RaoPoint, RaoTable};
 use std::path::{Path, PathBuf};
@@ -98,11 +102,31 @@ impl Order {
     }
 }
 
+/// One CSV field as a spreadsheet writes it: trimmed, its surrounding quotes taken off.
+fn field(c: &str) -> &str {
+    let c = c.trim();
+    c.strip_prefix('"').and_then(|c| c.strip_suffix('"')).map_or(c, str::trim)
+}
+
+/// Whether every degree of freedom at every heading lists its periods falling.
+fn falls_throughout(points: &[(usize, RaoPoint)]) -> bool {
+    let mut last: std::collections::HashMap<(Dof, u64), f64> = Default::default();
+    points.iter().all(|(_, p)| {
+        let falls = last.get(&(p.dof, p.heading_deg.to_bits())).is_none_or(|&t| p.period_s < t);
+        last.insert((p.dof, p.heading_deg.to_bits()), p.period_s);
+        falls
+    })
+}
+
 fn csv_points(text: &str) -> Result<Vec<(usize, RaoPoint)>, (usize, String)> {
+    // as spreadsheets write it: a byte-order mark, CRLF line ends, quoted fields, and in the
+    // locales with a decimal comma `;` between the fields
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let mut lines =
         text.lines().enumerate().map(|(i, l)| (i + 1, l.trim())).filter(|(_, l)| !l.is_empty() && !l.starts_with('#'));
     let (hl, header) = lines.next().ok_or((0, "no header and no rows".to_string()))?;
-    let names: Vec<&str> = header.split(',').map(str::trim).collect();
+    let sep = if header.contains(';') && !header.contains(',') { ';' } else { ',' };
+    let names: Vec<&str> = header.split(sep).map(field).collect();
     let col = |name: &str| -> Result<usize, (usize, String)> {
         names.iter().position(|n| *n == name).ok_or_else(|| {
             (hl, format!("no column `{name}`: the header needs period_s, heading_deg, dof, amplitude, phase_deg"))
@@ -111,29 +135,39 @@ fn csv_points(text: &str) -> Result<Vec<(usize, RaoPoint)>, (usize, String)> {
     let (cp, ch, cd, ca, cf) =
         (col("period_s")?, col("heading_deg")?, col("dof")?, col("amplitude")?, col("phase_deg")?);
     let mut order = Order(Default::default());
+    let mut disorder = None;
     let mut out = Vec::new();
     for (line, l) in lines {
-        let cells: Vec<&str> = l.split(',').map(str::trim).collect();
+        let cells: Vec<&str> = l.split(sep).map(field).collect();
         if cells.len() != names.len() {
             return Err((line, format!("{} fields where the header has {}", cells.len(), names.len())));
         }
         let num = |c: usize, what: &str| -> Result<f64, (usize, String)> {
-            cells[c].parse::<f64>().map_err(|_| (line, format!("{what} `{}` is not a number", cells[c])))
+            let text = if sep == ';' { cells[c].replace(',', ".") } else { cells[c].to_string() };
+            text.parse::<f64>().map_err(|_| (line, format!("{what} `{}` is not a number", cells[c])))
         };
         let (period_s, heading_deg, amplitude, phase_deg) =
             (num(cp, "period_s")?, num(ch, "heading_deg")?, num(ca, "amplitude")?, num(cf, "phase_deg")?);
         let dof = Dof::parse(cells[cd])
             .ok_or_else(|| (line, format!("dof `{}` is not one of surge, sway, heave, roll, pitch, yaw", cells[cd])))?;
         check_point(period_s, heading_deg, amplitude, phase_deg).map_err(|m| (line, m))?;
-        order.check(dof, heading_deg, period_s, line).map_err(|m| (line, m))?;
+        if let Err(m) = order.check(dof, heading_deg, period_s, line) {
+            disorder.get_or_insert((line, m));
+        }
         let amplitude = if dof.is_rotation() { amplitude.to_radians() } else { amplitude };
         out.push((line, RaoPoint { period_s, heading_deg, dof, amplitude, phase_rad: phase_deg.to_radians() }));
     }
-    Ok(out)
+    // a column that falls throughout is a column of frequencies: read, for the check of the
+    // table's periods against the sea's to say so (study/checks/vessel.rs)
+    match disorder {
+        Some(e) if !falls_throughout(&out) => Err(e),
+        _ => Ok(out),
+    }
 }
 
+/// WAMIT lists its periods in the order of its input (often decreasing, or as frequencies
+/// when its input was): any order is read, each point once.
 fn wamit_points(text: &str, ulen_m: f64) -> Result<Vec<(usize, RaoPoint)>, (usize, String)> {
-    let mut order = Order(Default::default());
     let mut out = Vec::new();
     for (i, l) in text.lines().enumerate() {
         let line = i + 1;
@@ -144,7 +178,10 @@ fn wamit_points(text: &str, ulen_m: f64) -> Result<Vec<(usize, RaoPoint)>, (usiz
         if f.len() < 5 {
             return Err((line, format!("{} fields: a WAMIT .4 line holds PER BETA I |ξ| PHA [Re Im]", f.len())));
         }
-        let num = |k: usize| f[k].parse::<f64>().map_err(|_| (line, format!("`{}` is not a number", f[k])));
+        // Fortran may write its exponent with a D
+        let num = |k: usize| {
+            f[k].replace(['D', 'd'], "E").parse::<f64>().map_err(|_| (line, format!("`{}` is not a number", f[k])))
+        };
         let (period_s, heading_deg, mode, modulus, phase_deg) = (num(0)?, num(1)?, num(2)?, num(3)?, num(4)?);
         if period_s <= 0.0 {
             continue; // WAMIT's zero- and infinite-frequency limits
@@ -153,7 +190,6 @@ fn wamit_points(text: &str, ulen_m: f64) -> Result<Vec<(usize, RaoPoint)>, (usiz
             .then(|| Dof::ALL[mode as usize - 1])
             .ok_or_else(|| (line, format!("mode {mode}: WAMIT's rigid-body modes are 1 … 6")))?;
         check_point(period_s, heading_deg, modulus, phase_deg).map_err(|m| (line, m))?;
-        order.check(dof, heading_deg, period_s, line).map_err(|m| (line, m))?;
         let amplitude = if dof.is_rotation() { modulus / ulen_m } else { modulus };
         out.push((line, RaoPoint { period_s, heading_deg, dof, amplitude, phase_rad: phase_deg.to_radians() }));
     }

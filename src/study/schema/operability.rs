@@ -2,6 +2,7 @@
 //! seeds and length of the runs per cell) and its `[[operability.criterion]]` list.
 
 use crate::params;
+use crate::study::params::Acts;
 use crate::study::params::Check::*;
 use serde::{Deserialize, Serialize};
 
@@ -139,9 +140,9 @@ params! {
         record: Option<String> ["path"] = None;
         /// Inline scatter table instead of a record: occurrences (hours, or any weights) per
         /// H_s bin (rows) and period bin (columns).
-        occurrences: Option<Vec<Vec<f64>>> ["h"] = None;
+        occurrences: Option<Vec<Vec<f64>>> ["h"] = None, acts Acts::Unset("record");
         /// Period of an inline table's columns, `tz` or `tp` (a record says by its column).
-        period: PeriodColumn ["-"] = PeriodColumn::Tz;
+        period: PeriodColumn ["-"] = PeriodColumn::Tz, acts Acts::Set("occurrences");
         /// Edges of the H_s bins (at least two, increasing).
         hs_edges_m: Vec<f64> ["m"], check NonNegative;
         /// Edges of the period bins (at least two, increasing).
@@ -163,10 +164,10 @@ params! {
         wave_headings_deg: Option<Vec<f64>> ["deg"] = None, check Range(-360.0, 360.0);
         /// How a cell run at several headings passes: `every` (at each of them) or `best` (at
         /// one at least: the vessel turns to its best heading for each sea state).
-        heading_rule: HeadingRule ["-"] = HeadingRule::Every;
+        heading_rule: HeadingRule ["-"] = HeadingRule::Every, acts Acts::Set("wave_headings_deg");
         /// Least lengths of the workable weather windows counted in the hourly record (needs
         /// its `time_utc` column).
-        window_hours: Vec<f64> ["h"] = vec![6.0, 12.0, 24.0], check AboveUpTo(0.0, 87600.0);
+        window_hours: Vec<f64> ["h"] = vec![6.0, 12.0, 24.0], check AboveUpTo(0.0, 87600.0), acts Acts::Set("record");
         /// How the cells are judged: `time-domain` (runs of the nonlinear model), `frequency-domain`
         /// (the closed loop linearised, spectral statistics per cell: docs/operability.md,
         /// "Frequency domain") or `hybrid` (the frequency domain, and the time domain for the
@@ -176,15 +177,15 @@ params! {
         /// lies within this band round 1 (1 − band … 1 + band), for every criterion; unset: each
         /// criterion's own (its `hybrid_band`, or its kind's, from the frequency domain's error
         /// against the time domain at site A: [`CriterionKind::hybrid_band`]).
-        hybrid_band: Option<f64> ["-"] = None, check Range(0.0, 10.0);
+        hybrid_band: Option<f64> ["-"] = None, check Range(0.0, 10.0), acts Acts::Is("method", &["hybrid"]);
         /// `time-domain`: also screen every cell in the frequency domain and compare the two in the
         /// report and `operability_spectral.csv` (a `hybrid` study compares the cells it runs).
-        compare_spectral: bool ["-"] = false;
+        compare_spectral: bool ["-"] = false, acts Acts::Is("method", &["time-domain"]);
         /// Time simulated at the start of each time-domain run and not counted in its figures:
         /// the plant starts at rest in a sea already under way, and the transient of taking up
         /// its motion is not the sea state's (a motor's chamber pressure can peak 100 bar above
         /// its steady extremes in the first seconds). 0 counts every step, as before.
-        start_up_s: f64 ["s"] = 0.0, check Range(0.0, 1e4);
+        start_up_s: f64 ["s"] = 0.0, check Range(0.0, 1e4), acts Acts::Is("method", &["time-domain", "hybrid"]);
         /// Open the report with the answer for the site: which kind of design (translational or
         /// rotational), by how much, why, and what would change it (needs designs of both kinds;
         /// the `simulate` task's runs give the energy, power, pressure and make-up flow).
@@ -204,15 +205,15 @@ params! {
         /// The limit, in the kind's unit (m, the tension ratio, bar, kW, or the metric's).
         limit: f64 ["kind's unit"], check Positive;
         /// Key path of `summary.json` (`kind = "summary"`), e.g. `end_stop.hits`.
-        metric: Option<String> ["-"] = None;
+        metric: Option<String> ["-"] = None, acts Acts::Is("kind", &["summary"]);
         /// `max` or `min` for `kind = "summary"`.
-        bound: Option<Bound> ["-"] = None;
+        bound: Option<Bound> ["-"] = None, acts Acts::Is("kind", &["summary"]);
         /// Corner frequency of the high-pass for `kind = "load-motion-wave-band"` (below the
         /// wave band: 0.02 Hz keeps periods under 50 s).
-        cutoff_hz: Option<f64> ["Hz"] = None, check Positive;
+        cutoff_hz: Option<f64> ["Hz"] = None, check Positive, acts Acts::Is("kind", &["load-motion-wave-band"]);
         /// `hybrid`: the band of spectral utilisation round 1 in which the time domain judges
         /// the cell (unset: `operability.hybrid_band`, else the kind's).
-        hybrid_band: Option<f64> ["-"] = None, check Range(0.0, 10.0);
+        hybrid_band: Option<f64> ["-"] = None, check Range(0.0, 10.0), acts Acts::Is("/operability.method", &["hybrid"]);
         /// Label in the outputs (default: the kind).
         name: Option<String> ["-"] = None;
     }

@@ -1,6 +1,7 @@
 //! Study-file tables of the design optimiser: `[optimise]` and `[[variable]]`.
 
 use crate::params;
+use crate::study::params::Acts;
 use crate::study::params::Check::*;
 use serde::{Deserialize, Serialize};
 
@@ -52,7 +53,7 @@ params! {
         /// Several designs, each searched on its own with the `[[variable]]`s that name it (or
         /// name no design) and compared in one report: the concepts of a site design, each from
         /// catalogue parts (instead of `design`).
-        designs: Vec<String> ["-"] = Vec::new();
+        designs: Vec<String> ["-"] = Vec::new(), acts Acts::Unset("design");
         /// Load cases to optimise over (default: all).
         cases: Option<Vec<String>> ["-"] = None;
         /// Weights of the cases for `mean` (default: equal).
@@ -268,13 +269,13 @@ params! {
         /// Key path.
         key: String ["-"];
         /// Lower bound (with `catalogue`: its smallest size, not given).
-        min: f64 ["key's unit"];
+        min: f64 ["key's unit"], acts Acts::Unset("catalogue");
         /// Upper bound (with `catalogue`: its largest size, not given).
-        max: f64 ["key's unit"];
+        max: f64 ["key's unit"], acts Acts::Unset("catalogue");
         /// Catalogue step: values are rounded to min + k·step.
-        step: Option<f64> ["key's unit"] = None, check Positive;
+        step: Option<f64> ["key's unit"] = None, check Positive, acts Acts::Unset("catalogue");
         /// Catalogue values (instead of a step): the nearest is used.
-        values: Option<Vec<f64>> ["key's unit"] = None;
+        values: Option<Vec<f64>> ["key's unit"] = None, acts Acts::All(&[Acts::Unset("step"), Acts::Unset("catalogue")]);
         /// A catalogue file of sizes (CSV, relative to the study file; instead of `min`, `max`,
         /// `step` and `values`): `#` lines naming its source, a header of keys of the key's
         /// design table in their units — the key's own field first, then the fields each size

@@ -4,6 +4,7 @@
 use super::kinds::Thermal;
 use crate::gas::GasModelKind;
 use crate::params;
+use crate::study::params::Acts;
 use crate::study::params::Check::*;
 use serde::{Deserialize, Serialize};
 
@@ -61,22 +62,22 @@ params! {
         /// 200 kW and above (95.8 %).
         motor_efficiency: f64 ["-"] = 0.958, check AboveUpTo(0.0, 1.0);
         /// Pressure-compensated: supply pressure fall from no flow to full displacement.
-        droop_bar: f64 ["bar"] = 5.0, check Range(0.1, 100.0);
+        droop_bar: f64 ["bar"] = 5.0, check Range(0.1, 100.0), acts Acts::Is("../supply.kind", &["pressure-compensated"]);
         /// Pressure-compensated: `first-order` or `second-order` swash-plate response.
-        swash_order: SwashOrder ["-"] = SwashOrder::FirstOrder;
+        swash_order: SwashOrder ["-"] = SwashOrder::FirstOrder, acts Acts::Is("../supply.kind", &["pressure-compensated"]);
         /// Pressure-compensated: swash-plate time constant τ (second order: 1/ω). Typical
         /// stroking times of compensated pumps are 50–150 ms, about 3τ.
-        swash_time_constant_s: f64 ["s"] = 0.03, check Range(1e-4, 10.0);
+        swash_time_constant_s: f64 ["s"] = 0.03, check Range(1e-4, 10.0), acts Acts::Is("../supply.kind", &["pressure-compensated"]);
         /// Pressure-compensated, second order: damping ratio ζ.
-        swash_damping: f64 ["-"] = 0.7, check Range(0.01, 10.0);
+        swash_damping: f64 ["-"] = 0.7, check Range(0.01, 10.0), acts Acts::All(&[Acts::Is("../supply.kind", &["pressure-compensated"]), Acts::Is("swash_order", &["second-order"])]);
         /// Pressure-compensated: power limiter on the whole set (hyperbolic power control, as
         /// Rexroth's LR): displacement held below P/(Δp n D ω); unset: none.
-        power_limit_kw: Option<f64> ["kW"] = None, check Range(0.1, 1e5);
+        power_limit_kw: Option<f64> ["kW"] = None, check Range(0.1, 1e5), acts Acts::Is("../supply.kind", &["pressure-compensated"]);
         /// Pressure-compensated: control flow of each compensator to drain.
         standby_flow_lpm: f64 ["L/min"] = 2.0, check Range(0.0, 1000.0);
         /// Fixed-displacement: pressure rise over the relief setting that passes the pumps'
         /// full flow.
-        relief_override_bar: f64 ["bar"] = 10.0, check Range(0.1, 200.0);
+        relief_override_bar: f64 ["bar"] = 10.0, check Range(0.1, 200.0), acts Acts::Is("../supply.kind", &["fixed-displacement"]);
         /// Oil volume of the pressure line from the pumps to the valve (20 m of DN 80 pipe is
         /// about 100 L).
         line_volume_l: f64 ["L"] = 100.0, check Range(0.01, 1e5);
@@ -105,7 +106,7 @@ params! {
         thermal: Thermal ["-"] = Thermal::TimeConstant;
         /// τ = m c_v/(hA) at the precharge state (4.22); bladder accumulators of tens of litres
         /// have τ of about 10–60 s (Pourmovahed and Otis, ASME J. Dyn. Syst. 112, 1990).
-        thermal_time_constant_s: f64 ["s"] = 30.0, check Range(0.1, 1e5);
+        thermal_time_constant_s: f64 ["s"] = 30.0, check Range(0.1, 1e5), acts Acts::Is("thermal", &["time-constant"]);
         /// Line loss of one accumulator at `line_rated_flow_lpm` (half laminar, half turbulent).
         line_pressure_drop_bar: f64 ["bar"] = 2.0, check Range(0.01, 500.0);
         /// Flow at which `line_pressure_drop_bar` is given.

@@ -6,6 +6,7 @@ use super::kinds::*;
 use super::power::SupplyKind;
 use crate::gas::GasModelKind;
 use crate::params;
+use crate::study::params::Acts;
 use crate::study::params::Check::*;
 use serde::Serialize;
 
@@ -62,31 +63,31 @@ params! {
         kind: SeaKind ["-"];
         /// Significant wave height H_s (spectral kinds). Typical: the North Atlantic scatter
         /// diagram of DNV-RP-C205 (table C-2) ends at H_s 17 m.
-        hs_m: Option<f64> ["m"] = None, check Range(0.01, 30.0), typical AboveUpTo(0.0, 17.0);
+        hs_m: Option<f64> ["m"] = None, check Range(0.01, 30.0), typical AboveUpTo(0.0, 17.0), acts Acts::Is("kind", &["jonswap", "pierson-moskowitz"]);
         /// Peak period T_p (spectral kinds). Typical: wind seas and swell, 3–25 s (DNV-RP-C205).
-        tp_s: Option<f64> ["s"] = None, check Range(1.0, 40.0), typical Range(3.0, 25.0);
+        tp_s: Option<f64> ["s"] = None, check Range(1.0, 40.0), typical Range(3.0, 25.0), acts Acts::Is("kind", &["jonswap", "pierson-moskowitz"]);
         /// JONSWAP peak enhancement γ.
-        gamma: f64 ["-"] = 3.3, check Range(1.0, 10.0);
+        gamma: f64 ["-"] = 3.3, check Range(1.0, 10.0), acts Acts::Is("kind", &["jonswap"]);
         /// Number of harmonic components (figure 2 uses 38).
-        components: u64 ["-"] = 38u64, check Range(1.0, 10000.0);
+        components: u64 ["-"] = 38u64, check Range(1.0, 10000.0), acts Acts::Is("kind", &["jonswap", "pierson-moskowitz"]);
         /// Lower edge of the frequency band (default 0.4 ω_p).
-        omega_min_rad_s: Option<f64> ["rad/s"] = None, check Range(0.01, 100.0);
+        omega_min_rad_s: Option<f64> ["rad/s"] = None, check Range(0.01, 100.0), acts Acts::Is("kind", &["jonswap", "pierson-moskowitz"]);
         /// Upper edge of the frequency band (default 4 ω_p).
-        omega_max_rad_s: Option<f64> ["rad/s"] = None, check Range(0.01, 100.0);
+        omega_max_rad_s: Option<f64> ["rad/s"] = None, check Range(0.01, 100.0), acts Acts::Is("kind", &["jonswap", "pierson-moskowitz"]);
         /// Significant roll amplitude (twice the standard deviation); 0 for none.
         roll_significant_amplitude_deg: f64 ["deg"] = 0.0, check Range(0.0, 30.0);
         /// Peak period of the roll spectrum (default: the wave T_p).
-        roll_tp_s: Option<f64> ["s"] = None, check Range(1.0, 60.0);
+        roll_tp_s: Option<f64> ["s"] = None, check Range(1.0, 60.0), acts Acts::Positive("roll_significant_amplitude_deg");
         /// Significant pitch amplitude; 0 for none.
         pitch_significant_amplitude_deg: f64 ["deg"] = 0.0, check Range(0.0, 30.0);
         /// Peak period of the pitch spectrum (default: the wave T_p).
-        pitch_tp_s: Option<f64> ["s"] = None, check Range(1.0, 60.0);
+        pitch_tp_s: Option<f64> ["s"] = None, check Range(1.0, 60.0), acts Acts::Positive("pitch_significant_amplitude_deg");
         /// Amplitude of a `regular` wave.
-        amplitude_m: Option<f64> ["m"] = None, check Range(0.001, 20.0);
+        amplitude_m: Option<f64> ["m"] = None, check Range(0.001, 20.0), acts Acts::Is("kind", &["regular"]);
         /// Period of a `regular` wave.
-        period_s: Option<f64> ["s"] = None, check Range(1.0, 40.0);
+        period_s: Option<f64> ["s"] = None, check Range(1.0, 40.0), acts Acts::Is("kind", &["regular"]);
         /// MRU record for `mru-file`, relative to the study file (columns in docs/model.md).
-        file: Option<String> ["path"] = None;
+        file: Option<String> ["path"] = None, acts Acts::Is("kind", &["mru-file"]);
         /// Sea-water density.
         water_density_kg_m3: f64 ["kg/m³"] = 1025.0, check Range(900.0, 1100.0);
     }
@@ -401,7 +402,7 @@ params! {
         gas_model: GasModelKind ["-"] = GasModelKind::BenderRefit;
         /// Gas volume at mid-stroke V_N2 (the report's example: 5 × the swept volume); or give
         /// the accumulator by its precharge instead (`precharge_bar`, `accumulator_volume_l`).
-        gas_volume_l: Option<f64> ["L"] = None, check Range(0.1, 1e6);
+        gas_volume_l: Option<f64> ["L"] = None, check Range(0.1, 1e6), acts Acts::All(&[Acts::Unset("precharge_bar"), Acts::Unset("accumulator_volume_l")]);
         /// Precharge pressure (absolute) of the empty accumulator, as on its nameplate; with
         /// `accumulator_volume_l` it fixes the gas mass, and the gas volume at mid-stroke follows
         /// from the pressure there (the real-gas density at the ambient temperature).
@@ -418,7 +419,7 @@ params! {
         /// `time-constant`, `adiabatic` or `isothermal`.
         thermal: Thermal ["-"] = Thermal::TimeConstant;
         /// τ = m c_v/(hA) at the initial state (4.22).
-        thermal_time_constant_s: f64 ["s"] = 60.0, check Range(0.1, 1e5);
+        thermal_time_constant_s: f64 ["s"] = 60.0, check Range(0.1, 1e5), acts Acts::Is("thermal", &["time-constant"]);
         /// Passive cylinder piston diameter.
         passive_bore_mm: f64 ["mm"], check Range(10.0, 2000.0);
         /// Oil volume of the passive chamber at full retraction, line included.
@@ -465,15 +466,15 @@ params! {
         /// Cable-tension feedback (5.8–5.9).
         tension_feedback: bool ["-"] = false;
         /// Multiplier on the actuator acceleration of (5.9).
-        tension_gain: f64 ["-"] = 1.0, check Range(0.0, 100.0);
+        tension_gain: f64 ["-"] = 1.0, check Range(0.0, 100.0), acts Acts::Is("tension_feedback", &["true"]);
         /// Leak time constant of the tension loop's velocity integrator.
-        tension_leak_time_s: f64 ["s"] = 20.0, check AboveUpTo(0.0, 1e5);
+        tension_leak_time_s: f64 ["s"] = 20.0, check AboveUpTo(0.0, 1e5), acts Acts::Is("tension_feedback", &["true"]);
         /// Feed the actuator's static leakage flow forward with the velocity demand (needs
         /// `feedforward` or `tension_feedback`).
-        leakage_compensation: bool ["-"] = true;
+        leakage_compensation: bool ["-"] = true, acts Acts::Any(&[Acts::Is("feedforward", &["true"]), Acts::Is("tension_feedback", &["true"])]);
         /// Evaluate the inverse valve (5.7) at the force the demanded motion needs,
         /// F₀ + J·a + B·v, rather than at the static force F₀.
-        dynamic_feedforward: bool ["-"] = true;
+        dynamic_feedforward: bool ["-"] = true, acts Acts::Any(&[Acts::Is("feedforward", &["true"]), Acts::Is("tension_feedback", &["true"])]);
         /// Volumetric efficiency η_v of (5.6).
         volumetric_efficiency: f64 ["-"] = 1.0, check Range(0.3, 1.0);
         /// Cycle time of the digital controller, which reads the `[sensors]` at its instants
@@ -481,24 +482,24 @@ params! {
         /// report's controller).
         cycle_time_s: f64 ["s"] = 0.0, check Range(0.0, 1.0);
         /// Apply each cycle's command one cycle later (the computation time).
-        computation_delay: bool ["-"] = false;
+        computation_delay: bool ["-"] = false, acts Acts::Positive("cycle_time_s");
         /// Time constant of the first-order filter on the error's difference quotient (the
         /// derivative of a digital controller); 0: no filter.
-        derivative_filter_time_s: f64 ["s"] = 0.01, check Range(0.0, 10.0);
+        derivative_filter_time_s: f64 ["s"] = 0.01, check Range(0.0, 10.0), acts Acts::Positive("cycle_time_s");
         /// Corner of a second-order Butterworth low-pass on the measured cable force the
         /// tension feedback reads (a digital controller); unset: none.
-        force_low_pass_hz: Option<f64> ["Hz"] = None, check Positive;
+        force_low_pass_hz: Option<f64> ["Hz"] = None, check Positive, acts Acts::All(&[Acts::Positive("cycle_time_s"), Acts::Is("tension_feedback", &["true"])]);
         /// Corner of a second-order Butterworth low-pass on the crane-tip acceleration the
         /// feedforward reads; unset: none.
-        acceleration_low_pass_hz: Option<f64> ["Hz"] = None, check Positive;
+        acceleration_low_pass_hz: Option<f64> ["Hz"] = None, check Positive, acts Acts::All(&[Acts::Positive("cycle_time_s"), Acts::Is("feedforward", &["true"])]);
         /// Centre of a notch on the valve command, at the actuator's hydraulic mode (`inspect`
         /// gives it); unset: none.
-        notch_hz: Option<f64> ["Hz"] = None, check Positive;
+        notch_hz: Option<f64> ["Hz"] = None, check Positive, acts Acts::Positive("cycle_time_s");
         /// Put the notch at the hydraulic mode ω_h/2π of (3.19, 3.29) of the design on each
         /// case (what `inspect` reports), instead of at `notch_hz`.
-        notch_at_hydraulic_mode: bool ["-"] = false;
+        notch_at_hydraulic_mode: bool ["-"] = false, acts Acts::All(&[Acts::Positive("cycle_time_s"), Acts::Unset("notch_hz")]);
         /// Width of the notch between its −3 dB points.
-        notch_width_hz: f64 ["Hz"] = 2.0, check Positive;
+        notch_width_hz: f64 ["Hz"] = 2.0, check Positive, acts Acts::Any(&[Acts::Set("notch_hz"), Acts::Is("notch_at_hydraulic_mode", &["true"])]);
     }
 }
 

@@ -3,6 +3,7 @@
 //! crane base is the wave elevation; roll and pitch from `[sea]`).
 
 use crate::params;
+use crate::study::params::Acts;
 use crate::study::params::Check::*;
 use serde::{Deserialize, Serialize};
 
@@ -41,38 +42,38 @@ params! {
         kind: VesselKind ["-"];
         /// The direction the waves travel to, from the vessel's x axis towards y: 180 head
         /// seas, 90 waves travelling to port (beam seas from starboard), 0 following seas.
-        wave_heading_deg: f64 ["deg"] = 180.0, check Range(-360.0, 360.0);
+        wave_heading_deg: f64 ["deg"] = 180.0, check Range(-360.0, 360.0), acts Acts::Is("kind", &["rao-table", "hull"]);
         /// Short-crested seas: each wave component travels at its own direction, drawn about
         /// the heading from the cos-2s spreading of DNV-RP-C205 (3.5.8.4), D ∝ cos^{2s}(θ/2)
         /// (wind sea s ≈ 4–9, swell s ≥ 13); unset: long-crested, every component at the heading.
-        spreading_s: Option<f64> ["-"] = None, check Range(1.0, 100.0);
+        spreading_s: Option<f64> ["-"] = None, check Range(1.0, 100.0), acts Acts::All(&[Acts::Is("kind", &["rao-table", "hull"]), Acts::Is("/sea.kind", &["jonswap", "pierson-moskowitz"])]);
         /// The crane base [x, y, z] from the RAO reference point in the vessel's axes.
-        crane_base_m: Vec<f64> ["m"] = vec![0.0, 0.0, 0.0], check Range(-500.0, 500.0);
+        crane_base_m: Vec<f64> ["m"] = vec![0.0, 0.0, 0.0], check Range(-500.0, 500.0), acts Acts::Is("kind", &["rao-table", "hull"]);
         /// `rao-table`: the RAO file, relative to the study file.
-        file: Option<String> ["path"] = None;
-        /// `rao-table`: `csv` (heavecomp's) or `wamit-4` (WAMIT's `.4`).
-        format: RaoFileFormat ["-"] = RaoFileFormat::Csv;
+        file: Option<String> ["path"] = None, acts Acts::Is("kind", &["rao-table"]);
+        /// `rao-table`: `csv` (heavecomp's) or `wamit-4` (WAMIT's `.4`; `wamit4` is read too).
+        format: RaoFileFormat ["-"] = RaoFileFormat::Csv, acts Acts::Is("kind", &["rao-table"]);
         /// `rao-table`, `wamit-4`: WAMIT's length scale ULEN, by which rotations are made
         /// non-dimensional.
-        wamit_length_m: f64 ["m"] = 1.0, check AboveUpTo(0.0, 1e4);
+        wamit_length_m: f64 ["m"] = 1.0, check AboveUpTo(0.0, 1e4), acts Acts::All(&[Acts::Is("kind", &["rao-table"]), Acts::Is("format", &["wamit-4", "wamit4"])]);
         /// `hull`: length between perpendiculars.
-        length_m: Option<f64> ["m"] = None, check AboveUpTo(0.0, 500.0);
+        length_m: Option<f64> ["m"] = None, check AboveUpTo(0.0, 500.0), acts Acts::Is("kind", &["hull"]);
         /// `hull`: beam.
-        beam_m: Option<f64> ["m"] = None, check AboveUpTo(0.0, 100.0);
+        beam_m: Option<f64> ["m"] = None, check AboveUpTo(0.0, 100.0), acts Acts::Is("kind", &["hull"]);
         /// `hull`: draft.
-        draft_m: Option<f64> ["m"] = None, check AboveUpTo(0.0, 50.0);
+        draft_m: Option<f64> ["m"] = None, check AboveUpTo(0.0, 50.0), acts Acts::Is("kind", &["hull"]);
         /// `hull`: depth of the hull, keel to deck (the draft must be less).
-        depth_m: Option<f64> ["m"] = None, check AboveUpTo(0.0, 60.0);
+        depth_m: Option<f64> ["m"] = None, check AboveUpTo(0.0, 60.0), acts Acts::Is("kind", &["hull"]);
         /// `hull`: block coefficient C_B.
-        block_coefficient: Option<f64> ["-"] = None, check AboveUpTo(0.0, 1.0);
+        block_coefficient: Option<f64> ["-"] = None, check AboveUpTo(0.0, 1.0), acts Acts::Is("kind", &["hull"]);
         /// `hull`: transverse metacentric height GM (an unstable hull, GM ≤ 0, is refused).
-        gm_m: Option<f64> ["m"] = None, check AboveUpTo(0.0, 50.0);
+        gm_m: Option<f64> ["m"] = None, check AboveUpTo(0.0, 50.0), acts Acts::Is("kind", &["hull"]);
         /// `hull`: roll natural period; or give `roll_radius_of_gyration_m`.
-        roll_period_s: Option<f64> ["s"] = None, check Range(2.0, 60.0);
+        roll_period_s: Option<f64> ["s"] = None, check Range(2.0, 60.0), acts Acts::Is("kind", &["hull"]);
         /// `hull`: roll radius of gyration with the added inertia, r₄ (T₄ = 2π r₄/√(g GM)).
-        roll_radius_of_gyration_m: Option<f64> ["m"] = None, check AboveUpTo(0.0, 100.0);
+        roll_radius_of_gyration_m: Option<f64> ["m"] = None, check AboveUpTo(0.0, 100.0), acts Acts::All(&[Acts::Is("kind", &["hull"]), Acts::Unset("roll_period_s")]);
         /// `hull`: roll damping ratio ζ₄, of critical, radiation and viscous together (a ship
         /// with bilge keels: 0.05–0.1).
-        roll_damping_ratio: Option<f64> ["-"] = None, check Range(0.0, 0.99);
+        roll_damping_ratio: Option<f64> ["-"] = None, check Range(0.0, 0.99), acts Acts::Is("kind", &["hull"]);
     }
 }

@@ -1,9 +1,9 @@
 //! Rules across the sensors, the controllers and the integrator, and the controller's model
 //! of the plant, checked before any work.
 
-use super::model::Design;
-use super::params::{KeyError, number};
-use super::schema::*;
+use crate::study::model::Design;
+use crate::study::params::{KeyError, number};
+use crate::study::schema::*;
 
 /// The sensors against the controllers and the integrator: non-ideal sensors need a digital
 /// controller, every sample period must be one the integration can stop at (a whole number of
@@ -103,7 +103,7 @@ pub fn check_sensors(
                 && ct > 0.0
                 && r * ct < 0.5
             {
-                super::params::warn(
+                crate::study::params::warn(
                     key,
                     &format!(
                         "{} Hz under a {} Hz controller (`design[{di}]({}).controller.cycle_time_s`): each sample is read {:.0} times",

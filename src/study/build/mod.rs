@@ -1,7 +1,9 @@
-//! From resolved study tables (study units) to components and systems (SI).
+//! From resolved study tables (study units) to components and systems (SI); the power unit
+//! (`power`) and the lowering (`operation`) in their own files.
 
-use super::model::{RigDef, Study};
-use super::schema::*;
+pub mod operation;
+pub mod power;
+
 use crate::crane::{Crane, tip_table::TipTable};
 use crate::gas::GasError;
 use crate::hydraulics::supply::SupplyError;
@@ -9,6 +11,8 @@ use crate::hydraulics::{Cylinder, Fluid, Motor, PowerUnit, Relief, Valve};
 use crate::mechanics::{Cable, Drum};
 use crate::operations::payout::PayoutError;
 use crate::sea::{Harmonics, Spectrum};
+use crate::study::model::{RigDef, Study};
+use crate::study::schema::*;
 use crate::system::rig::{Rig, RigControl, Signal};
 use crate::system::{Integrator, RunSettings, StepCheck};
 use crate::vessel::{Calm, SpectralSea, VesselMotion};
@@ -264,7 +268,7 @@ fn wave_following_motion(study: &Study) -> Box<dyn VesselMotion> {
 
 /// The crane tip at rest from the vessel's RAO reference point, m (vessel axes): the crane base
 /// plus the tip in the base frame.
-pub fn tip_on_vessel_m(study: &Study, v: &super::model::VesselDef) -> [f64; 3] {
+pub fn tip_on_vessel_m(study: &Study, v: &crate::study::model::VesselDef) -> [f64; 3] {
     let tip = crane(&study.crane).tip_in_base_m();
     let base = v.crane_base_m();
     [base[0] + tip.x, base[1] + tip.y, base[2] + tip.z]

@@ -3,11 +3,12 @@
 //! designs and cases it assesses. Every failure names its key (and for the record its file and
 //! line) before any run starts.
 
-use super::checks::unique;
-use super::model::{Case, CellSea, Design, Hourly, OperabilityDef};
-use super::params::KeyError;
-use super::schema::*;
 use crate::sea::scatter::{Bins, EdgeList, PeriodKind, ScatterTable, SeaStateRecord};
+use crate::study::checks::given_names::{GivenNames, Named};
+use crate::study::checks::unique;
+use crate::study::model::{Case, CellSea, Design, Hourly, OperabilityDef};
+use crate::study::params::KeyError;
+use crate::study::schema::*;
 use std::path::Path;
 
 /// Resolves and checks `[operability]`; errors go to `errs`.
@@ -16,14 +17,16 @@ pub fn resolve(
     raw: &RawOperability,
     sea: Option<&Sea>,
     output_interval_s: f64,
-    designs: &[Design],
-    cases: &[Case],
+    (designs, cases, given): (&[Design], &[Case], &GivenNames),
     errs: &mut Vec<KeyError>,
 ) -> Option<OperabilityDef> {
     let spec = raw.resolve("operability").map_err(|e| errs.push(e)).ok()?;
     let n0 = errs.len();
     let criteria = criteria(&spec, output_interval_s, errs);
+    // a name is checked against the names the study gives (a design refused for its own
+    // reasons is not "no design named …"), and the list kept of those that resolved
     let names = |v: &Option<Vec<String>>, all: Vec<&String>, key: &str, errs: &mut Vec<KeyError>| -> Vec<String> {
+        let what = if key == "designs" { Named::Design } else { Named::Case };
         match v {
             None => all.into_iter().cloned().collect(),
             Some(list) => {
@@ -32,13 +35,7 @@ pub fn resolve(
                 }
                 unique(&format!("operability.{key}"), list, errs);
                 for (i, n) in list.iter().enumerate() {
-                    if !all.contains(&n) {
-                        let known: Vec<String> = all.iter().map(|a| format!("`{a}`")).collect();
-                        errs.push(KeyError::value(
-                            format!("operability.{key}[{i}]"),
-                            format!("no {} named `{n}`; the study has {}", &key[..key.len() - 1], known.join(", ")),
-                        ));
-                    }
+                    given.check(what, format!("operability.{key}[{i}]"), n, errs);
                 }
                 // study order
                 all.into_iter().filter(|a| list.contains(a)).cloned().collect()
@@ -85,10 +82,8 @@ pub fn resolve(
         }
     };
     let (table, hourly) = match (&spec.record, &spec.occurrences) {
-        (Some(_), Some(_)) => {
-            errs.push(KeyError::new("operability", "give `record` or `occurrences`, not both"));
-            (None, None)
-        }
+        // both: the declaration of `occurrences` (study/checks/acts.rs)
+        (Some(_), Some(_)) => (None, None),
         (None, None) => {
             errs.push(KeyError::value(
                 "operability",
@@ -102,7 +97,7 @@ pub fn resolve(
         },
         (None, Some(occ)) => match &bins {
             None => (None, None),
-            Some(b) => (inline(occ, &spec, b, raw, errs), None),
+            Some(b) => (inline(occ, &spec, b, errs), None),
         },
     };
     // the record's bytes, so that a merge can tell a record edited since its shards ran
@@ -190,37 +185,10 @@ pub fn resolve(
 /// a pumped supply, a sensor whose rate is not a whole multiple of its controller's, a
 /// criterion the spectral method has no figure for. `frequency-domain` refuses them; `hybrid`
 /// warns that their cells run in the time domain.
-pub fn check_method(
-    def: &OperabilityDef,
-    raw: &RawOperability,
-    designs: &[Design],
-    sensors: &SensorSpec,
-    errs: &mut Vec<KeyError>,
-) {
+pub fn check_method(def: &OperabilityDef, designs: &[Design], sensors: &SensorSpec, errs: &mut Vec<KeyError>) {
     let m = def.spec.method;
-    if raw.hybrid_band.is_some() && m != OperabilityMethod::Hybrid {
-        errs.push(KeyError::new("operability.hybrid_band", "only `method = \"hybrid\"` reads it"));
-    }
-    for (i, c) in raw.criterion.iter().flatten().enumerate() {
-        if c.hybrid_band.is_some() && m != OperabilityMethod::Hybrid {
-            errs.push(KeyError::new(
-                format!("operability.criterion[{i}].hybrid_band"),
-                "only `method = \"hybrid\"` reads it",
-            ));
-        }
-    }
-    if raw.start_up_s.is_some() && m == OperabilityMethod::FrequencyDomain {
-        errs.push(KeyError::new(
-            "operability.start_up_s",
-            "the frequency domain has no start-up to leave out (its statistics are the steady state's); only the time domain's runs read it (`time-domain`, `hybrid`)",
-        ));
-    }
-    if raw.compare_spectral.is_some() && m != OperabilityMethod::TimeDomain {
-        errs.push(KeyError::new(
-            "operability.compare_spectral",
-            "only `method = \"time-domain\"` reads it (a `hybrid` study compares the cells it runs in the time domain)",
-        ));
-    }
+    // `hybrid_band`, `start_up_s` and `compare_spectral` where the method does not read them:
+    // their `acts` declarations (study/checks/acts.rs)
     if m == OperabilityMethod::TimeDomain && !def.spec.compare_spectral {
         return;
     }
@@ -229,9 +197,11 @@ pub fn check_method(
             key,
             format!("{what}: `method = \"frequency-domain\"` cannot judge it; `hybrid` runs it in the time domain"),
         )),
-        OperabilityMethod::Hybrid => super::params::warn(&key, &format!("{what}: its cells run in the time domain")),
+        OperabilityMethod::Hybrid => {
+            crate::study::params::warn(&key, &format!("{what}: its cells run in the time domain"))
+        }
         OperabilityMethod::TimeDomain => {
-            super::params::warn(&key, &format!("{what}: `compare_spectral` has no spectral figure for it"))
+            crate::study::params::warn(&key, &format!("{what}: `compare_spectral` has no spectral figure for it"))
         }
     };
     for (i, c) in def.criteria.iter().enumerate() {
@@ -290,21 +260,13 @@ fn criteria(spec: &OperabilitySpec, output_interval_s: f64, errs: &mut Vec<KeyEr
     for (i, r) in spec.criterion.iter().enumerate() {
         let p = format!("operability.criterion[{i}]");
         let Ok(c) = r.resolve(&p).map_err(|e| errs.push(e)) else { continue };
-        match c.kind {
-            CriterionKind::Summary => {
-                if c.metric.is_none() {
-                    errs.push(KeyError::value(format!("{p}.metric"), "missing value: `summary` needs a key path"));
-                }
-                if c.bound.is_none() {
-                    errs.push(KeyError::value(format!("{p}.bound"), "missing value: `summary` needs `max` or `min`"));
-                }
+        // `metric` and `bound` of another kind: their `acts` declarations (study/checks/acts.rs)
+        if c.kind == CriterionKind::Summary {
+            if c.metric.is_none() {
+                errs.push(KeyError::value(format!("{p}.metric"), "missing value: `summary` needs a key path"));
             }
-            _ => {
-                for (k, set) in [("metric", c.metric.is_some()), ("bound", c.bound.is_some())] {
-                    if set {
-                        errs.push(KeyError::new(format!("{p}.{k}"), "only `kind = \"summary\"` reads it"));
-                    }
-                }
+            if c.bound.is_none() {
+                errs.push(KeyError::value(format!("{p}.bound"), "missing value: `summary` needs `max` or `min`"));
             }
         }
         match (c.kind, c.cutoff_hz) {
@@ -331,12 +293,8 @@ fn criteria(spec: &OperabilitySpec, output_interval_s: f64, errs: &mut Vec<KeyEr
                     ),
                 ))
             }
-            (CriterionKind::LoadMotionWaveBand, Some(_)) => {}
-            (_, Some(_)) => errs.push(KeyError::new(
-                format!("{p}.cutoff_hz"),
-                "only `kind = \"load-motion-wave-band\"` reads it",
-            )),
-            (_, None) => {}
+            // `cutoff_hz` of another kind: its `acts` declaration (study/checks/acts.rs)
+            _ => {}
         }
         if c.kind == CriterionKind::Slack && c.limit >= 1.0 {
             errs.push(KeyError::value(
@@ -410,7 +368,7 @@ fn from_record(
     };
     let outside = record.hs_m.iter().zip(&record.period_s).filter(|&(&h, &p)| bins.cell(h, p).is_none()).count();
     if outside > 0 {
-        super::params::warn(
+        crate::study::params::warn(
             "operability.record",
             &format!(
                 "{outside} of the {} hours of {} lie outside the bins (`hs_edges_m`, `period_edges_s`) and are not counted: widen the edges to judge them",
@@ -423,16 +381,7 @@ fn from_record(
 }
 
 /// The inline table: whole, non-negative occurrences in the shape of the bins.
-fn inline(
-    occ: &[Vec<f64>],
-    spec: &OperabilitySpec,
-    bins: &Bins,
-    raw: &RawOperability,
-    errs: &mut Vec<KeyError>,
-) -> Option<ScatterTable> {
-    if raw.window_hours.is_some() {
-        errs.push(KeyError::new("operability.window_hours", "weather windows need an hourly `record`"));
-    }
+fn inline(occ: &[Vec<f64>], spec: &OperabilitySpec, bins: &Bins, errs: &mut Vec<KeyError>) -> Option<ScatterTable> {
     let mut counts = Vec::new();
     for (i, row) in occ.iter().enumerate() {
         let mut r = Vec::new();

@@ -1,8 +1,6 @@
 //! The hydraulic power unit of a design from `[design.supply] kind`, `[design.pump]` and
 //! `[design.hpu_accumulator]`.
 
-use super::model::Design;
-use super::schema::*;
 use crate::gas::GasError;
 use crate::gas::GasModel;
 use crate::hydraulics::Relief;
@@ -10,6 +8,8 @@ use crate::hydraulics::supply::SupplyError;
 use crate::hydraulics::supply::{
     AccumulatorBank, Compensator, PumpControl, PumpSet, PumpedSupply, RatedPoint, Supply, SwashDynamics,
 };
+use crate::study::model::Design;
+use crate::study::schema::*;
 use std::f64::consts::PI;
 
 /// rpm to rad/s.

@@ -1,12 +1,12 @@
 //! Rules of a case's `[case.operation]` against the run, the designs and the sea, checked
 //! before any work.
 
-use super::model::{Case, Design};
-use super::params::KeyError;
-use super::params::number;
-use super::schema::*;
 use crate::operations::PayoutProfile;
 use crate::operations::payout::PayoutError;
+use crate::study::model::{Case, Design};
+use crate::study::params::KeyError;
+use crate::study::params::number;
+use crate::study::schema::*;
 
 /// The operation of case `ci` (`c`): its holds, its profile within the run, its target within
 /// every drum's cable, and a sea that knows the waves where the load crosses them.
@@ -49,7 +49,7 @@ pub fn check_operation(
             "an operation keeps the upper cable half at the crane tip (`crane-tip`); `moves-with-cable` is not modelled with a changing length",
         ));
     }
-    let profile = match PayoutProfile::new(&super::build_operation::payout_spec(c, op)) {
+    let profile = match PayoutProfile::new(&crate::study::build::operation::payout_spec(c, op)) {
         Ok(p) => p,
         Err(e) => {
             let key = match e {
@@ -92,7 +92,7 @@ pub fn check_operation(
     }
     if let Some(sea) = sea
         && sea.kind == SeaKind::MruFile
-        && let Some(Ok(lw)) = super::build_operation::lowering(c)
+        && let Some(Ok(lw)) = crate::study::build::operation::lowering(c)
     {
         // the load's top at the start and at the end against the mean water level
         let top = |t: f64| lw.quasi_static(&lw.instant(t)).top_z_m;

@@ -1,10 +1,22 @@
-//! Rules across keys and tables, checked before any work.
+//! Every check of a study before any work, one file per table where a table's checks are many:
+//! the keys that act only where their condition holds (`acts`), the names one table gives
+//! another (`given_names`), the controller and its sensors (`control`), `[operability]`,
+//! `[case.operation]`, `[tune]` and `[vessel]`; the rules across the other keys and tables here.
 
-pub use super::check_control::{check_controller_model, check_heave_predictor, check_sensors};
-use super::model::{Case, Design};
-use super::params::KeyError;
-use super::schema::*;
+pub mod acts;
+pub mod control;
+pub mod given_names;
+pub mod operability;
+pub mod operation;
+pub mod tune;
+pub mod vessel;
+
 use crate::hydraulics::supply::SupplyError;
+use crate::study::model::{Case, Design};
+use crate::study::params::KeyError;
+use crate::study::schema::*;
+pub use control::{check_controller_model, check_heave_predictor, check_sensors};
+use given_names::{GivenNames, Named};
 use std::path::Path;
 
 pub fn check_supply(p: &str, s: &SupplySpec, errs: &mut Vec<KeyError>) {
@@ -53,35 +65,20 @@ pub fn check_controller_filters(p: &str, c: &ControllerSpec, errs: &mut Vec<KeyE
         ("notch_hz", c.notch_hz),
     ];
     for (key, f) in keys {
-        let Some(f) = f else { continue };
-        if c.cycle_time_s <= 0.0 {
-            errs.push(KeyError::new(
-                format!("{p}.{key}"),
-                "a filter of the digital controller, and `cycle_time_s` is 0 (the continuous controller on exact signals): set a cycle time, or remove it",
-            ));
-        } else if f >= 0.5 / c.cycle_time_s {
+        // without a cycle time: its `acts` declaration (study/checks/acts.rs)
+        let Some(f) = f.filter(|_| c.cycle_time_s > 0.0) else { continue };
+        if f >= 0.5 / c.cycle_time_s {
             errs.push(KeyError::value(
                 format!("{p}.{key}"),
                 format!(
                     "{f} Hz is not below the controller's Nyquist frequency, {} Hz (a cycle of {} s): a sampled filter cannot act there",
-                    super::params::number(0.5 / c.cycle_time_s),
-                    super::params::number(c.cycle_time_s)
+                    crate::study::params::number(0.5 / c.cycle_time_s),
+                    crate::study::params::number(c.cycle_time_s)
                 ),
             ));
         }
     }
-    if c.notch_at_hydraulic_mode && c.notch_hz.is_some() {
-        errs.push(KeyError::new(
-            format!("{p}.notch_at_hydraulic_mode"),
-            "and `notch_hz` both place the notch: keep one",
-        ));
-    }
-    if c.notch_at_hydraulic_mode && c.cycle_time_s <= 0.0 {
-        errs.push(KeyError::new(
-            format!("{p}.notch_at_hydraulic_mode"),
-            "a filter of the digital controller, and `cycle_time_s` is 0: set a cycle time, or remove it",
-        ));
-    }
+    // `notch_at_hydraulic_mode` with `notch_hz`: its declaration (study/checks/acts.rs)
     if let Some(f) = c.notch_hz
         && c.notch_width_hz >= 2.0 * f
     {
@@ -92,6 +89,33 @@ pub fn check_controller_filters(p: &str, c: &ControllerSpec, errs: &mut Vec<KeyE
                 c.notch_width_hz
             ),
         ));
+    }
+}
+
+/// Each design's notch (`controller.notch_hz`) above the band of the sea's waves: its lower
+/// −3 dB edge above the highest wave frequency the sea is realised with (a notch there would take
+/// out the compensating motion itself, which follows the waves).
+pub fn check_notches_off_the_waves(sea: &Sea, designs: &[Design], errs: &mut Vec<KeyError>) {
+    let top_hz = match sea.kind {
+        SeaKind::Jonswap | SeaKind::PiersonMoskowitz => {
+            crate::study::build::sea_spectrum(sea).map(|(_, _, hi)| hi / std::f64::consts::TAU)
+        }
+        SeaKind::Regular => sea.period_s.map(|t| 1.0 / t),
+        SeaKind::MruFile | SeaKind::Calm => None,
+    };
+    let Some(top_hz) = top_hz else { return };
+    for (i, d) in designs.iter().enumerate() {
+        let c = &d.controller;
+        let Some(f) = c.notch_hz.filter(|_| c.cycle_time_s > 0.0) else { continue };
+        let edge = f - 0.5 * c.notch_width_hz;
+        if edge <= top_hz {
+            errs.push(KeyError::new(
+                format!("design[{i}]({}).controller.notch_hz", d.head.name),
+                format!(
+                    "{f} Hz, its lower edge at {edge:.3} Hz (less half of `notch_width_hz`), lies in the band of the sea's waves, up to {top_hz:.3} Hz: it would take out the motion the compensator follows; put it at the actuator's hydraulic mode (`inspect` gives it, or set `notch_at_hydraulic_mode`)"
+                ),
+            ));
+        }
     }
 }
 
@@ -163,31 +187,7 @@ pub fn check_sea(
     sim: &Simulation,
     errs: &mut Vec<KeyError>,
 ) -> Option<crate::vessel::MruRecord> {
-    // keys the sea's kind does not read are mistakes, not silently ignored
-    let given = [
-        ("hs_m", sea.hs_m.is_some()),
-        ("tp_s", sea.tp_s.is_some()),
-        ("amplitude_m", sea.amplitude_m.is_some()),
-        ("period_s", sea.period_s.is_some()),
-        ("file", sea.file.is_some()),
-        ("omega_min_rad_s", sea.omega_min_rad_s.is_some()),
-        ("omega_max_rad_s", sea.omega_max_rad_s.is_some()),
-    ];
-    let reads: &[&str] = match sea.kind {
-        SeaKind::Jonswap | SeaKind::PiersonMoskowitz => &["hs_m", "tp_s", "omega_min_rad_s", "omega_max_rad_s"],
-        SeaKind::Regular => &["amplitude_m", "period_s"],
-        SeaKind::MruFile => &["file"],
-        SeaKind::Calm => &[],
-    };
-    let kind = serde_json::to_value(sea.kind).ok().and_then(|v| v.as_str().map(String::from)).unwrap_or_default();
-    for (k, set) in given {
-        if set && !reads.contains(&k) {
-            errs.push(KeyError::new(
-                format!("sea.{k}"),
-                format!("a `{kind}` sea does not use it; remove it or change `kind`"),
-            ));
-        }
-    }
+    // keys the sea's kind does not read: their `acts` declarations (study/checks/acts.rs)
     match sea.kind {
         SeaKind::Jonswap | SeaKind::PiersonMoskowitz => {
             for (k, v) in [("hs_m", sea.hs_m), ("tp_s", sea.tp_s)] {
@@ -240,7 +240,7 @@ pub fn check_sea(
 
 pub fn check_design_case(di: usize, d: &Design, c: &Case, errs: &mut Vec<KeyError>) {
     let p = format!("design[{di}]({})", d.head.name);
-    let derived = match super::statics::operating_point(d, c) {
+    let derived = match crate::study::statics::operating_point(d, c) {
         Ok(op) => op,
         Err(e) => {
             errs.push(KeyError::new(&p, format!("with case `{}`: {e}", c.spec.name)));
@@ -248,12 +248,12 @@ pub fn check_design_case(di: usize, d: &Design, c: &Case, errs: &mut Vec<KeyErro
         }
     };
     if let Some(a) = &d.accumulator
-        && let Err(e) = super::assemble::passive_unit(d, a, &derived)
+        && let Err(e) = crate::study::assemble::passive_unit(d, a, &derived)
     {
         let key = if a.precharge_bar.is_some() { "accumulator.precharge_bar" } else { "accumulator" };
         errs.push(KeyError::new(format!("{p}.{key}"), format!("with case `{}`: {e}", c.spec.name)));
     }
-    if let Err(e) = super::build_power::supply(d, 0.0) {
+    if let Err(e) = crate::study::build::power::supply(d, 0.0) {
         let key = match e {
             SupplyError::BankHoldsNoOil { .. } | SupplyError::Gas(_) => "hpu_accumulator.precharge_bar",
             _ => "pump",
@@ -323,8 +323,8 @@ pub fn check_rig_inertia(
             format!("{p}.{key}"),
             format!(
                 "the rig moves {} {unit} with its actuator, less than the {} {unit} any hydraulic actuator has: give the load its mass or inertia",
-                super::params::number(own),
-                super::params::number(least)
+                crate::study::params::number(own),
+                crate::study::params::number(least)
             ),
         ));
     }
@@ -371,9 +371,7 @@ pub fn check_variable(p: &str, v: &VariableSpec, errs: &mut Vec<KeyError>) {
     if !(v.min.is_finite() && v.max.is_finite() && v.min < v.max) {
         errs.push(KeyError::new(format!("{p}.max"), format!("needs min < max (min {}, max {})", v.min, v.max)));
     }
-    if v.step.is_some() && v.values.is_some() {
-        errs.push(KeyError::new(format!("{p}.values"), "give either step or values, not both"));
-    }
+    // `step` with `values`: the declaration of `values` (study/checks/acts.rs)
     if let Some(step) = v.step
         && v.min < v.max
         && step > v.max - v.min
@@ -419,7 +417,7 @@ pub(crate) fn check_search_seas(table: &str, seeds: &[u64], hs: &[f64], tp: &[f6
 /// seas `[sea]` itself admits: each scaled value inside the declared range of its key.
 pub(crate) fn check_scaled_seas(
     table: &str,
-    sea: Option<&super::schema::Sea>,
+    sea: Option<&crate::study::schema::Sea>,
     hs: &[f64],
     tp: &[f64],
     errs: &mut Vec<KeyError>,
@@ -462,16 +460,12 @@ pub(crate) fn check_variable_keys(variables: &[VariableSpec], errs: &mut Vec<Key
 
 /// `[optimise] design` or `designs`, one of them; each `[[variable]] design` one of `designs`.
 fn check_searched_designs(o: &OptimiseSpec, variables: &[VariableSpec], errs: &mut Vec<KeyError>) {
-    match (o.design.is_empty(), o.designs.is_empty()) {
-        (true, true) => errs.push(KeyError::new(
+    // both given: the declaration of `designs` (study/checks/acts.rs)
+    if o.design.is_empty() && o.designs.is_empty() {
+        errs.push(KeyError::new(
             "optimise.design",
             "missing: name the design to optimise (`design = \"…\"`), or several with `designs = [\"…\", …]`",
-        )),
-        (false, false) => errs.push(KeyError::value(
-            "optimise.designs",
-            "is given beside `design`: name one design with `design` or several with `designs`, not both",
-        )),
-        _ => {}
+        ));
     }
     unique("optimise.designs", &o.designs, errs);
     for (i, v) in variables.iter().enumerate() {
@@ -576,28 +570,10 @@ pub fn check_scatter(sc: &Scatter, sea: Option<&Sea>, errs: &mut Vec<KeyError>) 
 }
 
 /// A sweep names a design and a case of the study, a key a variable could be, and values.
-pub fn check_sweep(p: &str, sw: &SweepSpec, designs: &[Design], cases: &[Case], errs: &mut Vec<KeyError>) {
-    if !designs.iter().any(|d| d.head.name == sw.design) {
-        errs.push(KeyError::value(
-            format!("{p}.design"),
-            format!(
-                "no design named `{}`; the study has {}",
-                sw.design,
-                designs.iter().map(|d| format!("`{}`", d.head.name)).collect::<Vec<_>>().join(", ")
-            ),
-        ));
-    }
-    if !cases.iter().any(|c| c.spec.name == sw.case) {
-        errs.push(KeyError::value(
-            format!("{p}.case"),
-            format!(
-                "no case named `{}`; the study has {}",
-                sw.case,
-                cases.iter().map(|c| format!("`{}`", c.spec.name)).collect::<Vec<_>>().join(", ")
-            ),
-        ));
-    }
-    if let Err(e) = super::keypath::KeyPath::parse(&sw.key) {
+pub fn check_sweep(p: &str, sw: &SweepSpec, names: &GivenNames, errs: &mut Vec<KeyError>) {
+    names.check(Named::Design, format!("{p}.design"), &sw.design, errs);
+    names.check(Named::Case, format!("{p}.case"), &sw.case, errs);
+    if let Err(e) = crate::study::keypath::KeyPath::parse(&sw.key) {
         errs.push(KeyError::value(format!("{p}.key"), e.to_string()));
     }
     if sw.values.is_empty() {
@@ -638,7 +614,7 @@ pub fn warn_small_gas(p: &str, a: &AccumulatorSpec, stroke_m: f64) {
         let ratio = ((gas_l + 0.5 * swept_l) / (gas_l - 0.5 * swept_l)).powf(1.4);
         format!("the gas pressure changes {ratio:.1}-fold from one end of the stroke to the other (adiabatic)")
     };
-    super::params::warn(
+    crate::study::params::warn(
         &format!("{p}.accumulator.{key}"),
         &format!(
             "{gas_l} L {what} against the {swept_l:.1} L the passive cylinder sweeps ({} mm bore × {stroke_m} m stroke): {consequence}; the report sizes the gas at 5 × the swept volume",
@@ -656,10 +632,8 @@ pub fn check_accumulator(p: &str, a: &AccumulatorSpec, errs: &mut Vec<KeyError>)
             k("gas_volume_l"),
             "missing: give `gas_volume_l` (at mid-stroke) or `precharge_bar` with `accumulator_volume_l`",
         )),
-        (Some(_), _, _) => errs.push(KeyError::value(
-            k(if a.precharge_bar.is_some() { "precharge_bar" } else { "accumulator_volume_l" }),
-            "the gas is given twice: `gas_volume_l` (at mid-stroke) or the precharge with `accumulator_volume_l`, not both",
-        )),
+        // the gas given twice: the declaration of `gas_volume_l` (study/checks/acts.rs)
+        (Some(_), _, _) => {}
         (None, Some(_), None) => {
             errs.push(KeyError::value(k("accumulator_volume_l"), "missing: the precharge needs the accumulator's size"))
         }

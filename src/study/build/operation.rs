@@ -1,12 +1,12 @@
 //! From a case's `[case.operation]` to the [`Lowering`] a heave system follows.
 
-use super::build::{cable, crane, drum, vessel_motion};
-use super::model::{Case, Design, Study};
-use super::schema::*;
 use crate::mechanics::SplashBody;
 use crate::operations::payout::PayoutError;
 use crate::operations::{Lowering, PayoutProfile, PayoutSpec, WinchDrum};
 use crate::sea::surface::SurfaceTable;
+use crate::study::build::{cable, crane, drum, vessel_motion};
+use crate::study::model::{Case, Design, Study};
+use crate::study::schema::*;
 
 /// The pay-out profile of case `c`'s operation, from its `depth_m`.
 pub fn payout_spec(c: &Case, op: &OperationSpec) -> PayoutSpec {

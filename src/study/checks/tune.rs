@@ -1,9 +1,9 @@
 //! Checks of the `tune` task: its `[tune]` table and its controller `[[variable]]`s.
 
-use super::checks::{check_search_seas, check_variable_keys, unique};
-use super::model::{Case, Design};
-use super::params::KeyError;
-use super::schema::{CONTROLLER_HARDWARE_KEYS, TUNABLE_PREFIXES, Task, TuneSpec, UncertaintySpec, VariableSpec};
+use crate::study::checks::{check_search_seas, check_variable_keys, unique};
+use crate::study::model::{Case, Design};
+use crate::study::params::KeyError;
+use crate::study::schema::{CONTROLLER_HARDWARE_KEYS, TUNABLE_PREFIXES, Task, TuneSpec, UncertaintySpec, VariableSpec};
 
 /// What the tune task is given, checked before any work.
 pub struct TuneInputs<'a> {
@@ -68,15 +68,15 @@ pub fn check_tune(i: &TuneInputs, errs: &mut Vec<KeyError>) {
     check_variable_keys(i.variables, errs);
     check_search_seas("tune", &t.seeds, &t.hs_factors, &t.tp_factors, errs);
     match t.objective {
-        super::schema::OptimiseObjective::Energy => errs.push(KeyError::value(
+        crate::study::schema::OptimiseObjective::Energy => errs.push(KeyError::value(
             "tune.objective",
             "`tune` fits the controller for the load error (`load-error`) or the site's operability (`operability`); the energy is the `optimise` task's",
         )),
-        super::schema::OptimiseObjective::Operability if !i.has_operability => errs.push(KeyError::value(
+        crate::study::schema::OptimiseObjective::Operability if !i.has_operability => errs.push(KeyError::value(
             "tune.objective",
             "judges every candidate on the site's record: the study needs an [operability] table (a `record` or `occurrences`, and its criteria)",
         )),
-        super::schema::OptimiseObjective::Operability if is_robust(t, i.uncertainty) => errs.push(KeyError::value(
+        crate::study::schema::OptimiseObjective::Operability if is_robust(t, i.uncertainty) => errs.push(KeyError::value(
             "tune.robust",
             "a tune on the site judges the nominal plant in the frequency domain; set `robust = false`, or tune for the load error",
         )),
