@@ -192,6 +192,26 @@ fn shards_on_a_real_slurm_cluster_merge_into_the_unsharded_run_and_a_cancelled_s
     let _ = wait(&c, &array, Duration::from_secs(120));
     let whole = dir.path().join("as-built draws-whole");
     resume_and_compare(&c, dir.path(), &study, &out, &whole, "the cancelled shard");
+    // a shard that fails: its part cannot be written (a folder stands at its path, which no
+    // rename replaces, whoever runs it); the merge is cancelled, and once the path is free
+    // `resume` runs that shard alone again
+    let out = dir.path().join("unwritable");
+    let blocked = out.join("parts").join("part-3-of-3.json");
+    std::fs::create_dir_all(blocked.join("in-the-way")).unwrap();
+    let (array, merge) = submit(&c, dir.path(), &study, &out, 3);
+    let s = wait(&c, &merge, Duration::from_secs(120));
+    assert_eq!(s, "CANCELLED", "the merge after a shard that could not write its part ended {s}");
+    let _ = wait(&c, &array, Duration::from_secs(120));
+    let shard3 = state(&c, &format!("{array}_3"));
+    assert_eq!(shard3, "FAILED", "the shard that could not write its part ended {shard3}");
+    let log3 = std::fs::read_to_string(dir.path().join(format!("heavecomp-{array}_3.out"))).unwrap_or_default();
+    assert!(log3.contains("part-3-of-3.json"), "shard 3's log does not name its part: {log3}");
+    log(&format!(
+        "slurm test: a shard that could not write its part failed ({}) and cancelled the merge",
+        log3.lines().last().unwrap_or("").trim()
+    ));
+    std::fs::remove_dir_all(&blocked).unwrap();
+    resume_and_compare(&c, dir.path(), &study, &out, &whole, "the shard that could not write its part");
     // a shard's process killed (SIGKILL) while it runs: its shard fails, the merge is cancelled,
     // and `resume` runs that shard alone again
     // (runs of 200 s, so that the shard is caught running)
