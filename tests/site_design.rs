@@ -314,3 +314,35 @@ fn tune_fits_the_controller_on_the_site() {
     let (a, b) = (text.find("[operability]").unwrap(), text.find("[vessel]").unwrap());
     refused("tune_on_no_site", &format!("{}{}", &text[..a], &text[b..]), &["tune.objective", "[operability]"]);
 }
+
+/// A catalogue as a spreadsheet in a decimal-comma locale writes it (a byte-order mark, CRLF,
+/// quoted fields, `;` and decimal commas) reads as the shipped one.
+#[test]
+fn a_catalogue_reads_as_spreadsheets_write_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let shipped = common::root().join("studies/data/catalogues/drum_motors_hagglunds_cb.csv");
+    let text = std::fs::read_to_string(&shipped).unwrap();
+    let sheet: Vec<String> = text
+        .lines()
+        .map(|l| {
+            if l.starts_with('#') {
+                l.to_string()
+            } else {
+                l.split(',').map(|c| format!("\"{}\"", c.replace('.', ","))).collect::<Vec<_>>().join(";")
+            }
+        })
+        .collect();
+    std::fs::write(dir.path().join("sheet.csv"), format!("\u{feff}{}\r\n", sheet.join("\r\n"))).unwrap();
+    let study = dir.path().join("x.toml");
+    let key = "motor.displacement_l_per_rad";
+    let a = heavecomp::study::catalogue::read(
+        &common::root().join("studies/x.toml"),
+        "variable[0]",
+        key,
+        "data/catalogues/drum_motors_hagglunds_cb.csv",
+    )
+    .unwrap();
+    let b = heavecomp::study::catalogue::read(&study, "variable[0]", key, "sheet.csv").unwrap();
+    assert_eq!((&a.columns, &a.rows, &a.source), (&b.columns, &b.rows, &b.source));
+    assert!(a.rows.len() >= 6, "{} sizes", a.rows.len());
+}

@@ -505,6 +505,17 @@ fn tables_in_other_units_are_refused_and_tables_as_other_programs_write_them_are
         r
     });
     common::refused("rotations_in_rad", &vessel_on(&rad, ""), &["vessel.file", "the rotations look like rad/m"]);
+    // headings in radians
+    let rad_headings = csv("rad_headings.csv", &|r| {
+        let mut r = r.to_vec();
+        r[1] = format!("{}", num(&r[1]).to_radians());
+        r
+    });
+    common::refused(
+        "headings_in_rad",
+        &vessel_on(&rad_headings, ""),
+        &["vessel.wave_heading_deg", "are the table's headings in radians?"],
+    );
     // WAMIT's .4 of the same table, rotations non-dimensional by a ULEN of 100 m, periods
     // decreasing as WAMIT often lists them, Fortran D exponents
     let dofs = ["surge", "sway", "heave", "roll", "pitch", "yaw"];

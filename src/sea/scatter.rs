@@ -88,14 +88,25 @@ pub struct SeaStateRecord {
 impl SeaStateRecord {
     /// Reads a CSV with `hs_m` and `tz_s` or `tp_s` (and optionally `time_utc`). Every row must
     /// hold a finite Hs ≥ 0 and a finite period > 0; the first that does not is named by line.
+    /// Read as spreadsheets write it too: a byte-order mark, CRLF, quoted fields, and `;` between
+    /// the fields with decimal commas (a header with `;` and no `,`).
     pub fn read(path: &Path) -> Result<Self, RecordError> {
+        use std::io::BufRead;
         let err = |line: Option<u64>, message: String| RecordError { file: path.to_path_buf(), line, message };
-        let mut r = csv::Reader::from_path(path).map_err(|e| err(None, format!("cannot read: {e}")))?;
+        let mut first = String::new();
+        std::fs::File::open(path)
+            .and_then(|f| std::io::BufReader::new(f).read_line(&mut first))
+            .map_err(|e| err(None, format!("cannot read: {e}")))?;
+        let dialect = crate::numerics::delimited::Dialect::of_header(&first);
+        let mut r = csv::ReaderBuilder::new()
+            .delimiter(dialect.separator as u8)
+            .from_path(path)
+            .map_err(|e| err(None, format!("cannot read: {e}")))?;
         let header: Vec<String> = r
             .headers()
             .map_err(|e| err(Some(1), format!("no header: {e}")))?
             .iter()
-            .map(|h| h.trim().to_string())
+            .map(|h| crate::numerics::delimited::without_bom(h.trim()).to_string())
             .collect();
         if let Some((k, h)) = header.iter().enumerate().find(|(k, h)| header[..*k].contains(h)) {
             return Err(err(Some(1), format!("the column `{h}` is named twice (column {} again)", k + 1)));
@@ -122,7 +133,7 @@ impl SeaStateRecord {
             let rec = rec.map_err(|e| err(Some(line), e.to_string()))?;
             let num = |k: usize, name: &str| -> Result<f64, RecordError> {
                 let s = rec.get(k).unwrap_or("").trim();
-                s.parse::<f64>().map_err(|_| err(Some(line), format!("`{name}` = `{s}` is not a number")))
+                dialect.number(s).ok_or_else(|| err(Some(line), format!("`{name}` = `{s}` is not a number")))
             };
             let h = num(hs, "hs_m")?;
             if !(h.is_finite() && h >= 0.0) {
@@ -295,6 +306,24 @@ impl ScatterTable {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The same record as a spreadsheet in a decimal-comma locale writes it reads the same.
+    #[test]
+    fn a_record_reads_as_spreadsheets_write_it() {
+        let dir = tempfile::tempdir().unwrap();
+        let plain = dir.path().join("plain.csv");
+        let sheet = dir.path().join("sheet.csv");
+        std::fs::write(&plain, "time_utc,hs_m,tz_s\n1996-01-01T00:00Z,0.2845,4.7252\n1996-01-01T01:00Z,1.5,6.25\n")
+            .unwrap();
+        std::fs::write(
+            &sheet,
+            "\u{feff}\"time_utc\";\"hs_m\";\"tz_s\"\r\n1996-01-01T00:00Z;0,2845;4,7252\r\n\"1996-01-01T01:00Z\";\"1,5\";6,25\r\n",
+        )
+        .unwrap();
+        let (a, b) = (SeaStateRecord::read(&plain).unwrap(), SeaStateRecord::read(&sheet).unwrap());
+        assert_eq!(a, b);
+        assert_eq!(b.hs_m, vec![0.2845, 1.5]);
+    }
 
     #[test]
     fn bins_are_half_open_and_checked() {

@@ -45,6 +45,11 @@ pub fn read(study: &Path, at: &str, key: &str, file: &str) -> Result<Catalogue, 
     let mut source = Vec::new();
     let mut columns: Option<Vec<String>> = None;
     let mut rows: Vec<Vec<f64>> = Vec::new();
+    // as spreadsheets write it: the dialect of its header (the first line not a comment)
+    let text = crate::numerics::delimited::without_bom(&text);
+    let mut table_lines = text.lines().map(str::trim).filter(|l| !l.is_empty() && !l.starts_with('#'));
+    let header = table_lines.next().unwrap_or("");
+    let dialect = crate::numerics::delimited::Dialect::of_header_and_row(header, table_lines.next());
     for (n, line) in text.lines().enumerate() {
         let line = line.trim();
         if let Some(c) = line.strip_prefix('#') {
@@ -54,7 +59,7 @@ pub fn read(study: &Path, at: &str, key: &str, file: &str) -> Result<Catalogue, 
         if line.is_empty() {
             continue;
         }
-        let cells: Vec<&str> = line.split(',').map(str::trim).collect();
+        let cells: Vec<&str> = dialect.fields(line);
         match &columns {
             None => {
                 if cells[0] != own {
@@ -87,7 +92,7 @@ pub fn read(study: &Path, at: &str, key: &str, file: &str) -> Result<Catalogue, 
                 }
                 let row: Vec<f64> = cells
                     .iter()
-                    .map(|c| c.parse::<f64>().ok().filter(|v| v.is_finite() && *v > 0.0))
+                    .map(|c| dialect.number(c).filter(|v| v.is_finite() && *v > 0.0))
                     .collect::<Option<_>>()
                     .ok_or_else(|| {
                         err(format!("{} line {}: every size must be a positive number", path.display(), n + 1))

@@ -17,6 +17,7 @@
 //! fields, and `;` between fields with decimal commas.
 
 use super::rao::{Dof, RaoError, RaoPoint, RaoTable};
+use crate::numerics::delimited;
 use std::path::{Path, PathBuf};
 
 /// How a table file is written.
@@ -102,12 +103,6 @@ impl Order {
     }
 }
 
-/// One CSV field as a spreadsheet writes it: trimmed, its surrounding quotes taken off.
-fn field(c: &str) -> &str {
-    let c = c.trim();
-    c.strip_prefix('"').and_then(|c| c.strip_suffix('"')).map_or(c, str::trim)
-}
-
 /// Whether every degree of freedom at every heading lists its periods falling.
 fn falls_throughout(points: &[(usize, RaoPoint)]) -> bool {
     let mut last: std::collections::HashMap<(Dof, u64), f64> = Default::default();
@@ -121,12 +116,12 @@ fn falls_throughout(points: &[(usize, RaoPoint)]) -> bool {
 fn csv_points(text: &str) -> Result<Vec<(usize, RaoPoint)>, (usize, String)> {
     // as spreadsheets write it: a byte-order mark, CRLF line ends, quoted fields, and in the
     // locales with a decimal comma `;` between the fields
-    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    let text = delimited::without_bom(text);
     let mut lines =
         text.lines().enumerate().map(|(i, l)| (i + 1, l.trim())).filter(|(_, l)| !l.is_empty() && !l.starts_with('#'));
     let (hl, header) = lines.next().ok_or((0, "no header and no rows".to_string()))?;
-    let sep = if header.contains(';') && !header.contains(',') { ';' } else { ',' };
-    let names: Vec<&str> = header.split(sep).map(field).collect();
+    let dialect = delimited::Dialect::of_header(header);
+    let names: Vec<&str> = dialect.fields(header);
     let col = |name: &str| -> Result<usize, (usize, String)> {
         names.iter().position(|n| *n == name).ok_or_else(|| {
             (hl, format!("no column `{name}`: the header needs period_s, heading_deg, dof, amplitude, phase_deg"))
@@ -138,13 +133,12 @@ fn csv_points(text: &str) -> Result<Vec<(usize, RaoPoint)>, (usize, String)> {
     let mut disorder = None;
     let mut out = Vec::new();
     for (line, l) in lines {
-        let cells: Vec<&str> = l.split(sep).map(field).collect();
+        let cells: Vec<&str> = dialect.fields(l);
         if cells.len() != names.len() {
             return Err((line, format!("{} fields where the header has {}", cells.len(), names.len())));
         }
         let num = |c: usize, what: &str| -> Result<f64, (usize, String)> {
-            let text = if sep == ';' { cells[c].replace(',', ".") } else { cells[c].to_string() };
-            text.parse::<f64>().map_err(|_| (line, format!("{what} `{}` is not a number", cells[c])))
+            dialect.number(cells[c]).ok_or_else(|| (line, format!("{what} `{}` is not a number", cells[c])))
         };
         let (period_s, heading_deg, amplitude, phase_deg) =
             (num(cp, "period_s")?, num(ch, "heading_deg")?, num(ca, "amplitude")?, num(cf, "phase_deg")?);

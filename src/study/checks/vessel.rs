@@ -158,8 +158,15 @@ fn table(
         return refuse("vessel.spreading_s", m, errs);
     }
     if !t.covers_heading(h) {
-        let m =
-            format!("{h}° lies outside the table's headings, {}: heavecomp does not extrapolate", heading_range(&t));
+        let hs = t.headings_deg();
+        // headings of a table written in radians span at most 2π "degrees"
+        let radians = hs.len() > 2 && hs[hs.len() - 1] <= TAU + 1e-6 && hs[hs.len() - 1] > 1.0;
+        let hint =
+            if radians { "; are the table's headings in radians? The `heading_deg` column wants degrees" } else { "" };
+        let m = format!(
+            "{h}° lies outside the table's headings, {}: heavecomp does not extrapolate{hint}",
+            heading_range(&t)
+        );
         return refuse("vessel.wave_heading_deg", m, errs);
     }
     // waves shorter than the table's shortest period are taken not to move the vessel
