@@ -46,6 +46,15 @@ enum Step {
     Index(usize),
 }
 
+impl Step {
+    fn key(&self) -> Option<&str> {
+        match self {
+            Step::Key(k) => Some(k),
+            Step::Index(_) => None,
+        }
+    }
+}
+
 fn get<'a>(doc: &'a toml::Table, at: &[Step]) -> Option<&'a Value> {
     let mut v: &Value = doc.get(match at.first() {
         Some(Step::Key(k)) => k,
@@ -444,4 +453,146 @@ fn every_declared_key_of_every_shipped_study_mutated_loads_or_is_refused_cleanly
         kinds.len(),
         kinds.values().map(|(n, c)| format!("{n} × {c}")).collect::<Vec<_>>().join("\n")
     );
+}
+
+/// A CSV line as a spreadsheet in a decimal-comma locale writes it: quoted fields, `;`, commas.
+fn as_spreadsheet(text: &str) -> String {
+    let lines: Vec<String> = text
+        .lines()
+        .map(|l| {
+            if l.trim_start().starts_with('#') || l.trim().is_empty() {
+                l.to_string()
+            } else {
+                l.split(',').map(|c| format!("\"{}\"", c.trim().replace('.', ","))).collect::<Vec<_>>().join(";")
+            }
+        })
+        .collect();
+    format!("\u{feff}{}\r\n", lines.join("\r\n"))
+}
+
+/// Tables in other units and files as other programs write them, for every data file a shipped
+/// study reads: its `[vessel]` RAO table, its `operability.record` and its `[[variable]]`
+/// catalogues, written as a spreadsheet in a decimal-comma locale writes them, load to the same
+/// figures; its RAO table in another unit (periods as rad/s, heave in cm, rotations in rad) is
+/// refused at `vessel.file`. A table a study reads later is covered without being listed here.
+#[test]
+fn every_shipped_data_file_as_spreadsheets_write_it_reads_the_same_and_in_other_units_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let (mut read, mut refused) = (0, 0);
+    for path in shipped() {
+        let mut doc: toml::Table = toml::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+        if let Some(Value::Table(o)) = doc.get_mut("operability")
+            && o.contains_key("record")
+        {
+            let short = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/sea_states_A_first2000h.csv");
+            o.insert("record".into(), Value::String(short.display().to_string()));
+        }
+        let Ok(original) = heavecomp::study::from_document(&path, doc.clone()) else { continue };
+        let folder = path.parent().unwrap();
+        let stem = path.file_stem().unwrap().to_string_lossy().into_owned();
+        // (the key's steps, the file as the study names it)
+        let mut files: Vec<(Vec<Step>, String)> = Vec::new();
+        let csv_vessel = doc.get("vessel").is_some_and(|v| {
+            v.get("kind").and_then(Value::as_str) == Some("rao-table")
+                && v.get("format").and_then(Value::as_str).is_none_or(|f| f == "csv")
+        });
+        if let (true, Some(f)) = (csv_vessel, doc.get("vessel").and_then(|v| v.get("file")).and_then(Value::as_str)) {
+            files.push((vec![Step::Key("vessel".into()), Step::Key("file".into())], f.to_string()));
+        }
+        if let Some(f) = doc.get("operability").and_then(|o| o.get("record")).and_then(Value::as_str) {
+            files.push((vec![Step::Key("operability".into()), Step::Key("record".into())], f.to_string()));
+        }
+        for (i, v) in doc.get("variable").and_then(Value::as_array).into_iter().flatten().enumerate() {
+            if let Some(f) = v.get("catalogue").and_then(Value::as_str) {
+                files.push((
+                    vec![Step::Key("variable".into()), Step::Index(i), Step::Key("catalogue".into())],
+                    f.to_string(),
+                ));
+            }
+        }
+        for (n, (steps, file)) in files.iter().enumerate() {
+            let source = folder.join(file);
+            let text = std::fs::read_to_string(&source).unwrap();
+            let with_file = |name: &str, content: String| {
+                let p = dir.path().join(format!("{stem}-{n}-{name}.csv"));
+                std::fs::write(&p, content).unwrap();
+                let mut m = doc.clone();
+                let (last, table) = steps.split_last().unwrap();
+                let Step::Key(last) = last else { unreachable!() };
+                table_mut(&mut m, table).insert(last.clone(), Value::String(p.display().to_string()));
+                m
+            };
+            let what = format!("{}: {file}", path.display());
+            let sheet = heavecomp::study::from_document(&path, with_file("sheet", as_spreadsheet(&text)))
+                .unwrap_or_else(|e| panic!("{what} as a spreadsheet writes it: {e}"));
+            // the same figures
+            if let (Some(a), Some(b)) = (&original.vessel, &sheet.vessel) {
+                for w in [0.3, 0.6, 1.0, 1.5] {
+                    for dof in [heavecomp::vessel::rao::Dof::Heave, heavecomp::vessel::rao::Dof::Pitch] {
+                        use heavecomp::vessel::rao::Raos;
+                        let (x, y) = (a.raos.rao(dof, w, 180.0), b.raos.rao(dof, w, 180.0));
+                        assert!((x - y).norm() <= 1e-12 * x.norm().max(1e-9), "{what}: {dof:?} at {w} rad/s");
+                    }
+                }
+            }
+            if let (Some(a), Some(b)) = (&original.operability, &sheet.operability) {
+                assert_eq!(format!("{:?}", a.table), format!("{:?}", b.table), "{what}: the scatter table");
+            }
+            for (a, b) in original.catalogues.iter().zip(&sheet.catalogues) {
+                if let (Some(a), Some(b)) = (a, b) {
+                    assert_eq!((&a.columns, &a.rows), (&b.columns, &b.rows), "{what}: the catalogue");
+                }
+            }
+            read += 1;
+            if steps[0].key() != Some("vessel") {
+                continue;
+            }
+            // the RAO table in other units
+            let scaled = |f: &dyn Fn(&mut Vec<String>)| -> String {
+                text.lines()
+                    .map(|l| {
+                        if l.starts_with('#') || l.starts_with("period_s") {
+                            return l.to_string();
+                        }
+                        let mut c: Vec<String> = l.split(',').map(String::from).collect();
+                        f(&mut c);
+                        c.join(",")
+                    })
+                    .collect::<Vec<_>>()
+                    .join("\n")
+            };
+            let num = |s: &str| s.trim().parse::<f64>().unwrap();
+            let slips: [(&str, String); 3] = [
+                ("omega", scaled(&|c| c[0] = format!("{}", std::f64::consts::TAU / num(&c[0])))),
+                (
+                    "cm",
+                    scaled(&|c| {
+                        if c[2] == "heave" {
+                            c[3] = format!("{}", 100.0 * num(&c[3]))
+                        }
+                    }),
+                ),
+                (
+                    "rad",
+                    scaled(&|c| {
+                        if ["roll", "pitch", "yaw"].contains(&c[2].as_str()) {
+                            c[3] = format!("{}", num(&c[3]).to_radians())
+                        }
+                    }),
+                ),
+            ];
+            for (name, content) in slips {
+                let e = heavecomp::study::from_document(&path, with_file(name, content))
+                    .err()
+                    .unwrap_or_else(|| panic!("{what} in {name}: loaded"));
+                assert!(
+                    e.errors.iter().any(|k| k.key == "vessel.file" || k.key == "vessel.wave_heading_deg"),
+                    "{what} in {name}: {e}"
+                );
+                refused += 1;
+            }
+        }
+    }
+    eprintln!("data files: {read} read as spreadsheets write them, {refused} tables in other units refused");
+    assert!(read >= 10 && refused >= 6, "{read} read, {refused} refused");
 }
