@@ -87,21 +87,39 @@ fn written(v: &Value) -> String {
     }
 }
 
-/// What a relative path (`kind`, `../supply.kind`) reads from `here`: the value as written
-/// (its default when unset, `None` when it has none) and how a message names it; `None` when
-/// the path leads nowhere.
-fn read(tables: &[TableDoc], here: &Instance, declared: &str, path: &str) -> Option<(Option<Value>, String)> {
-    let (table, doc_path, key, name) = match path.strip_prefix("../") {
-        Some(rest) => {
+/// Where a condition's path leads from `here`: the table it reads (`None` when the study has
+/// none there), the key's declaration, the key, and how a message names it; `None` when the path
+/// names no declared key.
+struct Located<'a> {
+    table: Option<&'a toml::Table>,
+    doc: &'a ParamDoc,
+    key: &'a str,
+    name: String,
+}
+
+/// `path` from `here`: a sibling (`kind`), a key of the enclosing table (`../supply.kind`) or of
+/// the document (`/sea.kind`).
+fn locate<'a>(
+    root: &'a toml::Table,
+    tables: &'a [TableDoc],
+    here: &Instance<'a>,
+    declared: &str,
+    path: &'a str,
+) -> Option<Located<'a>> {
+    let (table, doc_path, key, name) = match (path.strip_prefix('/'), path.strip_prefix("../")) {
+        (Some(abs), _) => {
+            let (t, k) = abs.rsplit_once('.')?;
+            (root.get(t).and_then(Value::as_table), t.to_string(), k, abs.to_string())
+        }
+        (None, Some(rest)) => {
             let (parent, parent_path) = here.parent.as_ref()?;
             let (sub, k) = rest.rsplit_once('.')?;
-            (parent.get(sub).and_then(Value::as_table), format!("{parent_path}.{sub}"), k, format!("{sub}.{k}"))
+            (parent.get(sub).and_then(Value::as_table), format!("{parent_path}.{sub}"), k, rest.to_string())
         }
-        None => (Some(here.table), declared.to_string(), path, path.to_string()),
+        (None, None) => (Some(here.table), declared.to_string(), path, path.to_string()),
     };
     let doc = tables.iter().find(|t| t.table == doc_path).and_then(|t| t.params.iter().find(|p| p.key == key))?;
-    let given = table.and_then(|t| t.get(key)).cloned();
-    Some((given.or_else(|| default_value(doc)), name))
+    Some(Located { table, doc, key, name })
 }
 
 /// The defaults read so far, by the address and length of their declared text.
@@ -137,21 +155,9 @@ fn is_default(p: &ParamDoc, v: &Value) -> bool {
 /// The value the file gives the key at `path` other than its default (`None`: not given, or
 /// given at its default).
 fn given(root: &toml::Table, tables: &[TableDoc], here: &Instance, declared: &str, path: &str) -> Option<Value> {
-    let (table, doc_path, key) = match (path.strip_prefix('/'), path.strip_prefix("../")) {
-        (Some(abs), _) => {
-            let (t, k) = abs.rsplit_once('.')?;
-            (root.get(t).and_then(Value::as_table), t.to_string(), k)
-        }
-        (None, Some(rest)) => {
-            let (parent, parent_path) = here.parent.as_ref()?;
-            let (sub, k) = rest.rsplit_once('.')?;
-            (parent.get(sub).and_then(Value::as_table), format!("{parent_path}.{sub}"), k)
-        }
-        (None, None) => (Some(here.table), declared.to_string(), path),
-    };
-    let v = table?.get(key)?;
-    let doc = tables.iter().find(|t| t.table == doc_path).and_then(|t| t.params.iter().find(|p| p.key == key));
-    (!doc.is_some_and(|d| is_default(d, v))).then(|| v.clone())
+    let at = locate(root, tables, here, declared, path)?;
+    let v = at.table?.get(at.key)?;
+    (!is_default(at.doc, v)).then(|| v.clone())
 }
 
 /// The key a condition says must not be given beside this one, when that is why it fails.
@@ -179,20 +185,15 @@ fn holds(
     c: &Acts,
     facts: &mut Vec<String>,
 ) -> Option<bool> {
+    // the value a path reads (its default when not given) and how a message names it; `None`
+    // when it cannot be told (a table the study has not, whose key has no default)
     let value = |path: &str, facts: &mut Vec<String>| -> Option<(Option<Value>, String)> {
-        let r = match path.strip_prefix('/') {
-            Some(abs) => {
-                let (t, k) = abs.rsplit_once('.')?;
-                let doc = tables.iter().find(|d| d.table == t).and_then(|d| d.params.iter().find(|p| p.key == k));
-                let given = root.get(t).and_then(Value::as_table).and_then(|tab| tab.get(k)).cloned();
-                let absent_table = root.get(t).is_none();
-                if absent_table && given.is_none() && doc.is_none_or(|d| d.default.is_none()) {
-                    return None;
-                }
-                (given.or_else(|| doc.and_then(default_value)), abs.to_string())
-            }
-            None => read(tables, here, declared, path)?,
-        };
+        let at = locate(root, tables, here, declared, path)?;
+        let given = at.table.and_then(|t| t.get(at.key)).cloned();
+        if at.table.is_none() && at.doc.default.is_none() {
+            return None;
+        }
+        let r = (given.or_else(|| default_value(at.doc)), at.name);
         let said = match &r.0 {
             Some(v) => format!("`{}` is `{}`", r.1, written(v)),
             None => format!("`{}` is unset", r.1),
